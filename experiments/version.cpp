@@ -1,0 +1,5 @@
+#include "experiments/version.hpp"
+
+namespace brickyard {
+std::string_view version() { return BRICKYARD_VERSION; }
+}  // namespace brickyard

@@ -1,0 +1,15 @@
+# gpu/: the only folder that knows CUDA. Host headers carry no CUDA types; the CPU reference raycaster
+# shares its math with the kernels through __host__ __device__ headers and builds without nvcc.
+file(GLOB BRICKYARD_GPU_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(brickyard_gpu STATIC ${BRICKYARD_GPU_HOST_SOURCES})
+target_link_libraries(brickyard_gpu PUBLIC brickyard_core PRIVATE brickyard_warnings)
+if(BRICKYARD_CUDA)
+  file(GLOB BRICKYARD_GPU_CUDA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cu)
+  target_sources(brickyard_gpu PRIVATE ${BRICKYARD_GPU_CUDA_SOURCES})
+  target_compile_definitions(brickyard_gpu PUBLIC BRICKYARD_HAVE_CUDA=1)
+  target_link_libraries(brickyard_gpu PRIVATE CUDA::cudart)
+  target_compile_options(brickyard_gpu PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
+  set_target_properties(brickyard_gpu PROPERTIES CUDA_SEPARABLE_COMPILATION OFF POSITION_INDEPENDENT_CODE ON)
+else()
+  target_compile_definitions(brickyard_gpu PUBLIC BRICKYARD_HAVE_CUDA=0)
+endif()

@@ -1,0 +1,41 @@
+#include <cuda_runtime.h>
+
+#include "gpu/device_info.hpp"
+
+namespace brickyard::gpu {
+
+namespace {
+std::string version_string(int v) { return std::to_string(v / 1000) + "." + std::to_string((v % 1000) / 10); }
+}  // namespace
+
+DeviceInfo query_device() {
+  DeviceInfo info;
+  int runtime = 0;
+  cudaRuntimeGetVersion(&runtime);
+  info.runtime_version = version_string(runtime);
+  int count = 0;
+  const cudaError_t err = cudaGetDeviceCount(&count);
+  if (err != cudaSuccess || count == 0) {
+    info.why_unavailable = err != cudaSuccess ? std::string("cudaGetDeviceCount: ") + cudaGetErrorName(err)
+                                              : std::string("no CUDA device");
+    cudaGetLastError();
+    return info;
+  }
+  cudaDeviceProp prop{};
+  if (cudaGetDeviceProperties(&prop, 0) != cudaSuccess) {
+    info.why_unavailable = "cudaGetDeviceProperties failed";
+    cudaGetLastError();
+    return info;
+  }
+  int driver = 0;
+  cudaDriverGetVersion(&driver);
+  info.available = true;
+  info.name = prop.name;
+  info.driver_version = version_string(driver);
+  info.sm_count = prop.multiProcessorCount;
+  info.compute_major = prop.major;
+  info.compute_minor = prop.minor;
+  return info;
+}
+
+}  // namespace brickyard::gpu

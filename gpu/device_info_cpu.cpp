@@ -1,0 +1,13 @@
+#include "gpu/device_info.hpp"
+
+#if !BRICKYARD_HAVE_CUDA
+namespace brickyard::gpu {
+
+DeviceInfo query_device() {
+  DeviceInfo info;
+  info.why_unavailable = "built without CUDA (BRICKYARD_CUDA=OFF)";
+  return info;
+}
+
+}  // namespace brickyard::gpu
+#endif

@@ -1,0 +1,148 @@
+#pragma once
+// The plain configuration of one simulation point and what a run returns. experiments/ fills these from JSON and
+// the command line; sim/ never sees JSON.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/brick_grid.hpp"
+#include "core/camera.hpp"
+#include "core/cost_model.hpp"
+#include "core/distribution.hpp"
+#include "core/job_tree.hpp"
+#include "core/scheduler.hpp"
+
+namespace brickyard {
+
+// Table 1's six variants: a distribution variant crossed with job splitting on or off.
+enum class PolicyVariant { standard, cluster, no_redundancy, cluster_no_redundancy, no_split, cluster_no_split };
+PolicyVariant parse_policy_variant(std::string_view name);  // throws std::invalid_argument listing the names
+std::string_view to_string(PolicyVariant v);
+DistributionVariant distribution_of(PolicyVariant v);
+bool splits_jobs(PolicyVariant v);
+
+struct SceneParams {
+  Extent3 volume{1024, 1024, 1024};
+  int voxel_bytes{2};
+  std::int64_t brick_size{352};
+  int image_width{1024};
+  int image_height{1024};
+  double fov_y_deg{30};
+  double step{1.0};  // ray step in voxels
+};
+
+struct NetworkParams {
+  double latency_us{50};        // per message, per link
+  double bandwidth_gbps{1.0};   // per node link, gigabits per second (both directions, full duplex)
+};
+
+struct ClusterParams {
+  int devices{8};
+  std::vector<std::int64_t> memory_mib{1024};  // one value for all devices, or one per device
+  std::int64_t reserve_mib{128};               // per device, kept for images and the runtime
+  std::vector<double> speeds;                  // empty: all 1; else one per device (render time = cost / speed)
+  NetworkParams network;
+};
+
+struct PolicyParams {
+  PolicyVariant variant{PolicyVariant::standard};
+  double r_ms{5.0};  // Eq. 2's lower bound on a job's estimated cost
+  SplitLimits limits{};
+  SchedulerKind scheduler{SchedulerKind::greedy};
+};
+
+enum class CostSourceKind { model, trace };
+
+struct CostParams {
+  CostSourceKind source{CostSourceKind::model};
+  std::string trace_path;  // for source == trace
+  CostCoefficients coefficients{};
+  int subsample{8};        // model: trace every subsample-th pixel per axis
+};
+
+// Effects a scene may list; `render` is always on. Each carries its own parameters.
+struct ImageTransferEffect {
+  int bytes_per_pixel{16};  // RGBA fp32 sub-images
+  int compositor{0};        // device id of the compositing node
+};
+struct CompositingEffect {
+  double ns_per_pixel_layer{0.4};  // time to blend one pixel of one sub-image at the compositor
+};
+struct TimingBroadcastEffect {
+  int bytes_per_job{16};
+};
+struct SchedulerTimeEffect {
+  bool measured{false};      // true: wall time of the real scheduler call (not reproducible); false: the model
+  double ns_per_job{50};     // model: fixed cost per scheduled job
+};
+struct BrickUploadEffect {
+  double constant_ms{100};   // C: a fixed cost for a brick no device holds, plus its transfer over the network
+};
+struct EstimateNoiseEffect {
+  double relative_sigma{0.05};  // each estimate multiplied by (1 + sigma·N(0,1)), clamped at 0
+};
+
+struct EffectsParams {
+  std::optional<ImageTransferEffect> image_transfer;
+  std::optional<CompositingEffect> compositing;
+  std::optional<TimingBroadcastEffect> timing_broadcast;
+  std::optional<SchedulerTimeEffect> scheduler_time;
+  std::optional<BrickUploadEffect> brick_upload;
+  std::optional<EstimateNoiseEffect> estimate_noise;
+  bool device_speeds{false};  // apply ClusterParams::speeds to render times (and to the scheduler's cost model)
+  // Names of the effects that are on, "render" first, in a fixed order.
+  [[nodiscard]] std::vector<std::string> enabled() const;
+};
+
+struct SimConfig {
+  SceneParams scene;
+  ClusterParams cluster;
+  PolicyParams policy;
+  CameraPathParams camera;  // camera.volume is overwritten with scene.volume
+  CostParams costs;
+  EffectsParams effects;
+  std::uint64_t seed{1};    // distribution and effect noise; the camera path has its own seed in camera.seed
+};
+
+struct FrameRecord {
+  std::int32_t frame{0};
+  std::vector<double> device_render_ms;  // per device: sum of its jobs' render times
+  double max_render_ms{0};
+  double min_render_ms{0};
+  double frame_ms{0};                    // end to end: from schedule start to composited image and broadcast done
+  std::int32_t jobs{0};
+  std::int32_t splits{0};
+  std::int32_t merges{0};
+  std::int64_t bytes_moved{0};
+  std::int64_t events{0};
+  double lower_bound_ms{0};              // the scheduler's lower bound on the makespan from the estimates
+};
+
+struct RunMetrics {
+  double mean_max_render_ms{0};
+  double mean_min_render_ms{0};
+  double mean_frame_ms{0};
+  double redundancy{0};
+  double jobs_per_frame{0};
+  std::int64_t frames{0};
+  std::int64_t events{0};
+  double sim_wall_s{0};
+};
+
+struct RunResult {
+  RunMetrics metrics;
+  std::vector<FrameRecord> frames;  // filled when RunOptions::keep_frames
+  Distribution distribution;
+  std::vector<std::string> effects;  // enabled effect names
+};
+
+struct RunOptions {
+  bool keep_frames{true};
+  // Called after each frame with (frames done, frames total); return false to stop early (SIGINT).
+  std::function<bool(std::int64_t, std::int64_t)> progress;
+};
+
+}  // namespace brickyard
