@@ -8,8 +8,17 @@ if(BRICKYARD_CUDA)
   target_sources(brickyard_gpu PRIVATE ${BRICKYARD_GPU_CUDA_SOURCES})
   target_compile_definitions(brickyard_gpu PUBLIC BRICKYARD_HAVE_CUDA=1)
   target_link_libraries(brickyard_gpu PRIVATE CUDA::cudart)
-  target_compile_options(brickyard_gpu PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
+  # -fmad=false: the kernels do the same IEEE float operations as the CPU reference (no fused multiply-adds), so
+  # GPU and CPU images differ only by the texture unit's interpolation weights, and the generator's voxels match
+  # the CPU's bit for bit.
+  target_compile_options(brickyard_gpu PRIVATE
+    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo -fmad=false -Xptxas=-warn-spills>)
   set_target_properties(brickyard_gpu PROPERTIES CUDA_SEPARABLE_COMPILATION OFF POSITION_INDEPENDENT_CODE ON)
+
+  # The GPU speed benchmark (plain executable: the GPU machine may lack Google Benchmark).
+  add_executable(brickyard_gpu_speed ${CMAKE_CURRENT_SOURCE_DIR}/tools/gpu_speed.cpp)
+  target_link_libraries(brickyard_gpu_speed PRIVATE brickyard_gpu brickyard_warnings)
+  set_target_properties(brickyard_gpu_speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 else()
   target_compile_definitions(brickyard_gpu PUBLIC BRICKYARD_HAVE_CUDA=0)
 endif()

@@ -1,0 +1,49 @@
+#pragma once
+// The CPU reference raycaster: the kernels' math (gpu/ray_math.hpp) over bricks held in host memory with exact
+// trilinear weights. Real = float reproduces the GPU's arithmetic operation for operation (the kernels are built
+// with -fmad=false), so GPU and CPU differ only by the texture unit's 8-bit weights; Real = double is the exact
+// reference of the seam tests. Used by the tests and by any run without a GPU.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/brick_grid.hpp"
+#include "core/camera.hpp"
+#include "gpu/image.hpp"
+#include "gpu/render.hpp"
+#include "gpu/volume.hpp"
+
+namespace brickyard::gpu {
+
+enum class Precision { single, double_ };
+
+class CpuRaycaster {
+ public:
+  // Extracts every brick of `grid` from `volume` with its ghost voxels. Throws std::invalid_argument when the grid's
+  // volume is not the volume's extent.
+  CpuRaycaster(const HostVolume& volume, const BrickGrid& grid);
+
+  // Renders one job into its screen footprint (core's screen_footprint). With `error_bound`, also returns per pixel
+  // a bound on how far the GPU's result may lie from this one (Precision::single only): the texture unit's
+  // interpolation weights are 8-bit fixed point, so each sample's value may be off by up to
+  // (3/256 + 1e-3)·spread of its 8 voxels; the transfer function's slope turns that into a per-sample error ε, and
+  // front-to-back compositing into at most E·(1 + P + E) with E = Σε and P the summed premultiplied sample colours.
+  [[nodiscard]] SubImage render_job(const Camera& cam, const JobSpec& job, const RenderSettings& settings,
+                                    Precision precision, std::vector<float>* error_bound = nullptr) const;
+  // All jobs, composited in visibility order.
+  [[nodiscard]] Image render_frame(const Camera& cam, std::span<const JobSpec> jobs, const RenderSettings& settings,
+                                   Precision precision) const;
+  // Lattice samples inside the job box over the pixels of its footprint, in the GPU's single precision.
+  [[nodiscard]] std::int64_t count_samples(const Camera& cam, const JobSpec& job, double step) const;
+
+  [[nodiscard]] const BrickGrid& grid() const { return grid_; }
+
+ private:
+  BrickGrid grid_;
+  std::vector<BrickVoxels> bricks_;
+};
+
+// One job per brick, whole bricks.
+std::vector<JobSpec> brick_jobs(const BrickGrid& grid);
+
+}  // namespace brickyard::gpu

@@ -1,0 +1,168 @@
+#pragma once
+// The raycaster's math, shared bit for bit by the CUDA kernels (Real = float) and the CPU reference (Real = float
+// for GPU comparisons, Real = double for exactness tests). It follows core/camera.hpp's pinhole convention and
+// core/cost_model.hpp's sample lattice exactly:
+//   ray_dir(px, py) = normalize(forward + right·((px + 0.5 − W/2)·s) + up·((H/2 − (py + 0.5))·s)),
+//   samples t_k = k·step from the eye, a box with ray interval [t_enter, t_exit) holds k ∈ [ceil(t_enter/step),
+//   ceil(t_exit/step)) (computed as t·(1/step)),
+// so the samples of bricks and of their split jobs add up to the samples of the whole volume and bricks join
+// without seams. The kernels are compiled with -fmad=false, which makes their float arithmetic the same IEEE
+// operations as the CPU reference's; the one remaining difference is the texture unit's 8-bit interpolation
+// weights (see interpolation_error_bound).
+#include <cmath>
+
+#include "gpu/hd.hpp"
+
+namespace brickyard::gpu {
+
+template <class R>
+struct V3 {
+  R x, y, z;
+};
+template <class R>
+BRICKYARD_HD V3<R> operator+(V3<R> a, V3<R> b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class R>
+BRICKYARD_HD V3<R> operator-(V3<R> a, V3<R> b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class R>
+BRICKYARD_HD V3<R> operator*(V3<R> a, R s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
+
+template <class R>
+struct Rgba {
+  R r, g, b, a;
+};
+
+// The camera as the kernels need it: eye, forward, right and up (unit), the pixel scale s of core's Camera and the
+// image size.
+template <class R>
+struct RayCamera {
+  V3<R> eye, forward, right, up;
+  R scale;
+  int width, height;
+};
+
+template <class R>
+BRICKYARD_HD R sqrt_r(R v) {
+  return std::sqrt(v);
+}
+#if defined(__CUDACC__)
+template <>
+__device__ __forceinline__ float sqrt_r<float>(float v) {
+  return __fsqrt_rn(v);
+}
+#endif
+
+// Unit direction through the centre of pixel (px, py), in core/camera.hpp's order of operations.
+template <class R>
+BRICKYARD_HD V3<R> pixel_ray_dir(const RayCamera<R>& cam, int px, int py) {
+  const R u = static_cast<R>(px) + R(0.5);
+  const R v = static_cast<R>(py) + R(0.5);
+  const R half_w = R(0.5) * static_cast<R>(cam.width);
+  const R half_h = R(0.5) * static_cast<R>(cam.height);
+  const V3<R> d = cam.forward + cam.right * ((u - half_w) * cam.scale) + cam.up * ((half_h - v) * cam.scale);
+  const R len = sqrt_r(d.x * d.x + d.y * d.y + d.z * d.z);
+  const R inv = R(1) / len;
+  return {d.x * inv, d.y * inv, d.z * inv};
+}
+
+template <class R>
+BRICKYARD_HD bool finite_r(R v) {
+  return v - v == R(0);  // false for ±inf and NaN; works under -ffast-math-free builds on host and device alike
+}
+
+// One axis of the slab test (core/cost_model.hpp intersect_ray_box): a finite 1/d gives t ∈ [(lo − o)/d, (hi − o)/d]
+// ordered; otherwise the ray is parallel and lies in the slab iff lo ≤ o < hi (half-open, so a ray inside a shared
+// face belongs to exactly one box).
+template <class R>
+BRICKYARD_HD bool slab(R o, R d, R lo, R hi, R& t_enter, R& t_exit) {
+  const R inv = R(1) / d;
+  if (!finite_r(inv)) return lo <= o && o < hi;
+  const R t0 = (lo - o) * inv;
+  const R t1 = (hi - o) * inv;
+  const R tn = t0 < t1 ? t0 : t1;
+  const R tf = t0 < t1 ? t1 : t0;
+  if (tn > t_enter) t_enter = tn;
+  if (tf < t_exit) t_exit = tf;
+  return true;
+}
+
+// Ray–box intersection with t_enter clamped to ≥ 0; a hit needs t_enter < t_exit (an edge or corner touch and a
+// box behind the eye are misses).
+template <class R>
+BRICKYARD_HD bool ray_box(V3<R> o, V3<R> d, V3<R> lo, V3<R> hi, R& t_enter, R& t_exit) {
+  t_enter = R(0);
+  t_exit = R(3.0e38);
+  if (!slab(o.x, d.x, lo.x, hi.x, t_enter, t_exit)) return false;
+  if (!slab(o.y, d.y, lo.y, hi.y, t_enter, t_exit)) return false;
+  if (!slab(o.z, d.z, lo.z, hi.z, t_enter, t_exit)) return false;
+  return t_enter < t_exit;
+}
+
+// The lattice indices [k_begin, k_end) of the samples t_k = k·step inside [t_enter, t_exit).
+template <class R>
+BRICKYARD_HD void lattice_range(R t_enter, R t_exit, R inv_step, int& k_begin, int& k_end) {
+  k_begin = static_cast<int>(std::ceil(t_enter * inv_step));
+  k_end = static_cast<int>(std::ceil(t_exit * inv_step));
+}
+
+// A 1D transfer function: kTfEntries premultiplied RGBA entries (opacity already corrected for the step) over
+// values [0, 1], linearly interpolated. Evaluated from shared memory on the GPU, never through the texture unit.
+inline constexpr int kTfEntries = 256;
+
+template <class R, class Entry>
+BRICKYARD_HD Rgba<R> tf_lookup(const Entry* table, R value) {
+  R x = value * R(kTfEntries - 1);
+  x = x < R(0) ? R(0) : x;
+  int i = static_cast<int>(x);
+  i = i > kTfEntries - 2 ? kTfEntries - 2 : i;
+  const R f = x - static_cast<R>(i);
+  const Entry a = table[i];
+  const Entry b = table[i + 1];
+  return {static_cast<R>(a.x) + f * (static_cast<R>(b.x) - static_cast<R>(a.x)),
+          static_cast<R>(a.y) + f * (static_cast<R>(b.y) - static_cast<R>(a.y)),
+          static_cast<R>(a.z) + f * (static_cast<R>(b.z) - static_cast<R>(a.z)),
+          static_cast<R>(a.w) + f * (static_cast<R>(b.w) - static_cast<R>(a.w))};
+}
+
+// Front-to-back accumulation of one premultiplied sample: colour += T·c, T *= 1 − α, with T the transmittance so far.
+template <class R>
+BRICKYARD_HD void composite_sample(Rgba<R>& acc, R& transmittance, const Rgba<R>& s) {
+  acc.r = acc.r + transmittance * s.r;
+  acc.g = acc.g + transmittance * s.g;
+  acc.b = acc.b + transmittance * s.b;
+  transmittance = transmittance * (R(1) - s.a);
+}
+
+// Sub-image compositing, front to back: the pixel `front` already holds what lies before `back`.
+template <class R>
+BRICKYARD_HD void blend_under(Rgba<R>& front, const Rgba<R>& back) {
+  const R t = R(1) - front.a;
+  front.r = front.r + t * back.r;
+  front.g = front.g + t * back.g;
+  front.b = front.b + t * back.b;
+  front.a = front.a + t * back.a;
+}
+
+// Trilinear interpolation with the texture unit's addressing: voxel i's value sits at coordinate i + 0.5, so a
+// coordinate u interpolates voxels floor(u − 0.5) and floor(u − 0.5) + 1 with weight frac(u − 0.5). `at(i, j, k)`
+// returns the voxel value; the caller guarantees the indices are inside (bricks carry one ghost voxel per side).
+template <class R, class At>
+BRICKYARD_HD R trilinear(const At& at, R u, R v, R w) {
+  const R fu = u - R(0.5), fv = v - R(0.5), fw = w - R(0.5);
+  const R bu = std::floor(fu), bv = std::floor(fv), bw = std::floor(fw);
+  const int i = static_cast<int>(bu), j = static_cast<int>(bv), k = static_cast<int>(bw);
+  const R a = fu - bu, b = fv - bv, c = fw - bw;
+  const auto lerp = [](R x, R y, R t) { return x + t * (y - x); };
+  const R c00 = lerp(static_cast<R>(at(i, j, k)), static_cast<R>(at(i + 1, j, k)), a);
+  const R c10 = lerp(static_cast<R>(at(i, j + 1, k)), static_cast<R>(at(i + 1, j + 1, k)), a);
+  const R c01 = lerp(static_cast<R>(at(i, j, k + 1)), static_cast<R>(at(i + 1, j, k + 1)), a);
+  const R c11 = lerp(static_cast<R>(at(i, j + 1, k + 1)), static_cast<R>(at(i + 1, j + 1, k + 1)), a);
+  return lerp(lerp(c00, c10, b), lerp(c01, c11, b), c);
+}
+
+}  // namespace brickyard::gpu

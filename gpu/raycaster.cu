@@ -1,0 +1,483 @@
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "core/cost_model.hpp"
+#include "gpu/cuda_check.cuh"
+#include "gpu/raycaster.hpp"
+#include "gpu/ray_math.hpp"
+#include "gpu/volume_gen.hpp"
+
+namespace brickyard::gpu {
+
+namespace {
+
+using V3f = V3<float>;
+
+// 8 × 16 threads: warp w covers an 8 × 4 pixel tile, whose rays stay within a few voxels of each other, so the
+// texture cache serves most of the trilinear footprints.
+constexpr int kBlockX = 8;
+constexpr int kBlockY = 16;
+constexpr int kBlockThreads = kBlockX * kBlockY;
+constexpr long long kHoldMaxNs = 20'000'000;
+
+enum Mode { kRender = 0, kFetch = 1, kCount = 2 };
+
+struct JobParams {
+  cudaTextureObject_t tex;
+  float4* out;
+  int w, h, x0, y0;
+  RayCamera<float> cam;
+  V3f lo, hi, origin_tex;
+  float step, inv_step, t_stop;
+  const float4* tf;
+  unsigned long long* counter;
+};
+
+__device__ __forceinline__ float fetch(const JobParams& p, V3f d, int k) {
+  const float t = static_cast<float>(k) * p.step;
+  const V3f q = p.origin_tex + d * t;
+  return tex3D<float>(p.tex, q.x, q.y, q.z);
+}
+
+// Unroll samples are fetched before any is composited, so that many texture requests are in flight per thread.
+template <int Unroll>
+__device__ __forceinline__ void march(const JobParams& p, const float4* tf, V3f d, int k0, int k1, Rgba<float>& acc,
+                                      float& trans) {
+  int k = k0;
+  for (; k + Unroll <= k1; k += Unroll) {
+    float v[Unroll];
+#pragma unroll
+    for (int i = 0; i < Unroll; ++i) v[i] = fetch(p, d, k + i);
+    bool stop = false;
+#pragma unroll
+    for (int i = 0; i < Unroll; ++i) {
+      if (!stop) {
+        composite_sample(acc, trans, tf_lookup<float>(tf, v[i]));
+        stop = trans <= p.t_stop;
+      }
+    }
+    if (stop) return;
+  }
+  for (; k < k1; ++k) {
+    composite_sample(acc, trans, tf_lookup<float>(tf, fetch(p, d, k)));
+    if (trans <= p.t_stop) return;
+  }
+}
+
+template <int Unroll>
+__device__ __forceinline__ float march_fetch_only(const JobParams& p, V3f d, int k0, int k1) {
+  float sum = 0;
+  int k = k0;
+  for (; k + Unroll <= k1; k += Unroll) {
+    float v[Unroll];
+#pragma unroll
+    for (int i = 0; i < Unroll; ++i) v[i] = fetch(p, d, k + i);
+#pragma unroll
+    for (int i = 0; i < Unroll; ++i) sum += v[i];
+  }
+  for (; k < k1; ++k) sum += fetch(p, d, k);
+  return sum;
+}
+
+template <int M, int Unroll>
+__global__ void __launch_bounds__(kBlockThreads) job_kernel(JobParams p) {
+  __shared__ float4 tf[kTfEntries];
+  if constexpr (M == kRender) {
+    const int tid = threadIdx.x + kBlockX * threadIdx.y;
+    for (int i = tid; i < kTfEntries; i += kBlockThreads) tf[i] = p.tf[i];
+    __syncthreads();
+  }
+  const int x = blockIdx.x * kBlockX + threadIdx.x;
+  const int y = blockIdx.y * kBlockY + threadIdx.y;
+  if (x >= p.w || y >= p.h) return;
+  const V3f d = pixel_ray_dir(p.cam, p.x0 + x, p.y0 + y);
+  float t_in, t_out;
+  const bool hit = ray_box(p.cam.eye, d, p.lo, p.hi, t_in, t_out);
+  int k0 = 0, k1 = 0;
+  if (hit) lattice_range(t_in, t_out, p.inv_step, k0, k1);
+  if constexpr (M == kCount) {
+    if (k1 > k0) atomicAdd(p.counter, static_cast<unsigned long long>(k1 - k0));
+  } else if constexpr (M == kFetch) {
+    p.out[y * p.w + x] = make_float4(march_fetch_only<Unroll>(p, d, k0, k1), 0.f, 0.f, 0.f);
+  } else {
+    Rgba<float> acc{0.f, 0.f, 0.f, 0.f};
+    float trans = 1.f;
+    march<Unroll>(p, tf, d, k0, k1, acc, trans);
+    p.out[y * p.w + x] = make_float4(acc.r, acc.g, acc.b, 1.f - trans);
+  }
+}
+
+__device__ __forceinline__ long long global_ns() {
+  long long t;
+  asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(t));
+  return t;
+}
+
+// Holds the stream until the host has queued the batch behind it (or max_ns passed, should the queue fill up).
+__global__ void hold_kernel(const volatile int* flag, long long max_ns) {
+  const long long start = global_ns();
+  while (*flag == 0 && global_ns() - start < max_ns) __nanosleep(500);
+}
+
+__global__ void blend_kernel(float4* image, int image_w, const float4* sub, int w, int h, int x0, int y0) {
+  const int x = blockIdx.x * blockDim.x + threadIdx.x;
+  const int y = blockIdx.y * blockDim.y + threadIdx.y;
+  if (x >= w || y >= h) return;
+  float4& dst = image[(y0 + y) * image_w + (x0 + x)];
+  const float4 s = sub[y * w + x];
+  Rgba<float> front{dst.x, dst.y, dst.z, dst.w};
+  blend_under(front, Rgba<float>{s.x, s.y, s.z, s.w});
+  dst = make_float4(front.r, front.g, front.b, front.a);
+}
+
+__global__ void sweep_kernel(cudaTextureObject_t tex, int nx, int ny, int nz, float* out) {
+  const int x = blockIdx.x * blockDim.x + threadIdx.x;
+  const int y = blockIdx.y * blockDim.y + threadIdx.y;
+  if (x >= nx || y >= ny) return;
+  const float u = static_cast<float>(x) + 0.37f, v = static_cast<float>(y) + 0.71f;
+  float sum = 0;
+#pragma unroll 8
+  for (int z = 0; z < nz; ++z) sum += tex3D<float>(tex, u, v, static_cast<float>(z) + 0.5f);
+  out[y * nx + x] = sum;
+}
+
+template <class T>
+__device__ __forceinline__ T quantize(double v);
+template <>
+__device__ __forceinline__ std::uint8_t quantize<std::uint8_t>(double v) {
+  return gen::to_unorm8(v);
+}
+template <>
+__device__ __forceinline__ std::uint16_t quantize<std::uint16_t>(double v) {
+  return gen::to_unorm16(v);
+}
+template <>
+__device__ __forceinline__ float quantize<float>(double v) {
+  return static_cast<float>(v);
+}
+
+// One ghosted brick: voxel (ix, iy, iz) of the n-sized block starting at `origin` (which may lie outside the volume:
+// indices are clamped to its border, as the CPU's extract_brick does).
+template <class T>
+__global__ void generate_kernel(T* out, gen::Kind kind, std::uint64_t seed, long long ox, long long oy, long long oz,
+                                int nx, int ny, int nz, long long vx, long long vy, long long vz) {
+  const long long total = static_cast<long long>(nx) * ny * nz;
+  for (long long idx = blockIdx.x * static_cast<long long>(blockDim.x) + threadIdx.x; idx < total;
+       idx += static_cast<long long>(gridDim.x) * blockDim.x) {
+    const long long ix = idx % nx, iy = (idx / nx) % ny, iz = idx / (static_cast<long long>(nx) * ny);
+    const auto clampi = [](long long i, long long n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); };
+    const long long i = clampi(ox + ix, vx), j = clampi(oy + iy, vy), k = clampi(oz + iz, vz);
+    out[idx] = quantize<T>(gen::voxel_value(kind, seed, i, j, k, vx, vy, vz));
+  }
+}
+
+cudaChannelFormatDesc channel(VoxelType t) {
+  switch (t) {
+    case VoxelType::uint8: return cudaCreateChannelDesc<unsigned char>();
+    case VoxelType::uint16: return cudaCreateChannelDesc<unsigned short>();
+    case VoxelType::float32: return cudaCreateChannelDesc<float>();
+  }
+  return {};
+}
+
+cudaExtent ghosted_extent(const VoxelBox& b) {
+  return make_cudaExtent(static_cast<std::size_t>(b.extent(0) + 2), static_cast<std::size_t>(b.extent(1) + 2),
+                         static_cast<std::size_t>(b.extent(2) + 2));
+}
+
+}  // namespace
+
+struct Raycaster::Impl {
+  explicit Impl(const BrickGrid& g, VoxelType t) : grid(g), type(t) {}
+
+  BrickGrid grid;
+  VoxelType type;
+  std::vector<cuda::Texture3D> textures;
+  cuda::DeviceBuffer<float4> tf;
+  RenderSettings settings;
+  int unroll{4};
+  cuda::Stream stream;
+  cuda::DeviceBuffer<float4> scratch;
+  cuda::DeviceBuffer<float4> image;
+  cuda::DeviceBuffer<unsigned long long> counters;
+  cuda::DeviceBuffer<float> sweep_out;
+  std::vector<cuda::Event> events;
+  cuda::MappedHost<int> flag;
+
+  void upload_settings(const RenderSettings& s) {
+    static_assert(sizeof(TfEntry) == sizeof(float4));
+    tf.reserve(kTfEntries);
+    BRICKYARD_CUDA(cudaMemcpy(tf.get(), s.tf.table.data(), sizeof(float4) * kTfEntries, cudaMemcpyHostToDevice));
+    settings = s;
+  }
+
+  JobParams params(const Camera& cam, const JobSpec& job, ScreenRect rect, float4* out) const {
+    if (job.brick.value() < 0 || job.brick.value() >= grid.brick_count()) {
+      throw std::invalid_argument("Raycaster: brick " + std::to_string(job.brick.value()) + " is not in the grid");
+    }
+    const VoxelBox brick = grid.voxels(job.brick);
+    for (int a = 0; a < 3; ++a) {
+      if (job.box.lo[a] < brick.lo[a] || job.box.hi[a] > brick.hi[a] || job.box.lo[a] >= job.box.hi[a]) {
+        throw std::invalid_argument("Raycaster: the job box is empty or leaves brick " +
+                                    std::to_string(job.brick.value()) + " on axis " + std::to_string(a));
+      }
+    }
+    const auto f = [](std::int64_t v) { return static_cast<float>(v); };
+    JobParams p{};
+    p.tex = textures[job.brick.index()].object();
+    p.out = out;
+    p.w = std::max(rect.x1 - rect.x0, 0);
+    p.h = std::max(rect.y1 - rect.y0, 0);
+    p.x0 = rect.x0;
+    p.y0 = rect.y0;
+    p.cam = to_ray_camera<float>(cam);
+    p.lo = {f(job.box.lo[0]), f(job.box.lo[1]), f(job.box.lo[2])};
+    p.hi = {f(job.box.hi[0]), f(job.box.hi[1]), f(job.box.hi[2])};
+    p.origin_tex = p.cam.eye - V3f{f(brick.lo[0] - 1), f(brick.lo[1] - 1), f(brick.lo[2] - 1)};
+    p.step = static_cast<float>(settings.step);
+    p.inv_step = 1.0f / p.step;
+    p.t_stop = ert_transmittance(settings);
+    p.tf = tf.get();
+    return p;
+  }
+
+  template <int M>
+  void launch(const JobParams& p) {
+    const dim3 block(kBlockX, kBlockY);
+    const dim3 blocks(static_cast<unsigned>(std::max(1, (p.w + kBlockX - 1) / kBlockX)),
+                      static_cast<unsigned>(std::max(1, (p.h + kBlockY - 1) / kBlockY)));
+    switch (unroll) {
+      case 1: job_kernel<M, 1><<<blocks, block, 0, stream.get()>>>(p); break;
+      case 2: job_kernel<M, 2><<<blocks, block, 0, stream.get()>>>(p); break;
+      case 4: job_kernel<M, 4><<<blocks, block, 0, stream.get()>>>(p); break;
+      default: job_kernel<M, 8><<<blocks, block, 0, stream.get()>>>(p); break;
+    }
+    BRICKYARD_CUDA_LAUNCHED("job_kernel");
+  }
+
+  void launch_mode(KernelMode mode, const JobParams& p) {
+    if (mode == KernelMode::render) {
+      launch<kRender>(p);
+    } else {
+      launch<kFetch>(p);
+    }
+  }
+
+  std::size_t max_pixels(const Camera& cam, std::span<const JobSpec> jobs, std::vector<ScreenRect>& rects) const {
+    rects.clear();
+    std::size_t m = 1;
+    for (const JobSpec& j : jobs) {
+      rects.push_back(screen_footprint(cam, to_world(j.box)));
+      m = std::max<std::size_t>(m, static_cast<std::size_t>(rects.back().pixels()));
+    }
+    return m;
+  }
+};
+
+Raycaster::Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type)
+    : impl_(std::make_unique<Impl>(grid, type)) {
+  const int vb = voxel_bytes(type);
+  const bool normalized = type != VoxelType::float32;
+  const Extent3 vol = grid.volume();
+  cuda::DeviceBuffer<std::uint8_t> staging;
+  for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
+    const VoxelBox box = grid.voxels(BrickId(b));
+    const cudaExtent ext = ghosted_extent(box);
+    impl_->textures.emplace_back(channel(type), ext, normalized);
+    const std::size_t count = ext.width * ext.height * ext.depth;
+    staging.reserve(count * static_cast<std::size_t>(vb));
+    const gen::Kind kind = spec.kind == ProceduralKind::shells ? gen::Kind::shells : gen::Kind::marschner_lobb;
+    const auto nx = static_cast<int>(ext.width), ny = static_cast<int>(ext.height), nz = static_cast<int>(ext.depth);
+    const unsigned blocks = static_cast<unsigned>(std::min<std::size_t>((count + 255) / 256, 65536));
+    const auto go = [&](auto* out) {
+      generate_kernel<<<blocks, 256, 0, impl_->stream.get()>>>(out, kind, spec.seed, box.lo[0] - 1, box.lo[1] - 1,
+                                                               box.lo[2] - 1, nx, ny, nz, vol.x, vol.y, vol.z);
+    };
+    switch (type) {
+      case VoxelType::uint8: go(staging.get()); break;
+      case VoxelType::uint16: go(reinterpret_cast<std::uint16_t*>(staging.get())); break;
+      case VoxelType::float32: go(reinterpret_cast<float*>(staging.get())); break;
+    }
+    BRICKYARD_CUDA_LAUNCHED("generate_kernel");
+    cudaMemcpy3DParms copy{};
+    copy.srcPtr = make_cudaPitchedPtr(staging.get(), ext.width * static_cast<std::size_t>(vb), ext.width, ext.height);
+    copy.dstArray = impl_->textures.back().array();
+    copy.extent = ext;
+    copy.kind = cudaMemcpyDeviceToDevice;
+    BRICKYARD_CUDA(cudaMemcpy3DAsync(&copy, impl_->stream.get()));
+  }
+  BRICKYARD_CUDA(cudaStreamSynchronize(impl_->stream.get()));
+  impl_->upload_settings(RenderSettings{});
+}
+
+Raycaster::Raycaster(const BrickGrid& grid, const HostVolume& volume)
+    : impl_(std::make_unique<Impl>(grid, volume.type)) {
+  if (!(grid.volume() == volume.extent)) {
+    throw std::invalid_argument("Raycaster: the brick grid's volume is not the volume's extent");
+  }
+  const int vb = voxel_bytes(volume.type);
+  for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
+    const VoxelBox box = grid.voxels(BrickId(b));
+    const cudaExtent ext = ghosted_extent(box);
+    impl_->textures.emplace_back(channel(volume.type), ext, volume.type != VoxelType::float32);
+    std::vector<std::uint8_t> bytes = extract_brick_bytes(volume, box);
+    cudaMemcpy3DParms copy{};
+    copy.srcPtr = make_cudaPitchedPtr(bytes.data(), ext.width * static_cast<std::size_t>(vb), ext.width, ext.height);
+    copy.dstArray = impl_->textures.back().array();
+    copy.extent = ext;
+    copy.kind = cudaMemcpyHostToDevice;
+    BRICKYARD_CUDA(cudaMemcpy3D(&copy));
+  }
+  impl_->upload_settings(RenderSettings{});
+}
+
+Raycaster::~Raycaster() = default;
+Raycaster::Raycaster(Raycaster&&) noexcept = default;
+Raycaster& Raycaster::operator=(Raycaster&&) noexcept = default;
+
+void Raycaster::set_settings(const RenderSettings& settings) {
+  if (!(settings.step > 0)) throw std::invalid_argument("Raycaster: step must be > 0");
+  impl_->upload_settings(settings);
+}
+
+void Raycaster::set_unroll(int samples) {
+  if (samples != 1 && samples != 2 && samples != 4 && samples != 8) {
+    throw std::invalid_argument("Raycaster: unroll must be 1, 2, 4 or 8, got " + std::to_string(samples));
+  }
+  impl_->unroll = samples;
+}
+
+std::vector<SubImage> Raycaster::render_jobs(const Camera& cam, std::span<const JobSpec> jobs) {
+  static_assert(sizeof(Pixel) == sizeof(float4));
+  Impl& m = *impl_;
+  std::vector<ScreenRect> rects;
+  m.scratch.reserve(m.max_pixels(cam, jobs, rects));
+  std::vector<SubImage> out;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const JobParams p = m.params(cam, jobs[i], rects[i], m.scratch.get());
+    m.launch<kRender>(p);
+    SubImage sub{rects[i], std::vector<Pixel>(static_cast<std::size_t>(p.w) * p.h)};
+    BRICKYARD_CUDA(cudaMemcpyAsync(sub.pixels.data(), m.scratch.get(), sizeof(float4) * sub.pixels.size(),
+                                   cudaMemcpyDeviceToHost, m.stream.get()));
+    BRICKYARD_CUDA(cudaStreamSynchronize(m.stream.get()));
+    out.push_back(std::move(sub));
+  }
+  return out;
+}
+
+Image Raycaster::render_frame(const Camera& cam, std::span<const JobSpec> jobs) {
+  Impl& m = *impl_;
+  std::vector<ScreenRect> rects;
+  m.scratch.reserve(m.max_pixels(cam, jobs, rects));
+  const std::size_t pixels = static_cast<std::size_t>(cam.width) * cam.height;
+  m.image.reserve(pixels);
+  BRICKYARD_CUDA(cudaMemsetAsync(m.image.get(), 0, sizeof(float4) * pixels, m.stream.get()));
+  std::vector<VoxelBox> boxes;
+  for (const JobSpec& j : jobs) boxes.push_back(j.box);
+  for (const std::size_t i : visibility_order(boxes, cam.eye)) {
+    const JobParams p = m.params(cam, jobs[i], rects[i], m.scratch.get());
+    if (p.w == 0 || p.h == 0) continue;
+    m.launch<kRender>(p);
+    const dim3 block(16, 16);
+    const dim3 blocks(static_cast<unsigned>((p.w + 15) / 16), static_cast<unsigned>((p.h + 15) / 16));
+    blend_kernel<<<blocks, block, 0, m.stream.get()>>>(m.image.get(), cam.width, m.scratch.get(), p.w, p.h, p.x0, p.y0);
+    BRICKYARD_CUDA_LAUNCHED("blend_kernel");
+  }
+  Image img{cam.width, cam.height, std::vector<Pixel>(pixels)};
+  BRICKYARD_CUDA(cudaMemcpyAsync(img.pixels.data(), m.image.get(), sizeof(float4) * pixels, cudaMemcpyDeviceToHost,
+                                 m.stream.get()));
+  BRICKYARD_CUDA(cudaStreamSynchronize(m.stream.get()));
+  return img;
+}
+
+void Raycaster::time_jobs(const Camera& cam, std::span<const JobSpec> jobs, std::span<float> ms_out, KernelMode mode) {
+  if (ms_out.size() != jobs.size()) throw std::invalid_argument("time_jobs: one output per job expected");
+  Impl& m = *impl_;
+  std::vector<ScreenRect> rects;
+  m.scratch.reserve(m.max_pixels(cam, jobs, rects));
+  while (m.events.size() < jobs.size() + 1) m.events.emplace_back();
+  std::vector<JobParams> params;
+  params.reserve(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) params.push_back(m.params(cam, jobs[i], rects[i], m.scratch.get()));
+  *m.flag.host() = 0;
+  hold_kernel<<<1, 1, 0, m.stream.get()>>>(m.flag.device(), kHoldMaxNs);
+  BRICKYARD_CUDA_LAUNCHED("hold_kernel");
+  BRICKYARD_CUDA(cudaEventRecord(m.events[0].get(), m.stream.get()));
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    m.launch_mode(mode, params[i]);
+    BRICKYARD_CUDA(cudaEventRecord(m.events[i + 1].get(), m.stream.get()));
+  }
+  *m.flag.host() = 1;
+  BRICKYARD_CUDA(cudaEventSynchronize(m.events[jobs.size()].get()));
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    BRICKYARD_CUDA(cudaEventElapsedTime(&ms_out[i], m.events[i].get(), m.events[i + 1].get()));
+  }
+}
+
+std::vector<std::int64_t> Raycaster::count_samples(const Camera& cam, std::span<const JobSpec> jobs) {
+  Impl& m = *impl_;
+  std::vector<ScreenRect> rects;
+  m.max_pixels(cam, jobs, rects);
+  m.counters.reserve(std::max<std::size_t>(jobs.size(), 1));
+  BRICKYARD_CUDA(cudaMemsetAsync(m.counters.get(), 0, sizeof(unsigned long long) * jobs.size(), m.stream.get()));
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    JobParams p = m.params(cam, jobs[i], rects[i], nullptr);
+    p.counter = m.counters.get() + i;
+    m.launch<kCount>(p);
+  }
+  std::vector<unsigned long long> raw(jobs.size());
+  BRICKYARD_CUDA(cudaMemcpyAsync(raw.data(), m.counters.get(), sizeof(unsigned long long) * jobs.size(),
+                                 cudaMemcpyDeviceToHost, m.stream.get()));
+  BRICKYARD_CUDA(cudaStreamSynchronize(m.stream.get()));
+  return {raw.begin(), raw.end()};
+}
+
+std::vector<std::uint8_t> Raycaster::download_brick(BrickId b) const {
+  const cuda::Texture3D& t = impl_->textures.at(b.index());
+  const cudaExtent ext = t.extent();
+  const auto vb = static_cast<std::size_t>(voxel_bytes(impl_->type));
+  std::vector<std::uint8_t> out(ext.width * ext.height * ext.depth * vb);
+  cudaMemcpy3DParms copy{};
+  copy.srcArray = t.array();
+  copy.dstPtr = make_cudaPitchedPtr(out.data(), ext.width * vb, ext.width, ext.height);
+  copy.extent = ext;
+  copy.kind = cudaMemcpyDeviceToHost;
+  BRICKYARD_CUDA(cudaMemcpy3D(&copy));
+  return out;
+}
+
+std::int64_t Raycaster::texture_bytes() const {
+  std::int64_t n = 0;
+  for (const cuda::Texture3D& t : impl_->textures) {
+    n += static_cast<std::int64_t>(t.extent().width * t.extent().height * t.extent().depth) * voxel_bytes(impl_->type);
+  }
+  return n;
+}
+
+double Raycaster::fetch_sweep_gsps(int repeats) {
+  Impl& m = *impl_;
+  const cuda::Texture3D& t = m.textures.front();
+  const auto nx = static_cast<int>(t.extent().width), ny = static_cast<int>(t.extent().height),
+             nz = static_cast<int>(t.extent().depth);
+  m.sweep_out.reserve(static_cast<std::size_t>(nx) * ny);
+  const dim3 block(32, 4);
+  const dim3 blocks(static_cast<unsigned>((nx + 31) / 32), static_cast<unsigned>((ny + 3) / 4));
+  cuda::Event start, stop;
+  std::vector<float> ms;
+  for (int r = -1; r < repeats; ++r) {
+    BRICKYARD_CUDA(cudaEventRecord(start.get(), m.stream.get()));
+    sweep_kernel<<<blocks, block, 0, m.stream.get()>>>(t.object(), nx, ny, nz, m.sweep_out.get());
+    BRICKYARD_CUDA_LAUNCHED("sweep_kernel");
+    BRICKYARD_CUDA(cudaEventRecord(stop.get(), m.stream.get()));
+    BRICKYARD_CUDA(cudaEventSynchronize(stop.get()));
+    float e = 0;
+    BRICKYARD_CUDA(cudaEventElapsedTime(&e, start.get(), stop.get()));
+    if (r >= 0) ms.push_back(e);
+  }
+  std::sort(ms.begin(), ms.end());
+  const double median = ms[ms.size() / 2];
+  return static_cast<double>(nx) * ny * nz / (median * 1e-3) * 1e-9;
+}
+
+}  // namespace brickyard::gpu

@@ -1,0 +1,70 @@
+#pragma once
+// The CUDA raycaster behind a host interface with no CUDA types. One 3D texture per brick with one ghost voxel per
+// side (8-bit and 16-bit read as normalised floats, or float), trilinear sampling by the texture unit, the transfer
+// function in shared memory, front-to-back compositing in fp32, optional early ray termination; a job renders its
+// screen footprint into an RGBA fp32 sub-image. Every failing CUDA call throws std::runtime_error naming the call
+// and the error ("cudaMalloc3DArray: cudaErrorMemoryAllocation"). In a build without CUDA every constructor throws
+// std::runtime_error("built without CUDA").
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "core/brick_grid.hpp"
+#include "core/camera.hpp"
+#include "gpu/image.hpp"
+#include "gpu/render.hpp"
+#include "gpu/volume.hpp"
+
+namespace brickyard::gpu {
+
+enum class KernelMode {
+  render,      // transfer function and compositing: the raycaster
+  fetch_only,  // the same rays and samples, only summing the texture fetches (the speed benchmark's reference)
+};
+
+class Raycaster {
+ public:
+  // The bricks of `grid` generated on the GPU, voxel for voxel what generate_volume + extract_brick give on the CPU.
+  Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type);
+  // The bricks of `grid` uploaded from a host volume of the grid's extent.
+  Raycaster(const BrickGrid& grid, const HostVolume& volume);
+  ~Raycaster();
+  Raycaster(Raycaster&&) noexcept;
+  Raycaster& operator=(Raycaster&&) noexcept;
+  Raycaster(const Raycaster&) = delete;
+  Raycaster& operator=(const Raycaster&) = delete;
+
+  // Uploads the transfer function; the default is RenderSettings{}.
+  void set_settings(const RenderSettings& settings);
+  // Samples per thread per loop iteration, issued before any is composited (1, 2, 4 or 8; default 4): more fetches
+  // in flight per thread. Throws std::invalid_argument otherwise.
+  void set_unroll(int samples);
+
+  // Each job into its own sub-image, downloaded.
+  std::vector<SubImage> render_jobs(const Camera& cam, std::span<const JobSpec> jobs);
+  // All jobs, composited on the GPU in visibility order, downloaded.
+  Image render_frame(const Camera& cam, std::span<const JobSpec> jobs);
+  // GPU time of every job in milliseconds (ms_out[i] for jobs[i]). The jobs run back to back in one stream with a
+  // CUDA event between consecutive jobs; a short kernel holds the GPU until the whole batch is queued (at most
+  // 20 ms), so the host's launch rate does not leak into the timings. A job with an empty footprint still launches
+  // one block: it costs the launch, as in a real renderer.
+  void time_jobs(const Camera& cam, std::span<const JobSpec> jobs, std::span<float> ms_out,
+                 KernelMode mode = KernelMode::render);
+  // Lattice samples per job, counted by the kernel (the same rays and lattice as the render).
+  std::vector<std::int64_t> count_samples(const Camera& cam, std::span<const JobSpec> jobs);
+  // Brick b's ghosted voxels as stored in its texture, x fastest, in the voxel type (tests).
+  [[nodiscard]] std::vector<std::uint8_t> download_brick(BrickId b) const;
+  // Bytes of device memory held by the brick textures.
+  [[nodiscard]] std::int64_t texture_bytes() const;
+
+  // Pure trilinear fetch rate of brick 0's texture in G samples/s: one thread per (x, y) voxel column sweeping z,
+  // summing fetches between voxel centres; the median of `repeats` timed runs after a warm-up.
+  double fetch_sweep_gsps(int repeats);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace brickyard::gpu

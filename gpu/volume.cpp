@@ -1,0 +1,331 @@
+#include "gpu/volume.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "gpu/volume_gen.hpp"
+
+namespace brickyard::gpu {
+
+static_assert(std::endian::native == std::endian::little, "voxel files and textures are little endian");
+
+int voxel_bytes(VoxelType t) {
+  switch (t) {
+    case VoxelType::uint8: return 1;
+    case VoxelType::uint16: return 2;
+    case VoxelType::float32: return 4;
+  }
+  return 0;
+}
+
+std::string_view to_string(VoxelType t) {
+  switch (t) {
+    case VoxelType::uint8: return "uint8";
+    case VoxelType::uint16: return "uint16";
+    case VoxelType::float32: return "float32";
+  }
+  return "?";
+}
+
+VoxelType parse_voxel_type(std::string_view name) {
+  if (name == "uint8") return VoxelType::uint8;
+  if (name == "uint16") return VoxelType::uint16;
+  if (name == "float32") return VoxelType::float32;
+  throw std::invalid_argument("voxel type: expected uint8, uint16 or float32, got '" + std::string(name) + "'");
+}
+
+std::string_view to_string(ProceduralKind k) { return k == ProceduralKind::shells ? "shells" : "marschner-lobb"; }
+
+ProceduralKind parse_procedural_kind(std::string_view name) {
+  if (name == "shells") return ProceduralKind::shells;
+  if (name == "marschner-lobb") return ProceduralKind::marschner_lobb;
+  throw std::invalid_argument("procedural volume: expected shells or marschner-lobb, got '" + std::string(name) + "'");
+}
+
+std::string describe(const ProceduralSpec& spec) {
+  return "synthetic:" + std::string(to_string(spec.kind)) + " seed=" + std::to_string(spec.seed);
+}
+
+float HostVolume::normalized(std::int64_t i, std::int64_t j, std::int64_t k) const {
+  const auto at = static_cast<std::size_t>(index(i, j, k));
+  switch (type) {
+    case VoxelType::uint8: return static_cast<float>(bytes[at]) / 255.0f;
+    case VoxelType::uint16: {
+      std::uint16_t v;
+      std::memcpy(&v, bytes.data() + 2 * at, 2);
+      return static_cast<float>(v) / 65535.0f;
+    }
+    case VoxelType::float32: {
+      float v;
+      std::memcpy(&v, bytes.data() + 4 * at, 4);
+      return v;
+    }
+  }
+  return 0;
+}
+
+namespace {
+
+void store_voxel(std::uint8_t* dst, VoxelType type, double v) {
+  switch (type) {
+    case VoxelType::uint8: *dst = gen::to_unorm8(v); break;
+    case VoxelType::uint16: {
+      const std::uint16_t q = gen::to_unorm16(v);
+      std::memcpy(dst, &q, 2);
+      break;
+    }
+    case VoxelType::float32: {
+      const auto f = static_cast<float>(v);
+      std::memcpy(dst, &f, 4);
+      break;
+    }
+  }
+}
+
+gen::Kind gen_kind(ProceduralKind k) {
+  return k == ProceduralKind::shells ? gen::Kind::shells : gen::Kind::marschner_lobb;
+}
+
+std::int64_t clamp_index(std::int64_t i, std::int64_t n) { return std::clamp<std::int64_t>(i, 0, n - 1); }
+
+void check_box(const HostVolume& volume, const VoxelBox& box) {
+  for (int a = 0; a < 3; ++a) {
+    if (box.lo[a] < 0 || box.hi[a] > volume.extent[a] || box.lo[a] >= box.hi[a]) {
+      throw std::invalid_argument("extract_brick: box [" + std::to_string(box.lo[a]) + ", " +
+                                  std::to_string(box.hi[a]) + ") on axis " + std::to_string(a) +
+                                  " is empty or outside the volume's " + std::to_string(volume.extent[a]) + " voxels");
+    }
+  }
+}
+
+}  // namespace
+
+HostVolume generate_volume(const ProceduralSpec& spec, Extent3 extent, VoxelType type) {
+  if (extent.x < 1 || extent.y < 1 || extent.z < 1) {
+    throw std::invalid_argument("generate_volume: extent must be >= 1 per axis, got " + std::to_string(extent.x) +
+                                "x" + std::to_string(extent.y) + "x" + std::to_string(extent.z));
+  }
+  HostVolume vol{extent, type, {}};
+  const int vb = voxel_bytes(type);
+  vol.bytes.resize(static_cast<std::size_t>(extent.volume() * vb));
+  const gen::Kind kind = gen_kind(spec.kind);
+  std::uint8_t* out = vol.bytes.data();
+  for (std::int64_t k = 0; k < extent.z; ++k) {
+    for (std::int64_t j = 0; j < extent.y; ++j) {
+      for (std::int64_t i = 0; i < extent.x; ++i, out += vb) {
+        store_voxel(out, type, gen::voxel_value(kind, spec.seed, i, j, k, extent.x, extent.y, extent.z));
+      }
+    }
+  }
+  return vol;
+}
+
+BrickVoxels extract_brick(const HostVolume& volume, const VoxelBox& box) {
+  check_box(volume, box);
+  BrickVoxels b;
+  b.box = box;
+  b.nx = box.extent(0) + 2;
+  b.ny = box.extent(1) + 2;
+  b.nz = box.extent(2) + 2;
+  b.values.resize(static_cast<std::size_t>(b.nx * b.ny * b.nz));
+  std::size_t at = 0;
+  for (std::int64_t k = 0; k < b.nz; ++k) {
+    const std::int64_t gk = clamp_index(box.lo[2] - 1 + k, volume.extent.z);
+    for (std::int64_t j = 0; j < b.ny; ++j) {
+      const std::int64_t gj = clamp_index(box.lo[1] - 1 + j, volume.extent.y);
+      for (std::int64_t i = 0; i < b.nx; ++i) {
+        b.values[at++] = volume.normalized(clamp_index(box.lo[0] - 1 + i, volume.extent.x), gj, gk);
+      }
+    }
+  }
+  return b;
+}
+
+std::vector<std::uint8_t> extract_brick_bytes(const HostVolume& volume, const VoxelBox& box) {
+  check_box(volume, box);
+  const std::int64_t nx = box.extent(0) + 2, ny = box.extent(1) + 2, nz = box.extent(2) + 2;
+  const auto vb = static_cast<std::size_t>(voxel_bytes(volume.type));
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(nx * ny * nz) * vb);
+  std::uint8_t* dst = out.data();
+  for (std::int64_t k = 0; k < nz; ++k) {
+    const std::int64_t gk = clamp_index(box.lo[2] - 1 + k, volume.extent.z);
+    for (std::int64_t j = 0; j < ny; ++j) {
+      const std::int64_t gj = clamp_index(box.lo[1] - 1 + j, volume.extent.y);
+      for (std::int64_t i = 0; i < nx; ++i, dst += vb) {
+        const std::int64_t gi = clamp_index(box.lo[0] - 1 + i, volume.extent.x);
+        std::memcpy(dst, volume.bytes.data() + static_cast<std::size_t>(volume.index(gi, gj, gk)) * vb, vb);
+      }
+    }
+  }
+  return out;
+}
+
+std::string raw_file_name(const RawName& n) {
+  return n.name + "_" + std::to_string(n.extent.x) + "x" + std::to_string(n.extent.y) + "x" +
+         std::to_string(n.extent.z) + "_" + std::string(to_string(n.type)) + ".raw";
+}
+
+RawName parse_raw_file_name(std::string_view path) {
+  const std::string file = std::filesystem::path(path).filename().string();
+  const auto fail = [&] {
+    return std::invalid_argument(std::string(path) +
+                                 ": expected a raw volume named NAME_XxYxZ_TYPE.raw (TYPE uint8, uint16 or float32)");
+  };
+  if (file.size() < 4 || file.substr(file.size() - 4) != ".raw") throw fail();
+  const std::string stem = file.substr(0, file.size() - 4);
+  const auto type_sep = stem.rfind('_');
+  if (type_sep == std::string::npos || type_sep == 0) throw fail();
+  const auto dims_sep = stem.rfind('_', type_sep - 1);
+  if (dims_sep == std::string::npos || dims_sep == 0) throw fail();
+  RawName n;
+  n.name = stem.substr(0, dims_sep);
+  try {
+    n.type = parse_voxel_type(stem.substr(type_sep + 1));
+  } catch (const std::invalid_argument&) {
+    throw fail();
+  }
+  const std::string dims = stem.substr(dims_sep + 1, type_sep - dims_sep - 1);
+  std::int64_t v[3];
+  const char* p = dims.data();
+  const char* end = dims.data() + dims.size();
+  for (int a = 0; a < 3; ++a) {
+    const auto r = std::from_chars(p, end, v[a]);
+    if (r.ec != std::errc() || v[a] < 1) throw fail();
+    p = r.ptr;
+    if (a < 2) {
+      if (p == end || *p != 'x') throw fail();
+      ++p;
+    }
+  }
+  if (p != end) throw fail();
+  n.extent = {v[0], v[1], v[2]};
+  return n;
+}
+
+namespace {
+
+std::vector<std::uint8_t> read_bytes(const std::string& path, std::int64_t offset, std::int64_t count) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open for reading");
+  in.seekg(0, std::ios::end);
+  const std::int64_t size = in.tellg();
+  if (size - offset != count) {
+    throw std::invalid_argument(path + ": expected " + std::to_string(count) + " bytes of voxels, found " +
+                                std::to_string(size - offset));
+  }
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(count));
+  in.seekg(offset);
+  in.read(reinterpret_cast<char*>(bytes.data()), count);
+  if (!in) throw std::invalid_argument(path + ": read failed");
+  return bytes;
+}
+
+std::string trim(std::string s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  const auto e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
+VoxelType nrrd_type(const std::string& path, const std::string& t) {
+  if (t == "uchar" || t == "unsigned char" || t == "uint8" || t == "uint8_t") return VoxelType::uint8;
+  if (t == "ushort" || t == "unsigned short" || t == "uint16" || t == "uint16_t" || t == "unsigned short int") {
+    return VoxelType::uint16;
+  }
+  if (t == "float") return VoxelType::float32;
+  throw std::invalid_argument(path + ": NRRD type '" + t + "' is not supported (expected uchar, ushort or float)");
+}
+
+HostVolume read_nrrd(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open for reading");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("NRRD", 0) != 0) {
+    throw std::invalid_argument(path + ": expected a NRRD header starting with 'NRRD000X'");
+  }
+  HostVolume vol;
+  bool have_type = false, have_sizes = false;
+  std::string data_file;
+  bool big_endian = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) break;  // attached data follows the blank line
+    if (line[0] == '#') continue;
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;  // key:=value pairs and the like are ignored
+    const std::string key = trim(line.substr(0, colon));
+    std::string value = trim(line.substr(colon + 1));
+    if (!value.empty() && value[0] == '=') continue;
+    if (key == "type") {
+      vol.type = nrrd_type(path, value);
+      have_type = true;
+    } else if (key == "dimension" && value != "3") {
+      throw std::invalid_argument(path + ": expected dimension: 3, got " + value);
+    } else if (key == "sizes") {
+      std::istringstream s(value);
+      if (!(s >> vol.extent.x >> vol.extent.y >> vol.extent.z) || vol.extent.x < 1 || vol.extent.y < 1 ||
+          vol.extent.z < 1) {
+        throw std::invalid_argument(path + ": expected three positive sizes, got '" + value + "'");
+      }
+      have_sizes = true;
+    } else if (key == "encoding" && value != "raw") {
+      throw std::invalid_argument(path + ": expected encoding: raw, got " + value);
+    } else if (key == "endian") {
+      big_endian = value == "big";
+    } else if (key == "data file" || key == "datafile") {
+      data_file = value;
+    }
+  }
+  if (!have_type || !have_sizes) throw std::invalid_argument(path + ": NRRD header lacks 'type' or 'sizes'");
+  if (big_endian && vol.type != VoxelType::uint8) {
+    throw std::invalid_argument(path + ": big-endian NRRD data is not supported");
+  }
+  const std::int64_t count = vol.extent.volume() * voxel_bytes(vol.type);
+  if (data_file.empty()) {
+    vol.bytes = read_bytes(path, static_cast<std::int64_t>(in.tellg()), count);
+  } else {
+    const auto p = std::filesystem::path(path).parent_path() / data_file;
+    vol.bytes = read_bytes(p.string(), 0, count);
+  }
+  return vol;
+}
+
+}  // namespace
+
+HostVolume read_volume(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".nhdr" || ext == ".nrrd") return read_nrrd(path);
+  const RawName n = parse_raw_file_name(path);
+  HostVolume vol{n.extent, n.type, {}};
+  vol.bytes = read_bytes(path, 0, n.extent.volume() * voxel_bytes(n.type));
+  return vol;
+}
+
+std::string write_volume(const std::string& dir, const std::string& name, const HostVolume& volume) {
+  const RawName n{name, volume.extent, volume.type};
+  const std::string raw = raw_file_name(n);
+  const auto raw_path = std::filesystem::path(dir) / raw;
+  {
+    std::ofstream out(raw_path, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(volume.bytes.data()), static_cast<std::streamsize>(volume.bytes.size()));
+    if (!out) throw std::invalid_argument(raw_path.string() + ": write failed");
+  }
+  const std::string nrrd_type_name = volume.type == VoxelType::uint8    ? "uchar"
+                                     : volume.type == VoxelType::uint16 ? "ushort"
+                                                                        : "float";
+  auto nhdr_path = raw_path;
+  nhdr_path.replace_extension(".nhdr");
+  std::ofstream hdr(nhdr_path);
+  hdr << "NRRD0004\n# written by brickyard\ntype: " << nrrd_type_name << "\ndimension: 3\nsizes: " << volume.extent.x
+      << ' ' << volume.extent.y << ' ' << volume.extent.z << "\nencoding: raw\nendian: little\ndata file: " << raw
+      << "\n";
+  if (!hdr) throw std::invalid_argument(nhdr_path.string() + ": write failed");
+  return raw_path.string();
+}
+
+}  // namespace brickyard::gpu
