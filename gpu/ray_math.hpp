@@ -46,16 +46,31 @@ struct RayCamera {
   int width, height;
 };
 
+// sqrt, floor and ceil: correctly rounded on both sides (device sqrt is IEEE under nvcc's default -prec-sqrt=true).
 template <class R>
 BRICKYARD_HD R sqrt_r(R v) {
+#if defined(__CUDA_ARCH__)
+  return sqrt(v);
+#else
   return std::sqrt(v);
-}
-#if defined(__CUDACC__)
-template <>
-__device__ __forceinline__ float sqrt_r<float>(float v) {
-  return __fsqrt_rn(v);
-}
 #endif
+}
+template <class R>
+BRICKYARD_HD R floor_r(R v) {
+#if defined(__CUDA_ARCH__)
+  return floor(v);
+#else
+  return std::floor(v);
+#endif
+}
+template <class R>
+BRICKYARD_HD R ceil_r(R v) {
+#if defined(__CUDA_ARCH__)
+  return ceil(v);
+#else
+  return std::ceil(v);
+#endif
+}
 
 // Unit direction through the centre of pixel (px, py), in core/camera.hpp's order of operations.
 template <class R>
@@ -106,8 +121,8 @@ BRICKYARD_HD bool ray_box(V3<R> o, V3<R> d, V3<R> lo, V3<R> hi, R& t_enter, R& t
 // The lattice indices [k_begin, k_end) of the samples t_k = k·step inside [t_enter, t_exit).
 template <class R>
 BRICKYARD_HD void lattice_range(R t_enter, R t_exit, R inv_step, int& k_begin, int& k_end) {
-  k_begin = static_cast<int>(std::ceil(t_enter * inv_step));
-  k_end = static_cast<int>(std::ceil(t_exit * inv_step));
+  k_begin = static_cast<int>(ceil_r(t_enter * inv_step));
+  k_end = static_cast<int>(ceil_r(t_exit * inv_step));
 }
 
 // A 1D transfer function: kTfEntries premultiplied RGBA entries (opacity already corrected for the step) over
@@ -154,7 +169,7 @@ BRICKYARD_HD void blend_under(Rgba<R>& front, const Rgba<R>& back) {
 template <class R, class At>
 BRICKYARD_HD R trilinear(const At& at, R u, R v, R w) {
   const R fu = u - R(0.5), fv = v - R(0.5), fw = w - R(0.5);
-  const R bu = std::floor(fu), bv = std::floor(fv), bw = std::floor(fw);
+  const R bu = floor_r(fu), bv = floor_r(fv), bw = floor_r(fw);
   const int i = static_cast<int>(bu), j = static_cast<int>(bv), k = static_cast<int>(bw);
   const R a = fu - bu, b = fv - bv, c = fw - bw;
   const auto lerp = [](R x, R y, R t) { return x + t * (y - x); };

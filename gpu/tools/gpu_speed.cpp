@@ -1,0 +1,173 @@
+// brickyard_gpu_speed: the raycaster's speed on the GPU. Samples/s of the raycaster (transfer function and
+// compositing on) on a whole procedural volume in one texture and in bricks, as a fraction of a pure trilinear
+// fetch kernel run in the same process; per-job launch overhead. Prints a table on stderr and one JSON document on
+// stdout.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/brick_grid.hpp"
+#include "core/camera.hpp"
+#include "gpu/device_info.hpp"
+#include "gpu/raycaster.hpp"
+
+namespace {
+
+using namespace brickyard;
+
+struct Options {
+  std::int64_t volume{1024};
+  std::int64_t brick_size{352};
+  int image{1024};
+  int repeats{7};
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + ": expected a value");
+      return argv[++i];
+    };
+    if (a == "--volume") {
+      o.volume = std::stoll(value());
+    } else if (a == "--brick-size") {
+      o.brick_size = std::stoll(value());
+    } else if (a == "--image") {
+      o.image = std::stoi(value());
+    } else if (a == "--repeats") {
+      o.repeats = std::stoi(value());
+    } else if (a == "--help") {
+      std::cerr << "usage: brickyard_gpu_speed [--volume N] [--brick-size S] [--image N] [--repeats R]\n";
+      std::exit(0);
+    } else {
+      throw std::invalid_argument("unknown option " + a);
+    }
+  }
+  return o;
+}
+
+double median_sum_ms(gpu::Raycaster& rc, const Camera& cam, const std::vector<gpu::JobSpec>& jobs, int repeats,
+                     gpu::KernelMode mode) {
+  std::vector<float> ms(jobs.size());
+  std::vector<double> totals;
+  rc.time_jobs(cam, jobs, ms, mode);  // warm-up
+  for (int r = 0; r < repeats; ++r) {
+    rc.time_jobs(cam, jobs, ms, mode);
+    double s = 0;
+    for (float v : ms) s += v;
+    totals.push_back(s);
+  }
+  std::sort(totals.begin(), totals.end());
+  return totals[totals.size() / 2];
+}
+
+std::int64_t total(const std::vector<std::int64_t>& v) {
+  std::int64_t s = 0;
+  for (auto x : v) s += x;
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Options o = parse(argc, argv);
+    const gpu::DeviceInfo dev = gpu::query_device();
+    if (!dev.available) throw std::runtime_error("no CUDA device: " + dev.why_unavailable);
+    const Extent3 vol{o.volume, o.volume, o.volume};
+    const double c = 0.5 * static_cast<double>(o.volume);
+    // The whole volume in view, seen obliquely: distance 2·N from the centre covers ±0.54·N at 30°.
+    const Vec3 dir = normalize(Vec3{1.0, 0.8, 0.6});
+    const CameraPose pose{Vec3{c, c, c} + dir * (2.0 * static_cast<double>(o.volume)), Vec3{c, c, c}};
+    const Camera cam = make_camera(pose, 30.0, o.image, o.image);
+    const gpu::ProceduralSpec spec{gpu::ProceduralKind::shells, 1};
+
+    std::string json = "{\"gpu\":\"" + dev.name + "\",\"driver\":\"" + dev.driver_version + "\",\"cuda\":\"" +
+                       dev.runtime_version + "\",\"volume\":" + std::to_string(o.volume) +
+                       ",\"image\":" + std::to_string(o.image);
+    std::fprintf(stderr, "%s (driver %s, CUDA %s), %lld^3 uint16 shells, %d^2 image\n", dev.name.c_str(),
+                 dev.driver_version.c_str(), dev.runtime_version.c_str(), static_cast<long long>(o.volume), o.image);
+
+    double sweep = 0, best_render = 0, best_fetch = 0;
+    int best_unroll = 0;
+    {
+      const BrickGrid whole(vol, o.volume);
+      gpu::Raycaster rc(whole, spec, gpu::VoxelType::uint16);
+      const std::vector<gpu::JobSpec> jobs{{BrickId(0), whole.voxels(BrickId(0))}};
+      sweep = rc.fetch_sweep_gsps(o.repeats);
+      const std::int64_t samples = total(rc.count_samples(cam, jobs));
+      std::fprintf(stderr, "pure trilinear sweep            %8.1f G samples/s\n", sweep);
+      std::fprintf(stderr, "samples of the view             %8.3f G\n", static_cast<double>(samples) * 1e-9);
+      json += ",\"samples\":" + std::to_string(samples) + ",\"sweep_gsps\":" + std::to_string(sweep) + ",\"unroll\":[";
+      for (const int unroll : {1, 2, 4, 8}) {
+        rc.set_unroll(unroll);
+        const double fetch_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::fetch_only);
+        const double render_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
+        const double f = static_cast<double>(samples) / (fetch_ms * 1e-3) * 1e-9;
+        const double r = static_cast<double>(samples) / (render_ms * 1e-3) * 1e-9;
+        std::fprintf(stderr,
+                     "unroll %d: fetch-only rays %7.1f G/s (%.3f ms), raycast %7.1f G/s (%.3f ms) = %5.1f%% of "
+                     "fetch-only, %5.1f%% of sweep\n",
+                     unroll, f, fetch_ms, r, render_ms, 100 * r / f, 100 * r / sweep);
+        json += std::string(unroll == 1 ? "" : ",") + "{\"unroll\":" + std::to_string(unroll) +
+                ",\"fetch_ms\":" + std::to_string(fetch_ms) + ",\"render_ms\":" + std::to_string(render_ms) +
+                ",\"fetch_gsps\":" + std::to_string(f) + ",\"render_gsps\":" + std::to_string(r) + "}";
+        if (r > best_render) {
+          best_render = r;
+          best_fetch = f;
+          best_unroll = unroll;
+        }
+      }
+      json += "]";
+      rc.set_unroll(best_unroll);
+      gpu::RenderSettings ert;
+      ert.ert_opacity = 0.99;
+      rc.set_settings(ert);
+      const double ert_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
+      std::fprintf(stderr, "early ray termination at 0.99: %.3f ms (lattice samples / time = %.1f G/s)\n", ert_ms,
+                   static_cast<double>(samples) / (ert_ms * 1e-3) * 1e-9);
+      json += ",\"best_unroll\":" + std::to_string(best_unroll) + ",\"ert_ms\":" + std::to_string(ert_ms);
+    }
+    {
+      const BrickGrid grid(vol, o.brick_size);
+      gpu::Raycaster rc(grid, spec, gpu::VoxelType::uint16);
+      rc.set_unroll(best_unroll);
+      std::vector<gpu::JobSpec> jobs;
+      for (std::int32_t b = 0; b < grid.brick_count(); ++b) jobs.push_back({BrickId(b), grid.voxels(BrickId(b))});
+      const std::int64_t samples = total(rc.count_samples(cam, jobs));
+      const double ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
+      const double g = static_cast<double>(samples) / (ms * 1e-3) * 1e-9;
+      std::fprintf(stderr, "bricked %lld^3 (%d jobs): raycast %.1f G/s (%.3f ms)\n",
+                   static_cast<long long>(o.brick_size), grid.brick_count(), g, ms);
+      json += ",\"bricked\":{\"brick_size\":" + std::to_string(o.brick_size) + ",\"jobs\":" +
+              std::to_string(grid.brick_count()) + ",\"samples\":" + std::to_string(samples) +
+              ",\"ms\":" + std::to_string(ms) + ",\"gsps\":" + std::to_string(g) + "}";
+      // Launch overhead: jobs whose box lies behind the camera have an empty footprint and launch one block.
+      const Vec3 back = pose.eye + (pose.eye - pose.focus);
+      const Camera away = make_camera({pose.eye, back}, 30.0, o.image, o.image);
+      std::vector<gpu::JobSpec> empty(2000, jobs[0]);
+      std::vector<float> t(empty.size());
+      rc.time_jobs(away, empty, t);
+      rc.time_jobs(away, empty, t);
+      std::sort(t.begin(), t.end());
+      const double launch_us = 1e3 * t[t.size() / 2];
+      std::fprintf(stderr, "per-job overhead (empty job, median of %zu): %.2f us\n", empty.size(), launch_us);
+      json += ",\"launch_overhead_us\":" + std::to_string(launch_us);
+    }
+    std::fprintf(stderr, "best: raycast %.1f G/s = %.1f%% of the pure sweep, %.1f%% of fetch-only rays (unroll %d)\n",
+                 best_render, 100 * best_render / sweep, 100 * best_render / best_fetch, best_unroll);
+    json += "}";
+    std::cout << json << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "brickyard_gpu_speed: " << e.what() << "\n";
+    return 1;
+  }
+}
