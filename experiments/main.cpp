@@ -1,6 +1,89 @@
-#include <cstdio>
+// brickyard: the command line. Dispatches to a subcommand and turns bad input into one line on stderr, exit 2.
+#include <array>
+#include <exception>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
 
-int main() {
-  std::puts("brickyard: not yet");
-  return 0;
+#include "core/trace.hpp"
+#include "experiments/commands.hpp"
+#include "experiments/version.hpp"
+
+namespace {
+
+struct Subcommand {
+  std::string_view name;
+  int (*run)(int, char**);
+  std::string_view summary;
+};
+
+constexpr std::array kSubcommands{
+    Subcommand{"run", brickyard::cmd_run, "run a JSON experiment: every point of its sweep through the simulator"},
+    Subcommand{"distribute", brickyard::cmd_distribute, "distribute bricks over devices (Listings 1-2, Eq. 1, 3)"},
+    Subcommand{"schedule", brickyard::cmd_schedule, "schedule jobs on the devices that hold them (Sec. 5.2)"},
+    Subcommand{"camera-path", brickyard::cmd_camera_path, "the camera path of Sec. 6"},
+};
+
+std::string names() {
+  std::string out;
+  for (const auto& s : kSubcommands) out += (out.empty() ? "" : ", ") + std::string(s.name);
+  return out;
+}
+
+void usage(std::ostream& out) {
+  out << "usage: brickyard <subcommand> [options]    (brickyard <subcommand> --help for its options)\n\n"
+         "brickyard predicts how a distributed GPU volume renderer balances its load when bricks are stored on\n"
+         "several GPUs (Frey & Ertl, EGPGV 2011). --json prints one JSON document on stdout; everything else goes\n"
+         "to stderr. Bad input is one line on stderr and exit code 2.\n\nsubcommands:\n";
+  for (const auto& s : kSubcommands) {
+    out << "  " << s.name << std::string(14 - s.name.size(), ' ') << s.summary << '\n';
+  }
+  out << "\n  --help        this text\n  --version     the brickyard version\n";
+}
+
+// One line, whatever the message holds.
+void error_line(std::string message) {
+  for (char& c : message) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  std::cerr << message << std::endl;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(std::cerr);
+    return 2;
+  }
+  const std::string_view first = argv[1];
+  if (first == "--help" || first == "-h" || first == "help") {
+    usage(std::cout);
+    return 0;
+  }
+  if (first == "--version") {
+    std::cout << "brickyard " << brickyard::version() << '\n';
+    return 0;
+  }
+  for (const auto& s : kSubcommands) {
+    if (s.name != first) continue;
+    try {
+      return s.run(argc - 1, argv + 1);
+    } catch (const brickyard::InputError& e) {
+      error_line(e.what());
+      return 2;
+    } catch (const std::invalid_argument& e) {
+      error_line(e.what());
+      return 2;
+    } catch (const brickyard::TraceError& e) {
+      error_line(e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      error_line("brickyard " + std::string(first) + ": internal error: " + e.what());
+      return 1;
+    }
+  }
+  error_line("brickyard: expected a subcommand (one of " + names() + "), got '" + std::string(first) + "'");
+  return 2;
 }

@@ -1,0 +1,56 @@
+#pragma once
+// Shared pieces of the subcommands: option parsing with Boost.Program_options that turns every parse error into one
+// InputError line, option value checks, the volume syntax X[,Y,Z], JSON on stdout and text tables on stderr.
+#include <boost/program_options.hpp>
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/brick_grid.hpp"
+#include "experiments/json_input.hpp"
+
+namespace brickyard {
+
+namespace po = boost::program_options;
+
+// What a subcommand tells the parser: its name, a one-line synopsis and its options.
+struct CommandSpec {
+  std::string_view name;      // "distribute"
+  std::string_view synopsis;  // "--volume X[,Y,Z] --brick-size S ... [--json]"
+  std::string_view summary;   // one sentence: what it does
+};
+
+// Parses argv (argv[0] is the subcommand) into `vm`. Adds --help; when it is given, prints the usage on stdout and
+// returns false. Unknown options, bad values and missing required options throw InputError naming the command.
+bool parse_command_line(const CommandSpec& spec, po::options_description& options,
+                        const po::positional_options_description* positional, int argc, char** argv,
+                        po::variables_map& vm);
+
+// Range checks on parsed options: InputError "--NAME: expected …, got …".
+std::int64_t option_int(const po::variables_map& vm, const std::string& name, std::int64_t lo, std::int64_t hi);
+double option_number(const po::variables_map& vm, const std::string& name, double lo, bool lo_open);
+
+// "1024" (a cube) or "1024,512,256"; InputError naming `option` otherwise.
+Extent3 parse_volume(std::string_view text, std::string_view option);
+
+// One JSON document on stdout, compact, newline-terminated, flushed.
+void print_json(const Json& document);
+
+// A plain text table (first column left-aligned, the rest right-aligned) for stderr.
+class TextTable {
+ public:
+  explicit TextTable(std::vector<std::string> headers) : headers_(std::move(headers)) {}
+  void add_row(std::vector<std::string> cells) { rows_.push_back(std::move(cells)); }
+  void print(std::ostream& out) const;
+
+ private:
+  std::vector<std::string> headers_;
+  std::vector<std::vector<std::string>> rows_;
+};
+
+// A number with a fixed count of decimals ("12.35"); "-" for NaN.
+std::string fixed(double value, int decimals);
+
+}  // namespace brickyard

@@ -1,0 +1,666 @@
+#include "experiments/config.hpp"
+
+#include <algorithm>
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <stdexcept>
+
+#include "core/brick_grid.hpp"
+#include "experiments/commands.hpp"
+
+namespace brickyard {
+
+namespace {
+
+constexpr std::int64_t kMaxVoxels = std::int64_t{1} << 30;
+constexpr std::int64_t kMaxMib = std::int64_t{1} << 40;
+
+std::string join(const std::vector<std::string>& names, std::string_view separator = ", ") {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : std::string(separator)) + n;
+  return out;
+}
+
+// ---- value readers shared by several keys
+
+Extent3 read_volume(const Json& v, const JsonWhere& w) {
+  const std::string expected = "a positive integer or [x, y, z] (voxels)";
+  if (v.is_number()) {
+    const std::int64_t n = read_int(v, w, 1, kMaxVoxels);
+    return {n, n, n};
+  }
+  if (!v.is_array() || v.size() != 3) w.fail(expected, v);
+  return {read_int(v[0], w / 0, 1, kMaxVoxels), read_int(v[1], w / 1, 1, kMaxVoxels),
+          read_int(v[2], w / 2, 1, kMaxVoxels)};
+}
+
+template <class E, std::size_t N>
+E read_enum(const Json& v, const JsonWhere& w, const std::array<E, N>& all) {
+  std::vector<std::string> names;
+  for (const E e : all) names.emplace_back(to_string(e));
+  const std::string expected = "one of " + join(names);
+  if (!v.is_string()) w.fail(expected, v);
+  const auto it = std::find(names.begin(), names.end(), v.get<std::string>());
+  if (it == names.end()) w.fail(expected, v);
+  return all[static_cast<std::size_t>(it - names.begin())];
+}
+
+constexpr std::array kPolicyVariants{PolicyVariant::standard,    PolicyVariant::cluster,
+                                     PolicyVariant::no_redundancy, PolicyVariant::cluster_no_redundancy,
+                                     PolicyVariant::no_split,    PolicyVariant::cluster_no_split};
+constexpr std::array kSchedulers{SchedulerKind::greedy, SchedulerKind::improved, SchedulerKind::exact};
+
+std::string_view cost_source_name(CostSourceKind k) { return k == CostSourceKind::model ? "model" : "trace"; }
+
+// ---- effects: a list of names or {"name": …, parameters}
+
+struct EffectParam {
+  std::string_view name;
+  void (*set)(EffectsParams&, const Json&, const JsonWhere&);
+  Json (*get)(const EffectsParams&);
+};
+
+struct EffectSpec {
+  std::string_view name;
+  bool (*on)(const EffectsParams&);
+  void (*enable)(EffectsParams&);  // with the struct's default parameters
+  std::vector<EffectParam> params;
+};
+
+const std::vector<EffectSpec>& effect_specs() {
+  static const std::vector<EffectSpec> specs{
+      {"render", [](const EffectsParams&) { return true; }, [](EffectsParams&) {}, {}},
+      {"image_transfer",
+       [](const EffectsParams& e) { return e.image_transfer.has_value(); },
+       [](EffectsParams& e) { e.image_transfer.emplace(); },
+       {{"bytes_per_pixel",
+         [](EffectsParams& e, const Json& v, const JsonWhere& w) {
+           e.image_transfer->bytes_per_pixel = static_cast<int>(read_int(v, w, 1, 64));
+         },
+         [](const EffectsParams& e) { return Json(e.image_transfer->bytes_per_pixel); }},
+        {"compositor",
+         [](EffectsParams& e, const Json& v, const JsonWhere& w) {
+           e.image_transfer->compositor = static_cast<int>(read_int(v, w, 0, 1 << 20));
+         },
+         [](const EffectsParams& e) { return Json(e.image_transfer->compositor); }}}},
+      {"compositing",
+       [](const EffectsParams& e) { return e.compositing.has_value(); },
+       [](EffectsParams& e) { e.compositing.emplace(); },
+       {{"ns_per_pixel_layer",
+         [](EffectsParams& e, const Json& v, const JsonWhere& w) {
+           e.compositing->ns_per_pixel_layer = read_number(v, w, 0.0);
+         },
+         [](const EffectsParams& e) { return Json(e.compositing->ns_per_pixel_layer); }}}},
+      {"timing_broadcast",
+       [](const EffectsParams& e) { return e.timing_broadcast.has_value(); },
+       [](EffectsParams& e) { e.timing_broadcast.emplace(); },
+       {{"bytes_per_job",
+         [](EffectsParams& e, const Json& v, const JsonWhere& w) {
+           e.timing_broadcast->bytes_per_job = static_cast<int>(read_int(v, w, 0, 1 << 20));
+         },
+         [](const EffectsParams& e) { return Json(e.timing_broadcast->bytes_per_job); }}}},
+      {"scheduler_time",
+       [](const EffectsParams& e) { return e.scheduler_time.has_value(); },
+       [](EffectsParams& e) { e.scheduler_time.emplace(); },
+       {{"measured",
+         [](EffectsParams& e, const Json& v, const JsonWhere& w) { e.scheduler_time->measured = read_bool(v, w); },
+         [](const EffectsParams& e) { return Json(e.scheduler_time->measured); }},
+        {"ns_per_job",
+         [](EffectsParams& e, const Json& v, const JsonWhere& w) {
+           e.scheduler_time->ns_per_job = read_number(v, w, 0.0);
+         },
+         [](const EffectsParams& e) { return Json(e.scheduler_time->ns_per_job); }}}},
+      {"brick_upload",
+       [](const EffectsParams& e) { return e.brick_upload.has_value(); },
+       [](EffectsParams& e) { e.brick_upload.emplace(); },
+       {{"constant_ms",
+         [](EffectsParams& e, const Json& v, const JsonWhere& w) {
+           e.brick_upload->constant_ms = read_number(v, w, 0.0);
+         },
+         [](const EffectsParams& e) { return Json(e.brick_upload->constant_ms); }}}},
+      {"estimate_noise",
+       [](const EffectsParams& e) { return e.estimate_noise.has_value(); },
+       [](EffectsParams& e) { e.estimate_noise.emplace(); },
+       {{"relative_sigma",
+         [](EffectsParams& e, const Json& v, const JsonWhere& w) {
+           e.estimate_noise->relative_sigma = read_number(v, w, 0.0);
+         },
+         [](const EffectsParams& e) { return Json(e.estimate_noise->relative_sigma); }}}},
+      {"device_speeds",
+       [](const EffectsParams& e) { return e.device_speeds; },
+       [](EffectsParams& e) { e.device_speeds = true; },
+       {}},
+  };
+  return specs;
+}
+
+const EffectSpec* find_effect(std::string_view name) {
+  for (const auto& s : effect_specs()) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+const EffectParam* find_param(const EffectSpec& spec, std::string_view name) {
+  for (const auto& p : spec.params) {
+    if (p.name == name) return &p;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> effect_names() {
+  std::vector<std::string> names;
+  for (const auto& s : effect_specs()) names.emplace_back(s.name);
+  return names;
+}
+
+EffectsParams read_effects(const Json& v, const JsonWhere& w) {
+  read_array(v, w);
+  EffectsParams effects;
+  std::set<std::string, std::less<>> seen;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Json& item = v[i];
+    const JsonWhere at = w / i;
+    const Json* name_value = &item;
+    JsonWhere name_at = at;
+    if (item.is_object()) {
+      if (!item.contains("name")) at.fail_text("an effect object with a \"name\"", describe(item));
+      name_value = &item["name"];
+      name_at = at / "name";
+    } else if (!item.is_string()) {
+      at.fail("an effect name or {\"name\": NAME, parameters...}", item);
+    }
+    if (!name_value->is_string() || find_effect(name_value->get<std::string>()) == nullptr) {
+      name_at.fail("an effect, one of " + join(effect_names()), *name_value);
+    }
+    const std::string name = name_value->get<std::string>();
+    if (!seen.insert(name).second) name_at.fail_text("each effect listed once", "\"" + name + "\" again");
+    const EffectSpec& spec = *find_effect(name);
+    spec.enable(effects);
+    if (!item.is_object()) continue;
+    for (const auto& [key, value] : item.items()) {
+      if (key == "name") continue;
+      const EffectParam* param = find_param(spec, key);
+      if (param == nullptr) {
+        std::vector<std::string> allowed{"name"};
+        for (const auto& p : spec.params) allowed.emplace_back(p.name);
+        fail_unknown_key(at / key, key, allowed);
+      }
+      param->set(effects, value, at / key);
+    }
+  }
+  return effects;
+}
+
+Json effects_to_json(const EffectsParams& effects) {
+  Json list = Json::array();
+  for (const auto& spec : effect_specs()) {
+    if (spec.name == "render" || !spec.on(effects)) continue;
+    Json item;
+    item["name"] = spec.name;
+    for (const auto& p : spec.params) item[std::string(p.name)] = p.get(effects);
+    list.push_back(std::move(item));
+  }
+  return list;
+}
+
+// ---- the fields of a configuration, one per dotted key, in schema order
+
+struct Field {
+  std::string_view key;
+  void (*set)(SimConfig&, const Json&, const JsonWhere&, const std::string& base_dir);
+  Json (*get)(const SimConfig&);
+};
+
+const std::vector<Field>& fields() {
+  using W = const JsonWhere&;
+  using S = const std::string&;
+  static const std::vector<Field> list{
+      {"scene.volume", [](SimConfig& c, const Json& v, W w, S) { c.scene.volume = read_volume(v, w); },
+       [](const SimConfig& c) { return Json{c.scene.volume.x, c.scene.volume.y, c.scene.volume.z}; }},
+      {"scene.voxel_bytes",
+       [](SimConfig& c, const Json& v, W w, S) {
+         const std::int64_t b = read_int(v, w, 1, 4);
+         if (b == 3) w.fail("1, 2 or 4 (bytes per voxel)", v);
+         c.scene.voxel_bytes = static_cast<int>(b);
+       },
+       [](const SimConfig& c) { return Json(c.scene.voxel_bytes); }},
+      {"scene.brick_size", [](SimConfig& c, const Json& v, W w, S) { c.scene.brick_size = read_int(v, w, 1, kMaxVoxels); },
+       [](const SimConfig& c) { return Json(c.scene.brick_size); }},
+      {"scene.image",
+       [](SimConfig& c, const Json& v, W w, S) {
+         if (v.is_number()) {
+           c.scene.image_width = c.scene.image_height = static_cast<int>(read_int(v, w, 1, 65536));
+           return;
+         }
+         if (!v.is_array() || v.size() != 2) w.fail("[width, height] in pixels (or one number for a square)", v);
+         c.scene.image_width = static_cast<int>(read_int(v[0], w / 0, 1, 65536));
+         c.scene.image_height = static_cast<int>(read_int(v[1], w / 1, 1, 65536));
+       },
+       [](const SimConfig& c) { return Json{c.scene.image_width, c.scene.image_height}; }},
+      {"scene.fov_deg", [](SimConfig& c, const Json& v, W w, S) { c.scene.fov_y_deg = read_number(v, w, 0.0, true, 179.0); },
+       [](const SimConfig& c) { return Json(c.scene.fov_y_deg); }},
+      {"scene.step", [](SimConfig& c, const Json& v, W w, S) { c.scene.step = read_number(v, w, 0.0, true); },
+       [](const SimConfig& c) { return Json(c.scene.step); }},
+
+      {"cluster.devices",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.devices = static_cast<int>(read_int(v, w, 1, 1 << 20)); },
+       [](const SimConfig& c) { return Json(c.cluster.devices); }},
+      {"cluster.memory_mib",
+       [](SimConfig& c, const Json& v, W w, S) {
+         c.cluster.memory_mib.clear();
+         if (v.is_number()) {
+           c.cluster.memory_mib.push_back(read_int(v, w, 1, kMaxMib));
+           return;
+         }
+         if (!v.is_array() || v.empty()) w.fail("MiB per device: one integer, or a list of one per device", v);
+         for (std::size_t d = 0; d < v.size(); ++d) c.cluster.memory_mib.push_back(read_int(v[d], w / d, 1, kMaxMib));
+       },
+       [](const SimConfig& c) {
+         return c.cluster.memory_mib.size() == 1 ? Json(c.cluster.memory_mib[0]) : Json(c.cluster.memory_mib);
+       }},
+      {"cluster.reserve_mib", [](SimConfig& c, const Json& v, W w, S) { c.cluster.reserve_mib = read_int(v, w, 0, kMaxMib); },
+       [](const SimConfig& c) { return Json(c.cluster.reserve_mib); }},
+      {"cluster.speeds",
+       [](SimConfig& c, const Json& v, W w, S) {
+         read_array(v, w);
+         c.cluster.speeds.clear();
+         for (std::size_t d = 0; d < v.size(); ++d) c.cluster.speeds.push_back(read_number(v[d], w / d, 0.0, true));
+       },
+       [](const SimConfig& c) { return Json(c.cluster.speeds); }},
+      {"cluster.network.latency_us",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.latency_us = read_number(v, w, 0.0); },
+       [](const SimConfig& c) { return Json(c.cluster.network.latency_us); }},
+      {"cluster.network.bandwidth_gbps",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.bandwidth_gbps = read_number(v, w, 0.0, true); },
+       [](const SimConfig& c) { return Json(c.cluster.network.bandwidth_gbps); }},
+
+      {"policy.variant", [](SimConfig& c, const Json& v, W w, S) { c.policy.variant = read_enum(v, w, kPolicyVariants); },
+       [](const SimConfig& c) { return Json(std::string(to_string(c.policy.variant))); }},
+      {"policy.r_ms", [](SimConfig& c, const Json& v, W w, S) { c.policy.r_ms = read_number(v, w, 0.0); },
+       [](const SimConfig& c) { return Json(c.policy.r_ms); }},
+      {"policy.max_depth",
+       [](SimConfig& c, const Json& v, W w, S) { c.policy.limits.max_depth = static_cast<int>(read_int(v, w, 0, 60)); },
+       [](const SimConfig& c) { return Json(c.policy.limits.max_depth); }},
+      {"policy.min_edge",
+       [](SimConfig& c, const Json& v, W w, S) { c.policy.limits.min_edge = read_int(v, w, 1, kMaxVoxels); },
+       [](const SimConfig& c) { return Json(c.policy.limits.min_edge); }},
+      {"policy.scheduler",
+       [](SimConfig& c, const Json& v, W w, S) { c.policy.scheduler = read_enum(v, w, kSchedulers); },
+       [](const SimConfig& c) { return Json(std::string(to_string(c.policy.scheduler))); }},
+
+      {"camera.frames",
+       [](SimConfig& c, const Json& v, W w, S) { c.camera.frames = static_cast<int>(read_int(v, w, 1, 100'000'000)); },
+       [](const SimConfig& c) { return Json(c.camera.frames); }},
+      {"camera.seed", [](SimConfig& c, const Json& v, W w, S) { c.camera.seed = read_seed(v, w); },
+       [](const SimConfig& c) { return Json(c.camera.seed); }},
+      {"camera.candidates",
+       [](SimConfig& c, const Json& v, W w, S) { c.camera.candidates = static_cast<int>(read_int(v, w, 1, 1'000'000)); },
+       [](const SimConfig& c) { return Json(c.camera.candidates); }},
+      {"camera.max_distance", [](SimConfig& c, const Json& v, W w, S) { c.camera.max_distance = read_number(v, w, 0.0, true); },
+       [](const SimConfig& c) { return Json(c.camera.max_distance); }},
+      {"camera.max_step", [](SimConfig& c, const Json& v, W w, S) { c.camera.max_step = read_number(v, w, 0.0, true); },
+       [](const SimConfig& c) { return Json(c.camera.max_step); }},
+
+      {"costs.source",
+       [](SimConfig& c, const Json& v, W w, S) {
+         c.costs.source = read_choice(v, w, {"model", "trace"}) == "model" ? CostSourceKind::model : CostSourceKind::trace;
+       },
+       [](const SimConfig& c) { return Json(std::string(cost_source_name(c.costs.source))); }},
+      {"costs.trace",
+       [](SimConfig& c, const Json& v, W w, S base_dir) {
+         const std::filesystem::path p = read_string(v, w);
+         c.costs.trace_path =
+             p.empty() || p.is_absolute() || base_dir.empty() ? p.string() : (std::filesystem::path(base_dir) / p).lexically_normal().string();
+       },
+       [](const SimConfig& c) { return Json(c.costs.trace_path); }},
+      {"costs.alpha", [](SimConfig& c, const Json& v, W w, S) { c.costs.coefficients.alpha = read_number(v, w, 0.0); },
+       [](const SimConfig& c) { return Json(c.costs.coefficients.alpha); }},
+      {"costs.beta", [](SimConfig& c, const Json& v, W w, S) { c.costs.coefficients.beta = read_number(v, w, 0.0); },
+       [](const SimConfig& c) { return Json(c.costs.coefficients.beta); }},
+      {"costs.gamma", [](SimConfig& c, const Json& v, W w, S) { c.costs.coefficients.gamma = read_number(v, w, 0.0); },
+       [](const SimConfig& c) { return Json(c.costs.coefficients.gamma); }},
+      {"costs.subsample",
+       [](SimConfig& c, const Json& v, W w, S) { c.costs.subsample = static_cast<int>(read_int(v, w, 1, 4096)); },
+       [](const SimConfig& c) { return Json(c.costs.subsample); }},
+
+      {"effects", [](SimConfig& c, const Json& v, W w, S) { c.effects = read_effects(v, w); },
+       [](const SimConfig& c) { return effects_to_json(c.effects); }},
+      {"seed", [](SimConfig& c, const Json& v, W w, S) { c.seed = read_seed(v, w); },
+       [](const SimConfig& c) { return Json(c.seed); }},
+  };
+  return list;
+}
+
+const Field* find_field(std::string_view key) {
+  for (const auto& f : fields()) {
+    if (f.key == key) return &f;
+  }
+  return nullptr;
+}
+
+bool is_section(std::string_view key) {
+  if (key.empty()) return true;
+  const std::string prefix = std::string(key) + ".";
+  return std::any_of(fields().begin(), fields().end(), [&](const Field& f) { return f.key.starts_with(prefix); });
+}
+
+// "effects.NAME.PARAM": one parameter of a listed effect.
+bool split_effect_key(std::string_view key, const EffectSpec*& spec, const EffectParam*& param) {
+  constexpr std::string_view prefix = "effects.";
+  if (!key.starts_with(prefix)) return false;
+  const std::string_view rest = key.substr(prefix.size());
+  const auto dot = rest.find('.');
+  if (dot == std::string_view::npos) return false;
+  spec = find_effect(rest.substr(0, dot));
+  if (spec == nullptr) return false;
+  param = find_param(*spec, rest.substr(dot + 1));
+  return param != nullptr;
+}
+
+bool is_config_key(std::string_view key) {
+  const EffectSpec* spec = nullptr;
+  const EffectParam* param = nullptr;
+  return find_field(key) != nullptr || (!key.empty() && is_section(key)) || split_effect_key(key, spec, param);
+}
+
+// The keys directly below a section ("cluster" → devices, memory_mib, …, network), in schema order.
+std::vector<std::string> children(std::string_view section) {
+  std::vector<std::string> out;
+  const std::string prefix = section.empty() ? "" : std::string(section) + ".";
+  for (const auto& f : fields()) {
+    if (!f.key.starts_with(prefix)) continue;
+    const std::string_view rest = f.key.substr(prefix.size());
+    std::string child(rest.substr(0, rest.find('.')));
+    if (std::find(out.begin(), out.end(), child) == out.end()) out.push_back(std::move(child));
+  }
+  return out;
+}
+
+std::string pointer_of(std::string_view key) {
+  std::string p = "/" + std::string(key);
+  std::replace(p.begin(), p.end(), '.', '/');
+  return p;
+}
+
+// Applies one value at a dotted key: a field, a section (an object of its keys, merged) or an effect parameter.
+void apply_key(SimConfig& config, Origins& origins, std::string_view key, const Json& value, const JsonWhere& where,
+               const std::string& base_dir) {
+  if (const Field* f = find_field(key)) {
+    f->set(config, value, where, base_dir);
+    origins.insert_or_assign(std::string(key), where);
+    return;
+  }
+  const EffectSpec* spec = nullptr;
+  const EffectParam* param = nullptr;
+  if (split_effect_key(key, spec, param)) {
+    if (!spec->on(config.effects)) {
+      where.fail_text("the effect " + std::string(spec->name) + " to be listed in effects",
+                      "a configuration without it");
+    }
+    param->set(config.effects, value, where);
+    origins.insert_or_assign(std::string(key), where);
+    return;
+  }
+  read_object(value, where);
+  for (const auto& [child, child_value] : value.items()) {
+    const std::string child_key = key.empty() ? child : std::string(key) + "." + child;
+    if (find_field(child_key) == nullptr && !is_section(child_key)) fail_unknown_key(where / child, child, children(key));
+    apply_key(config, origins, child_key, child_value, where / child, base_dir);
+  }
+}
+
+[[noreturn]] void fail_unknown_config_key(const JsonWhere& where, std::string_view key) {
+  std::string expected = "a dotted key of the experiment schema (see experiments/README.md)";
+  if (const std::string near = closest_name(key, schema_keys()); !near.empty()) expected += ", such as " + near;
+  where.fail_text(expected, "the unknown key \"" + std::string(key) + "\"");
+}
+
+JsonWhere where_of(const Origins& origins, std::string_view key, const std::string& source) {
+  if (const auto it = origins.find(key); it != origins.end()) return it->second;
+  return JsonWhere(source, pointer_of(key));
+}
+
+std::string mib_text(std::int64_t bytes) { return std::to_string(bytes / (1024 * 1024)) + "." +
+                                                  std::to_string((bytes % (1024 * 1024)) * 10 / (1024 * 1024)); }
+
+// What only a whole point can tell: list lengths against the device count, memory for bricks, the trace file.
+void validate_point(const SimConfig& c, const Origins& origins, const std::string& source) {
+  const auto at = [&](std::string_view key) { return where_of(origins, key, source); };
+  std::optional<BrickGrid> grid;
+  try {
+    grid.emplace(c.scene.volume, c.scene.brick_size);
+  } catch (const std::invalid_argument& e) {
+    at("scene.brick_size").fail_text("a brick size that gives a usable grid", e.what());
+  }
+  const auto devices = static_cast<std::size_t>(c.cluster.devices);
+  const auto& memory = c.cluster.memory_mib;
+  if (memory.size() != 1 && memory.size() != devices) {
+    at("cluster.memory_mib")
+        .fail_text("one memory size or " + std::to_string(devices) + " (one per device)", std::to_string(memory.size()));
+  }
+  if (!c.cluster.speeds.empty() && c.cluster.speeds.size() != devices) {
+    at("cluster.speeds")
+        .fail_text("no speeds or " + std::to_string(devices) + " (one per device)", std::to_string(c.cluster.speeds.size()));
+  }
+  if (!c.cluster.speeds.empty() && !c.effects.device_speeds) {
+    at("cluster.speeds").fail_text("the device_speeds effect in effects when speeds are given", "speeds without it");
+  }
+  const std::int64_t brick_bytes = grid->max_device_bytes(c.scene.voxel_bytes);
+  const std::int64_t reserve = mib(c.cluster.reserve_mib);
+  std::int64_t total_capacity = 0;
+  for (std::size_t d = 0; d < devices; ++d) {
+    const std::size_t i = memory.size() == 1 ? 0 : d;
+    const std::int64_t usable = mib(memory[i]) - reserve;
+    if (usable < brick_bytes) {
+      const JsonWhere w = memory.size() == 1 ? at("cluster.memory_mib") : at("cluster.memory_mib") / i;
+      w.fail_text("room for at least one brick of " + std::to_string(brick_bytes) + " bytes (" + mib_text(brick_bytes) +
+                      " MiB) above the reserve of " + std::to_string(c.cluster.reserve_mib) + " MiB",
+                  std::to_string(memory[i]) + " MiB");
+    }
+    total_capacity += bricks_per_device(mib(memory[i]), reserve, brick_bytes);
+  }
+  if (total_capacity < grid->brick_count() && !c.effects.brick_upload) {
+    at("cluster.memory_mib")
+        .fail_text("room for each of the " + std::to_string(grid->brick_count()) +
+                       " bricks at least once (or the brick_upload effect)",
+                   "room for " + std::to_string(total_capacity) + " on " + std::to_string(devices) + " devices");
+  }
+  if (c.effects.image_transfer && c.effects.image_transfer->compositor >= c.cluster.devices) {
+    at("effects").fail_text("a compositor device id below " + std::to_string(devices),
+                            std::to_string(c.effects.image_transfer->compositor));
+  }
+  if (c.costs.source == CostSourceKind::trace) {
+    std::error_code ec;
+    if (c.costs.trace_path.empty()) at("costs.trace").fail_text("a trace file for costs.source \"trace\"", "none");
+    if (!std::filesystem::is_regular_file(c.costs.trace_path, ec)) {
+      at("costs.trace").fail_text("an existing trace file", "\"" + c.costs.trace_path + "\" (no such file)");
+    }
+  }
+}
+
+std::string params_text(const Json& params) {
+  std::vector<std::string> parts;
+  for (const auto& [k, v] : params.items()) parts.push_back(k + "=" + describe(v));
+  return join(parts);
+}
+
+}  // namespace
+
+std::vector<std::string> schema_keys() {
+  std::vector<std::string> keys;
+  std::set<std::string, std::less<>> sections;
+  for (const auto& f : fields()) {
+    // Each section once, before its first field.
+    for (std::size_t dot = f.key.find('.'); dot != std::string_view::npos; dot = f.key.find('.', dot + 1)) {
+      const std::string section(f.key.substr(0, dot));
+      if (sections.insert(section).second) keys.push_back(section);
+    }
+    keys.emplace_back(f.key);
+    if (f.key == "effects") {
+      for (const auto& spec : effect_specs()) {
+        for (const auto& p : spec.params) keys.push_back("effects." + std::string(spec.name) + "." + std::string(p.name));
+      }
+    }
+  }
+  return keys;
+}
+
+Experiment parse_experiment(const Json& doc, const std::string& source, const std::string& base_dir) {
+  const JsonWhere root(source);
+  read_object(doc, root);
+  Experiment e;
+  e.source = source;
+  e.base_dir = base_dir;
+  e.name = std::filesystem::path(source).stem().string();
+  std::vector<std::string> allowed{"name", "description", "compare", "sweep"};
+  for (const auto& c : children("")) allowed.push_back(c);
+  for (const auto& [key, value] : doc.items()) {
+    const JsonWhere at = root / key;
+    if (key == "name") {
+      e.name = read_string(value, at);
+      if (e.name.empty()) at.fail("a non-empty name", value);
+    } else if (key == "description") {
+      e.description = read_string(value, at);
+    } else if (key == "compare") {
+      e.compare = read_choice(value, at, {"table1"});
+    } else if (key == "sweep") {
+      read_object(value, at);
+      for (const auto& [axis_key, values] : value.items()) {
+        const JsonWhere axis_at = at / axis_key;
+        if (!is_config_key(axis_key)) fail_unknown_config_key(axis_at, axis_key);
+        read_array(values, axis_at, 1);
+        SweepAxis axis{axis_key, {}, {}};
+        for (std::size_t i = 0; i < values.size(); ++i) {
+          axis.values.push_back(values[i]);
+          axis.where.push_back(axis_at / i);
+        }
+        e.sweep.push_back(std::move(axis));
+      }
+    } else if (find_field(key) != nullptr || is_section(key)) {
+      apply_key(e.base, e.base_origins, key, value, at, base_dir);
+    } else {
+      fail_unknown_key(at, key, allowed);
+    }
+  }
+  return e;
+}
+
+Experiment load_experiment(const std::string& path) {
+  const Json doc = read_json_file(path, path);
+  return parse_experiment(doc, path, std::filesystem::path(path).parent_path().string());
+}
+
+SetOption parse_set_option(std::string_view text) {
+  const auto eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0) {
+    throw InputError("--set " + std::string(text) + ": expected KEY=VALUE[,VALUE...], got no KEY=");
+  }
+  SetOption option;
+  option.key = std::string(text.substr(0, eq));
+  const JsonWhere where("--set " + option.key);
+  if (!is_config_key(option.key)) fail_unknown_config_key(where, option.key);
+  const std::string_view values = text.substr(eq + 1);
+  // Split at commas that are not inside brackets, braces or a string.
+  int depth = 0;
+  bool in_string = false;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= values.size(); ++i) {
+    const char c = i < values.size() ? values[i] : ',';
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      ++depth;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    } else if (c == ',' && depth <= 0) {
+      const std::string piece(values.substr(start, i - start));
+      if (piece.empty()) where.fail_text("a value after = (values are separated by commas)", "an empty value");
+      try {
+        option.values.push_back(Json::parse(piece));
+      } catch (const Json::parse_error&) {
+        option.values.emplace_back(piece);
+      }
+      start = i + 1;
+    }
+  }
+  return option;
+}
+
+void apply_set(Experiment& experiment, const SetOption& option) {
+  const JsonWhere where("--set " + option.key);
+  for (auto& axis : experiment.sweep) {
+    if (axis.key != option.key) continue;
+    axis.values = option.values;
+    axis.where.assign(option.values.size(), where);
+    return;
+  }
+  if (option.values.size() > 1) {
+    experiment.sweep.push_back({option.key, option.values, std::vector<JsonWhere>(option.values.size(), where)});
+    return;
+  }
+  experiment.overrides.push_back({option.key, option.values.front(), where});
+}
+
+std::vector<Point> expand_points(const Experiment& experiment) {
+  std::size_t count = 1;
+  for (const auto& axis : experiment.sweep) {
+    count *= axis.values.size();
+    if (count > 1'000'000) {
+      throw InputError(experiment.source + ": /sweep: expected at most 1000000 points, got more (the keys cross)");
+    }
+  }
+  std::vector<Point> points;
+  points.reserve(count);
+  std::vector<std::size_t> index(experiment.sweep.size(), 0);
+  for (std::size_t n = 0; n < count; ++n) {
+    Point p{Json::object(), experiment.base, experiment.base_origins};
+    for (std::size_t a = 0; a < experiment.sweep.size(); ++a) {
+      const SweepAxis& axis = experiment.sweep[a];
+      const Json& value = axis.values[index[a]];
+      p.params[axis.key] = value;
+      const std::string base_dir = axis.where[index[a]].source() == experiment.source ? experiment.base_dir : "";
+      apply_key(p.config, p.origins, axis.key, value, axis.where[index[a]], base_dir);
+    }
+    for (const auto& o : experiment.overrides) apply_key(p.config, p.origins, o.key, o.value, o.where, "");
+    try {
+      validate_point(p.config, p.origins, experiment.source);
+    } catch (const InputError& e) {
+      if (count == 1) throw;
+      throw InputError(std::string(e.what()) + " (at point " + std::to_string(n) + ": " + params_text(p.params) + ")");
+    }
+    points.push_back(std::move(p));
+    // Odometer: the last axis varies fastest.
+    for (std::size_t a = experiment.sweep.size(); a-- > 0;) {
+      if (++index[a] < experiment.sweep[a].values.size()) break;
+      index[a] = 0;
+    }
+  }
+  return points;
+}
+
+Json config_to_json(const SimConfig& config) {
+  Json doc = Json::object();
+  for (const auto& f : fields()) {
+    Json* node = &doc;
+    std::string_view rest = f.key;
+    for (auto dot = rest.find('.'); dot != std::string_view::npos; dot = rest.find('.')) {
+      node = &(*node)[std::string(rest.substr(0, dot))];
+      rest = rest.substr(dot + 1);
+    }
+    (*node)[std::string(rest)] = f.get(config);
+  }
+  return doc;
+}
+
+}  // namespace brickyard

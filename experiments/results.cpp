@@ -1,0 +1,180 @@
+#include "experiments/results.hpp"
+
+#include <charconv>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+#include <system_error>
+
+#include "experiments/commands.hpp"
+#include "experiments/table1.hpp"
+#include "experiments/version.hpp"
+
+namespace brickyard {
+
+namespace {
+
+Json metrics_json(const RunMetrics& m) {
+  Json j;
+  j["mean_max_render_ms"] = m.mean_max_render_ms;
+  j["mean_min_render_ms"] = m.mean_min_render_ms;
+  j["mean_frame_ms"] = m.mean_frame_ms;
+  j["redundancy"] = m.redundancy;
+  j["jobs_per_frame"] = m.jobs_per_frame;
+  j["frames"] = m.frames;
+  j["events"] = m.events;
+  j["sim_wall_s"] = m.sim_wall_s;
+  return j;
+}
+
+// Shortest text that reads back as the same double.
+void put_number(std::string& line, double v) {
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  line.append(buffer, ec == std::errc() ? end : buffer);
+}
+
+void write_file(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.parent_path() / std::string(".").append(path.filename().string()).append(".tmp");
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw InputError(tmp.string() + ": cannot write (expected a writable --out directory)");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw InputError(path.string() + ": cannot write (" + ec.message() + ")");
+}
+
+constexpr const char* kResultFiles[] = {"summary.json", "frames.csv", "config.json"};
+
+}  // namespace
+
+Json summary_json(const RunRecord& record) {
+  Json summary;
+  summary["experiment"] = record.experiment.name;
+  Json points = Json::array();
+  for (std::size_t i = 0; i < record.points.size(); ++i) {
+    if (!record.results[i].finished) continue;
+    const Point& p = record.points[i];
+    const RunResult& r = record.results[i].result;
+    Json point;
+    point["index"] = i;
+    point["params"] = p.params;
+    point["metrics"] = metrics_json(r.metrics);
+    point["effects"] = r.effects;
+    point["seed"] = p.config.seed;
+    point["camera_seed"] = p.config.camera.seed;
+    point["r_ms"] = p.config.policy.r_ms;
+    points.push_back(std::move(point));
+  }
+  summary["points"] = std::move(points);
+  if (record.experiment.compare == "table1") summary["comparison"] = compare_table1(record.points, record.results);
+  if (record.interrupted) summary["interrupted"] = true;
+  return summary;
+}
+
+Json config_record_json(const RunRecord& record, const std::string& date) {
+  Json doc;
+  doc["experiment"] = record.experiment.name;
+  doc["description"] = record.experiment.description;
+  doc["file"] = record.experiment.source;
+  doc["brickyard_version"] = std::string(version());
+  std::string line;
+  for (const auto& arg : record.command_line) {
+    const bool plain = !arg.empty() && arg.find_first_of(" \t\n'\"\\$`*?[]{}()<>|&;#~") == std::string::npos;
+    std::string quoted = "'";
+    for (const char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += (line.empty() ? "" : " ") + (plain ? arg : quoted + "'");
+  }
+  doc["command_line"] = line;
+  doc["date"] = date;
+  doc["threads"] = record.threads;
+  doc["ranks"] = record.ranks;
+  doc["interrupted"] = record.interrupted;
+  Json points = Json::array();
+  for (std::size_t i = 0; i < record.points.size(); ++i) {
+    const Point& p = record.points[i];
+    Json point;
+    point["index"] = i;
+    point["finished"] = record.results[i].finished;
+    point["params"] = p.params;
+    point["seed"] = p.config.seed;
+    point["camera_seed"] = p.config.camera.seed;
+    point["config"] = config_to_json(p.config);
+    points.push_back(std::move(point));
+  }
+  doc["points"] = std::move(points);
+  return doc;
+}
+
+void write_frames_csv(std::ostream& out, const RunRecord& record) {
+  std::size_t devices = 0;
+  for (std::size_t i = 0; i < record.points.size(); ++i) {
+    if (record.results[i].finished) devices = std::max(devices, static_cast<std::size_t>(record.points[i].config.cluster.devices));
+  }
+  std::string line = "point,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits,merges,bytes_moved,events";
+  for (std::size_t d = 0; d < devices; ++d) {
+    line += ",render_ms_d";
+    line += std::to_string(d);
+  }
+  out << line << '\n';
+  for (std::size_t i = 0; i < record.points.size(); ++i) {
+    if (!record.results[i].finished) continue;
+    for (const FrameRecord& f : record.results[i].result.frames) {
+      line = std::to_string(i);
+      (line += ',') += std::to_string(f.frame);
+      for (const double v : {f.max_render_ms, f.min_render_ms, f.frame_ms}) put_number(line += ',', v);
+      for (const std::int64_t v : {std::int64_t{f.jobs}, std::int64_t{f.splits}, std::int64_t{f.merges}, f.bytes_moved,
+                                   f.events}) {
+        (line += ',') += std::to_string(v);
+      }
+      for (std::size_t d = 0; d < devices; ++d) {
+        line += ',';
+        if (d < f.device_render_ms.size()) put_number(line, f.device_render_ms[d]);
+      }
+      out << line << '\n';
+    }
+  }
+}
+
+void check_out_dir(const std::string& dir, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return;
+  if (!fs::is_directory(dir, ec)) throw InputError("--out " + dir + ": expected a directory, got a file");
+  if (force) return;
+  for (const char* name : kResultFiles) {
+    if (fs::exists(fs::path(dir) / name, ec)) {
+      throw InputError("--out " + dir + ": expected a directory without an earlier result, got one with " + name +
+                       " (pass --force to overwrite it)");
+    }
+  }
+}
+
+void write_results(const std::string& dir, const RunRecord& record, const Json& summary) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
+  std::ostringstream csv;
+  write_frames_csv(csv, record);
+  write_file(fs::path(dir) / "frames.csv", csv.str());
+  write_file(fs::path(dir) / "config.json", config_record_json(record, utc_now()).dump(2) + "\n");
+  // The summary last: its presence says the other two are complete.
+  write_file(fs::path(dir) / "summary.json", summary.dump(2) + "\n");
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+}  // namespace brickyard

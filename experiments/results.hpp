@@ -1,0 +1,45 @@
+#pragma once
+// What `brickyard run` writes: the summary (also what --json prints), the per-frame CSV and the resolved
+// configuration with version, seeds, command line and date.
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "experiments/config.hpp"
+#include "experiments/json_input.hpp"
+#include "experiments/runner.hpp"
+
+namespace brickyard {
+
+struct RunRecord {
+  const Experiment& experiment;
+  const std::vector<Point>& points;
+  const std::vector<PointResult>& results;
+  std::vector<std::string> command_line;  // "brickyard", "run", FILE, …
+  int threads{1};
+  int ranks{1};
+  bool interrupted{false};
+};
+
+// {"experiment":name, "points":[{"index":i, "params":{…}, "metrics":{…}, "effects":[…], "seed":s,
+// "camera_seed":c, "r_ms":r}, …]} over the finished points, plus "comparison" for a Table 1 experiment and
+// "interrupted":true when SIGINT stopped the run.
+Json summary_json(const RunRecord& record);
+
+// config.json: version, command line, date, and every point's resolved configuration and seeds.
+Json config_record_json(const RunRecord& record, const std::string& date);
+
+// frames.csv: one row per finished point and frame.
+void write_frames_csv(std::ostream& out, const RunRecord& record);
+
+// InputError unless `dir` can take a new result: absent, or a directory without an earlier summary.json,
+// frames.csv or config.json (any of them may be overwritten with force).
+void check_out_dir(const std::string& dir, bool force);
+
+// Writes DIR/summary.json, DIR/frames.csv and DIR/config.json, each through a temporary file and a rename.
+void write_results(const std::string& dir, const RunRecord& record, const Json& summary);
+
+// The current UTC time as ISO 8601 ("2025-01-31T12:00:00Z").
+std::string utc_now();
+
+}  // namespace brickyard
