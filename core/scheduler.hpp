@@ -4,6 +4,7 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/ids.hpp"
@@ -15,9 +16,10 @@ struct JobSet {
   std::vector<double> cost;
   std::vector<std::int32_t> offset{0};
   std::vector<DeviceId> holders;
-  std::vector<BrickId> brick;  // optional (empty or one per job): names the brick in errors
+  std::vector<BrickId> brick;  // empty or one per job (add() always appends; -1 = unknown): names the brick in errors
 
   void add(double c, std::span<const DeviceId> job_holders, BrickId b = BrickId(-1));
+  void clear();  // keeps the capacity, so a JobSet can be refilled every frame without allocating
   [[nodiscard]] std::size_t size() const { return cost.size(); }
   [[nodiscard]] std::span<const DeviceId> holders_of(std::size_t j) const {
     return {holders.data() + offset[j], static_cast<std::size_t>(offset[j + 1] - offset[j])};
@@ -39,25 +41,70 @@ struct Schedule {
 };
 
 enum class SchedulerKind { greedy, improved, exact };
+// Throws std::invalid_argument naming the value and the accepted names.
 SchedulerKind parse_scheduler_kind(std::string_view name);
 std::string_view to_string(SchedulerKind k);
 
-// Throws std::invalid_argument for a job no device holds without upload (naming the job and brick), a negative or
-// non-finite cost, a holder out of range, or a non-positive speed.
+// Scratch buffers that the workspace overloads reuse from call to call, so that scheduling every frame allocates
+// nothing once the buffers have grown. Their contents mean nothing between calls; a workspace carries no state from
+// one call to the next (results never depend on what it was used for before). One per thread.
+struct ScheduleWorkspace {
+  std::vector<double> speed;                                   // per device
+  std::vector<std::int32_t> stamp;                             // per device: duplicate-holder check
+  std::vector<std::pair<double, std::int32_t>> sorted;         // (cost, job), the greedy order
+  std::vector<std::pair<std::uint64_t, double>> mask_work;     // subset bound: holder set → work
+  std::vector<std::vector<std::int32_t>> jobs_on;              // local search: jobs per device
+  std::vector<std::int32_t> position;                          // local search: a job's place in jobs_on
+  std::vector<double> scratch_load;                            // per device
+  std::vector<std::int32_t> scratch_device;                    // per job
+  std::vector<std::int32_t> device_class;                      // exact: interchangeable devices share a class
+  std::vector<std::uint64_t> signature;                        // exact: which jobs each device holds
+  std::vector<std::pair<double, std::int32_t>> candidates;     // exact: per depth, (new load, device) to try
+  std::vector<double> suffix_work;                             // exact: work of the jobs not yet placed
+};
+
+// Throws std::invalid_argument for: devices < 1; a speeds list whose length is not the device count, or a speed
+// that is not finite and > 0; an upload cost that is not finite and ≥ 0; malformed offsets or a brick list that is
+// neither empty nor one per job; and per job (naming the job index and, where known, the brick) a cost that is not
+// finite and ≥ 0, a holder out of range, a holder listed twice, or no holder while upload is off.
 void validate(const ScheduleProblem& problem, const JobSet& jobs);
 
-// A lower bound on the optimal makespan (max of the largest single job on its fastest holder, and the
-// work-conservation bound over devices).
+// A lower bound on the optimal makespan: the largest of
+//  (1) the largest job on its fastest holder (a job without holders: on the fastest device, plus C);
+//  (2) work conservation: the total work / the total speed, where a job's work is its cost and an upload job's is
+//      cost + C·(slowest speed), the least it can add to the sum over devices of load × speed;
+//  (3) per single device d: the work of the jobs that only d holds, / speed_d (any device count);
+//  (4) per holder set S that occurs (devices ≤ 64 and at most 256 distinct sets): the work of all jobs whose holders
+//      lie inside S, / the total speed of S. Such jobs can only run on S. Upload jobs count only in (1) and (2).
+// Valid up to rounding: a tight bound can exceed the optimum by an ulp or so.
 double schedule_lower_bound(const ScheduleProblem& problem, const JobSet& jobs);
+double schedule_lower_bound(const ScheduleProblem& problem, const JobSet& jobs, ScheduleWorkspace& ws);
 
 // The paper's greedy: jobs by cost descending (stable, ties by id), each to the holder with the smallest load after
-// adding it; ties to the lowest device id.
+// adding it; ties to the lowest device id. Every schedule's loads are summed in this order, so two schedulers that
+// place the jobs alike report identical loads.
 Schedule schedule_greedy(const ScheduleProblem& problem, const JobSet& jobs);
-// Greedy followed by local moves and swaps that lower the makespan.
-Schedule schedule_improved(const ScheduleProblem& problem, const JobSet& jobs);
-// Branch and bound; optimal for small instances. Throws std::invalid_argument beyond max_jobs.
+void schedule_greedy(const ScheduleProblem& problem, const JobSet& jobs, ScheduleWorkspace& ws, Schedule& out);
+
+// Greedy followed by steepest local search: each step takes the makespan device m (lowest id on ties) and applies
+// the move of one of its jobs to another holder, or the swap of one of its jobs with one of another device's, that
+// leaves the larger of the two devices' new loads lowest, provided that is below m's old load by a relative 1e-12.
+// Each step thus lowers m's load without raising any device to it, so the makespan never rises and drops once the
+// devices tied at it are relieved. At most max_steps steps; never worse than greedy.
+Schedule schedule_improved(const ScheduleProblem& problem, const JobSet& jobs, std::size_t max_steps = 10000);
+void schedule_improved(const ScheduleProblem& problem, const JobSet& jobs, ScheduleWorkspace& ws, Schedule& out,
+                       std::size_t max_steps = 10000);
+
+// Branch and bound over the jobs in greedy order, starting from the improved schedule; optimal up to a relative
+// 1e-12. Prunes a branch whose makespan so far or whose work bound reaches the best found, stops once the best meets
+// the lower bound, and tries only the lowest of interchangeable devices (same speed, same jobs held) with equal loads.
+// Exponential in the worst case. Throws std::invalid_argument beyond max_jobs jobs.
 Schedule schedule_exact(const ScheduleProblem& problem, const JobSet& jobs, std::size_t max_jobs = 40);
+void schedule_exact(const ScheduleProblem& problem, const JobSet& jobs, ScheduleWorkspace& ws, Schedule& out,
+                    std::size_t max_jobs = 40);
 
 Schedule schedule(SchedulerKind kind, const ScheduleProblem& problem, const JobSet& jobs);
+void schedule(SchedulerKind kind, const ScheduleProblem& problem, const JobSet& jobs, ScheduleWorkspace& ws,
+              Schedule& out);
 
 }  // namespace brickyard
