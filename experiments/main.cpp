@@ -23,6 +23,9 @@ constexpr std::array kSubcommands{
     Subcommand{"distribute", brickyard::cmd_distribute, "distribute bricks over devices (Listings 1-2, Eq. 1, 3)"},
     Subcommand{"schedule", brickyard::cmd_schedule, "schedule jobs on the devices that hold them (Sec. 5.2)"},
     Subcommand{"camera-path", brickyard::cmd_camera_path, "the camera path of Sec. 6"},
+    Subcommand{"trace", brickyard::cmd_trace, "GPU: measure per-job render costs along the camera path"},
+    Subcommand{"render-frame", brickyard::cmd_render_frame, "render one composited frame to a PNG (GPU or CPU)"},
+    Subcommand{"calibrate", brickyard::cmd_calibrate, "fit the analytic cost model to a trace"},
 };
 
 std::string names() {

@@ -132,7 +132,7 @@ inline constexpr int kTfEntries = 256;
 template <class R, class Entry>
 BRICKYARD_HD Rgba<R> tf_lookup(const Entry* table, R value) {
   R x = value * R(kTfEntries - 1);
-  x = x < R(0) ? R(0) : x;
+  x = x < R(0) ? R(0) : (x > R(kTfEntries - 1) ? R(kTfEntries - 1) : x);
   int i = static_cast<int>(x);
   i = i > kTfEntries - 2 ? kTfEntries - 2 : i;
   const R f = x - static_cast<R>(i);

@@ -1,0 +1,91 @@
+// brickyard calibrate: fit the analytic cost model's α, β, γ to a measured trace.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "core/trace.hpp"
+#include "experiments/cli.hpp"
+#include "experiments/commands.hpp"
+#include "gpu/calibration.hpp"
+
+namespace brickyard {
+
+namespace {
+
+Json error_json(const gpu::ErrorStats& e) {
+  return Json{{"median", e.median}, {"p95", e.p95}, {"mean", e.mean}, {"pairs", e.count}};
+}
+
+Json coefficients_json(const CostCoefficients& c) {
+  return Json{{"alpha_ms_per_sample", c.alpha}, {"beta_ms_per_ray", c.beta}, {"gamma_ms_per_job", c.gamma}};
+}
+
+}  // namespace
+
+int cmd_calibrate(int argc, char** argv) {
+  po::options_description options("options");
+  options.add_options()
+      ("trace", po::value<std::string>()->required(), "the trace to fit")
+      ("frames", po::value<std::int64_t>()->default_value(300), "fit on the first N frames")
+      ("heldout", po::value<std::int64_t>()->default_value(300), "report the error on the next M frames too")
+      ("subsample", po::value<std::int64_t>()->default_value(8),
+       "the model traces one ray per S x S pixels (the simulator's default is 8)")
+      ("out", po::value<std::string>(), "also write the result as JSON to this file")
+      ("json", "print the result as one JSON document on stdout");
+  const CommandSpec spec{"calibrate", "--trace FILE [--frames N] [--heldout M] [--subsample S] [--out FILE] [--json]",
+                         "Fits cost = alpha*samples + beta*rays + gamma (core's analytic model) to every (frame, box) "
+                         "pair of the first N frames of a trace by least squares on the relative error, with "
+                         "non-negative coefficients; reports the per-job relative error there and on held-out "
+                         "frames, and how well the previous frame predicts the next (the paper's Fig. 8)."};
+  po::variables_map vm;
+  if (!parse_command_line(spec, options, nullptr, argc, argv, vm)) return 0;
+  const std::string path = vm["trace"].as<std::string>();
+  Trace trace;
+  try {
+    trace = read_trace(path);
+  } catch (const TraceError& e) {
+    throw InputError(e.what());
+  }
+  const auto frames = static_cast<int>(option_int(vm, "frames", 1, trace.frames));
+  const auto heldout = static_cast<int>(option_int(vm, "heldout", 0, trace.frames - frames));
+  const auto subsample = static_cast<int>(option_int(vm, "subsample", 1, 4096));
+  const gpu::Calibration c = gpu::calibrate(trace, frames, heldout, subsample);
+  const gpu::PredictionStats p = gpu::previous_frame_prediction(trace);
+
+  std::fprintf(stderr, "brickyard calibrate: %s (%s, %d frames x %zu boxes)\n", path.c_str(), trace.header.gpu.c_str(),
+               trace.frames, trace.boxes.size());
+  std::fprintf(stderr, "  fit on frames [0, %d), subsample %d: relative LS  alpha %.4e ms/sample  beta %.4e ms/ray  "
+               "gamma %.4e ms/job\n", frames, subsample, c.relative.alpha, c.relative.beta, c.relative.gamma);
+  std::fprintf(stderr, "    per-job relative error: fit median %.1f%% p95 %.1f%%; held-out [%d, %d) median %.1f%% "
+               "p95 %.1f%%\n", 100 * c.fit_error.median, 100 * c.fit_error.p95, frames, frames + heldout,
+               100 * c.heldout_error.median, 100 * c.heldout_error.p95);
+  std::fprintf(stderr, "  absolute LS  alpha %.4e  beta %.4e  gamma %.4e; per-job relative error fit median %.1f%% "
+               "p95 %.1f%%\n", c.absolute.alpha, c.absolute.beta, c.absolute.gamma, 100 * c.absolute_fit_error.median,
+               100 * c.absolute_fit_error.p95);
+  std::fprintf(stderr, "  previous frame as the estimate: per job median %.2f%% p95 %.2f%%; frame total median "
+               "%.2f%% p95 %.2f%%\n", 100 * p.per_job.median, 100 * p.per_job.p95, 100 * p.per_frame_total.median,
+               100 * p.per_frame_total.p95);
+  const Json result{{"trace", path},
+                    {"gpu", trace.header.gpu},
+                    {"trace_date", trace.header.date},
+                    {"fit_frames", frames},
+                    {"heldout_frames", heldout},
+                    {"subsample", subsample},
+                    {"relative", coefficients_json(c.relative)},
+                    {"relative_fit_error", error_json(c.fit_error)},
+                    {"relative_heldout_error", error_json(c.heldout_error)},
+                    {"absolute", coefficients_json(c.absolute)},
+                    {"absolute_fit_error", error_json(c.absolute_fit_error)},
+                    {"absolute_heldout_error", error_json(c.absolute_heldout_error)},
+                    {"previous_frame_per_job", error_json(p.per_job)},
+                    {"previous_frame_total", error_json(p.per_frame_total)}};
+  if (vm.count("out") != 0) {
+    std::ofstream out(vm["out"].as<std::string>());
+    out << result.dump(2) << "\n";
+    if (!out) throw InputError("--out: cannot write " + vm["out"].as<std::string>());
+  }
+  if (vm.count("json") != 0) print_json(result);
+  return 0;
+}
+
+}  // namespace brickyard

@@ -1,0 +1,120 @@
+// brickyard trace: measure per-job render costs along the camera path (GPU; or the CPU reference, for tests).
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "core/trace.hpp"
+#include "experiments/cli.hpp"
+#include "experiments/commands.hpp"
+#include "experiments/gpu_scene_options.hpp"
+#include "gpu/device_info.hpp"
+#include "gpu/trace_capture.hpp"
+
+namespace brickyard {
+
+int cmd_trace(int argc, char** argv) {
+  po::options_description options("options");
+  add_gpu_scene_options(options);
+  const SplitLimits limits;
+  options.add_options()
+      ("out", po::value<std::string>()->required(), "the trace file to write")
+      ("force", "overwrite an existing --out")
+      ("max-depth", po::value<std::int64_t>()->default_value(3), "K: time every box reachable within K splits")
+      ("min-edge", po::value<std::int64_t>()->default_value(limits.min_edge),
+       "a box is split only if both halves keep at least this many voxels on the split axis")
+      ("warmup", po::value<std::int64_t>()->default_value(3), "untimed renders of frame 0 before timing")
+      ("encoding", po::value<std::string>()->default_value("float16"), "cost encoding: float16 or float32")
+      ("json", "print a summary as one JSON document on stdout");
+  const CommandSpec spec{"trace", "--out FILE [--frames N] [--brick-size S] [--max-depth K] [scene options]",
+                         "Walks the camera path of Sec. 6 and, in every frame, times every job box the split rule can "
+                         "produce within K levels (all tie orders, the whole bricks included) with CUDA events "
+                         "after a warm-up, and writes the trace (format: data/README.md)."};
+  po::variables_map vm;
+  if (!parse_command_line(spec, options, nullptr, argc, argv, vm)) return 0;
+  const GpuScene scene = read_gpu_scene(vm, "brickyard trace");
+  const std::string out = vm["out"].as<std::string>();
+  if (std::filesystem::exists(out) && vm.count("force") == 0) {
+    throw InputError("--out: " + out + " exists (add --force to overwrite it)");
+  }
+  const std::string encoding = vm["encoding"].as<std::string>();
+  if (encoding != "float16" && encoding != "float32") {
+    throw InputError("--encoding: expected float16 or float32, got '" + encoding + "'");
+  }
+
+  gpu::CaptureParams params;
+  TraceHeader& h = params.header;
+  const gpu::DeviceInfo dev = gpu::query_device();
+  h.gpu = scene.use_gpu ? dev.name : "cpu reference raycaster (host clock; not GPU times)";
+  h.driver = scene.use_gpu ? dev.driver_version : "-";
+  h.cuda = scene.use_gpu ? dev.runtime_version : "-";
+  h.date = gpu::utc_now();
+  h.command = command_line("trace", argc, argv);
+  h.volume_source = scene.volume_source();
+  h.transfer_function = gpu::describe(scene.render.tf);
+  params.warmup_frames = static_cast<int>(option_int(vm, "warmup", 0, 1000));
+  char renderer[256];
+  std::snprintf(renderer, sizeof renderer,
+                "%s; voxels %s; ert %g; unroll %d; jobs timed round robin over bricks, one CUDA event between "
+                "consecutive jobs, batch held until queued; warm-up %d renders of frame 0",
+                scene.use_gpu ? "cuda raycaster" : "cpu reference", std::string(gpu::to_string(scene.voxel_type)).c_str(),
+                scene.render.ert_opacity, scene.unroll, params.warmup_frames);
+  h.renderer = renderer;
+  h.volume = scene.volume;
+  h.voxel_bytes = gpu::voxel_bytes(scene.voxel_type);
+  h.brick_size = scene.brick_size;
+  h.image_width = scene.image_width;
+  h.image_height = scene.image_height;
+  h.fov_y_deg = scene.fov_y_deg;
+  h.step = scene.render.step;
+  h.camera = scene.camera;
+  h.max_depth = static_cast<int>(option_int(vm, "max-depth", 0, 16));
+  h.limits.max_depth = h.max_depth;
+  h.limits.min_edge = option_int(vm, "min-edge", 1, 1 << 20);
+
+  const auto start = std::chrono::steady_clock::now();
+  double last_report = -1e9;
+  params.progress = [&](int done, int total) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (done == total || s - last_report >= 5.0) {
+      last_report = s;
+      std::fprintf(stderr, "brickyard trace: frame %d/%d, %.0f s, about %.0f s left\n", done, total, s,
+                   s / done * (total - done));
+    }
+  };
+  SceneRaycaster rc = make_scene_raycaster(scene);
+  Trace trace;
+  if (rc.gpu) {
+    gpu::GpuJobTimer timer(*rc.gpu);
+    trace = gpu::capture_trace(params, timer);
+  } else {
+    gpu::CpuJobTimer timer(*rc.cpu, scene.render);
+    trace = gpu::capture_trace(params, timer);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_trace(out, trace, encoding == "float16" ? CostEncoding::float16 : CostEncoding::float32);
+  const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(out));
+  double root_sum = 0;
+  for (std::int32_t f = 0; f < trace.frames; ++f) {
+    for (std::size_t b = 0; b + 1 < trace.brick_offset.size(); ++b) {
+      root_sum += trace.cost(f, static_cast<std::size_t>(trace.brick_offset[b]));
+    }
+  }
+  std::fprintf(stderr,
+               "brickyard trace: %s: %d frames x %zu boxes (%zu bricks, K = %d), %.2f MB, %.1f s; mean frame of "
+               "whole bricks %.3f ms\n",
+               out.c_str(), trace.frames, trace.boxes.size(), trace.brick_offset.size() - 1, h.max_depth,
+               static_cast<double>(bytes) / 1e6, seconds, root_sum / trace.frames);
+  if (vm.count("json") != 0) {
+    print_json(Json{{"trace", out},
+                    {"frames", trace.frames},
+                    {"boxes", trace.boxes.size()},
+                    {"bytes", bytes},
+                    {"seconds", seconds},
+                    {"mean_whole_brick_frame_ms", root_sum / trace.frames},
+                    {"gpu", h.gpu}});
+  }
+  return 0;
+}
+
+}  // namespace brickyard

@@ -1,0 +1,42 @@
+#pragma once
+// Fitting the analytic cost model (core/cost_model.hpp: cost = α·samples + β·rays + γ) to a measured trace, and how
+// well the previous frame predicts the next (the paper's Fig. 8).
+#include <cstdint>
+
+#include "core/cost_model.hpp"
+#include "core/trace.hpp"
+
+namespace brickyard::gpu {
+
+// Relative errors |predicted − measured| / measured over (frame, box) pairs.
+struct ErrorStats {
+  double median{0}, p95{0}, mean{0};
+  std::int64_t count{0};
+};
+
+struct Calibration {
+  // Minimises the summed squared RELATIVE error (every job counts alike, as the scheduler compares jobs), with
+  // α, β, γ ≥ 0 (the best of the non-negative least-squares fits on every subset of the three).
+  CostCoefficients relative;
+  // Ordinary least squares of the absolute error (dominated by the large jobs), also with α, β, γ ≥ 0.
+  CostCoefficients absolute;
+  int fit_frames{0}, heldout_frames{0}, subsample{0};
+  ErrorStats fit_error, heldout_error;                    // of `relative`
+  ErrorStats absolute_fit_error, absolute_heldout_error;  // of `absolute`
+};
+
+// Fits on frames [0, fit_frames) and reports the error there and on the next heldout_frames frames, with the model's
+// rays and samples from trace_boxes(camera of the frame, box, header.step, subsample). The cameras are the trace's
+// recorded poses (or the camera path its header describes, when it recorded none). Throws std::invalid_argument for
+// fit_frames < 1, or more frames than the trace has.
+Calibration calibrate(const Trace& trace, int fit_frames, int heldout_frames, int subsample);
+
+// The previous frame's measured cost of the same box as the estimate of this frame's, over all frames ≥ 1: per job,
+// and for the frame's total over the whole bricks.
+struct PredictionStats {
+  ErrorStats per_job;
+  ErrorStats per_frame_total;
+};
+PredictionStats previous_frame_prediction(const Trace& trace);
+
+}  // namespace brickyard::gpu

@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Runs on the GPU machine (see data/README.md): builds with CUDA for Hopper, runs the GPU tests, the speed benchmark
+# and trace captures, and copies results into $OUT. Usage:
+#   bash gpu/device-run.sh quick           build, GPU tests, speed, a 50-frame trace of each brick size
+#   bash gpu/device-run.sh full [FRAMES]   build, speed, the full traces (default 5000 frames) of both brick sizes
+set -uo pipefail
+mode="${1:-quick}"
+frames="${2:-5000}"
+out="${OUT:-/tmp/brickyard-out}"
+mkdir -p "$out"
+log="$out/log.txt"
+exec > >(tee -a "$log") 2>&1
+echo "== $(date -u +%FT%TZ) $(hostname) mode=$mode frames=$frames"
+nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv,noheader || true
+nvcc --version | tail -1
+t0=$(date +%s)
+cmake -S . -B build-gpu -DCMAKE_CUDA_ARCHITECTURES=90 -DBRICKYARD_BENCH=OFF -DCMAKE_BUILD_TYPE=Release > "$out/cmake.txt" 2>&1 \
+  || { tail -30 "$out/cmake.txt"; exit 1; }
+cmake --build build-gpu -j16 > "$out/build.txt" 2>&1 || { grep -E "error|Error" "$out/build.txt" | head -30; }
+echo "build: $(( $(date +%s) - t0 )) s"
+
+if [ "$mode" = quick ]; then
+  ./build-gpu/tests/brickyard_gpu_tests 2>&1 | tail -25
+  ./build-gpu/tests/brickyard_core_tests --gtest_filter='Trace*:Reachable*' 2>&1 | tail -3
+fi
+
+./build-gpu/brickyard_gpu_speed > "$out/speed.json" 2> "$out/speed.txt"; cat "$out/speed.txt"
+unroll=$(python3 -c "import json;print(json.load(open('$out/speed.json'))['best_unroll'])" 2>/dev/null || echo 4)
+
+if [ ! -x ./build-gpu/brickyard ]; then
+  # The full executable needs every branch's code; the GPU commands alone link from the libraries.
+  echo "brickyard did not link: building a driver for trace/render-frame/calibrate only"
+  cat > build-gpu/gpu_driver.cpp <<'CPP'
+#include <iostream>
+#include <string>
+#include "experiments/commands.hpp"
+int main(int argc, char** argv) {
+  if (argc < 2) return 2;
+  const std::string c = argv[1];
+  try {
+    if (c == "trace") return brickyard::cmd_trace(argc - 1, argv + 1);
+    if (c == "render-frame") return brickyard::cmd_render_frame(argc - 1, argv + 1);
+    if (c == "calibrate") return brickyard::cmd_calibrate(argc - 1, argv + 1);
+  } catch (const brickyard::InputError& e) { std::cerr << e.what() << "\n"; return 2; }
+  catch (const std::exception& e) { std::cerr << "brickyard: " << e.what() << "\n"; return 1; }
+  return 2;
+}
+CPP
+  cmake --build build-gpu -j16 --target brickyard_experiments brickyard_gpu brickyard_core > /dev/null 2>&1
+  nvcc -std=c++20 -O2 -I. build-gpu/gpu_driver.cpp build-gpu/experiments/libbrickyard_experiments.a \
+    build-gpu/gpu/libbrickyard_gpu.a build-gpu/core/libbrickyard_core.a -lboost_program_options \
+    -o build-gpu/brickyard || { echo "no brickyard executable: no traces"; exit 1; }
+fi
+[ "$mode" = quick ] && frames=50
+for bs in 352 256; do
+  t1=$(date +%s)
+  ./build-gpu/brickyard trace --volume 1024 --voxel-type uint16 --source shells --brick-size "$bs" --image 1024 \
+    --frames "$frames" --max-depth 3 --unroll "$unroll" --out "$out/trace-$bs.bytrace" --force --backend gpu \
+    2> "$out/trace-$bs.txt"
+  tail -2 "$out/trace-$bs.txt"
+  echo "trace $bs: $(( $(date +%s) - t1 )) s"
+done
+./build-gpu/brickyard render-frame --brick-size 352 --frame 0 --unroll "$unroll" --out "$out/frame0.png" 2>&1 | tail -1
+# The files that come back: at most 16 MB each, so a large trace travels in parts (cat them together here).
+for f in "$out"/trace-*.bytrace; do
+  if [ "$(stat -c %s "$f")" -gt 15000000 ]; then split -b 15000000 -d "$f" "$f.part"; rm "$f"; fi
+done
+echo "== done in $(( $(date +%s) - t0 )) s"; ls -la "$out"

@@ -1,0 +1,267 @@
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/job_tree.hpp"
+#include "core/rng.hpp"
+#include "core/trace.hpp"
+
+namespace brickyard {
+namespace {
+
+std::string temp_path(const std::string& name) { return (std::filesystem::temp_directory_path() / name).string(); }
+
+Trace small_trace(int frames = 5) {
+  Trace t;
+  TraceHeader& h = t.header;
+  h.gpu = "Test GPU";
+  h.driver = "1.0";
+  h.cuda = "13.0";
+  h.date = "2026-12-13T00:00:00Z";
+  h.command = "brickyard trace --out 'a b'\nsecond line \\ backslash";
+  h.volume_source = "synthetic:shells seed=1";
+  h.transfer_function = "ct";
+  h.renderer = "test";
+  h.volume = {40, 40, 30};
+  h.brick_size = 20;
+  h.image_width = 64;
+  h.image_height = 48;
+  h.fov_y_deg = 30.5;
+  h.step = 0.7;
+  h.camera.frames = frames;
+  h.camera.seed = 9;
+  h.camera.volume = h.volume;
+  h.max_depth = 2;
+  h.limits.max_depth = 2;
+  const BrickGrid grid(h.volume, h.brick_size);
+  t.brick_offset.push_back(0);
+  for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
+    for (const JobBox& j : reachable_boxes(grid, BrickId(b), h.max_depth, h.limits)) t.boxes.push_back(j);
+    t.brick_offset.push_back(static_cast<std::int32_t>(t.boxes.size()));
+  }
+  t.frames = frames;
+  Rng rng(3);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(frames) * t.boxes.size(); ++i) {
+    t.cost_ms.push_back(static_cast<float>(rng.uniform(0.001, 40.0)));
+  }
+  for (int f = 0; f < frames; ++f) t.poses.push_back({{-10.0 - f, 3, 4}, {20, 20.5, 15}});
+  return t;
+}
+
+TEST(Trace, RoundTripsExactlyWithFloat32Costs) {
+  const Trace t = small_trace();
+  const std::string p = temp_path("brickyard_trace_f32.bytrace");
+  write_trace(p, t);
+  const Trace r = read_trace(p);
+  EXPECT_EQ(r.header.command, t.header.command);
+  EXPECT_EQ(r.header.gpu, t.header.gpu);
+  EXPECT_EQ(r.header.volume, t.header.volume);
+  EXPECT_EQ(r.header.image_height, 48);
+  EXPECT_EQ(r.header.fov_y_deg, 30.5);
+  EXPECT_EQ(r.header.step, 0.7);
+  EXPECT_EQ(r.header.camera.seed, 9u);
+  EXPECT_EQ(r.header.camera.max_step, t.header.camera.max_step);
+  EXPECT_EQ(r.header.max_depth, 2);
+  EXPECT_EQ(r.boxes, t.boxes);
+  EXPECT_EQ(r.brick_offset, t.brick_offset);
+  EXPECT_EQ(r.cost_ms, t.cost_ms);
+  EXPECT_EQ(r.poses, t.poses);
+  EXPECT_EQ(r.frames, t.frames);
+  std::filesystem::remove(p);
+}
+
+TEST(Trace, Float16CostsHalveTheSizeAndRoundWithinTwoToTheMinusEleven) {
+  const Trace t = small_trace();
+  const std::string p32 = temp_path("brickyard_trace_a.bytrace"), p16 = temp_path("brickyard_trace_b.bytrace");
+  write_trace(p32, t, CostEncoding::float32);
+  write_trace(p16, t, CostEncoding::float16);
+  const auto costs_bytes = static_cast<std::uintmax_t>(t.cost_ms.size());
+  EXPECT_EQ(std::filesystem::file_size(p32) - std::filesystem::file_size(p16), 2 * costs_bytes);
+  const Trace r = read_trace(p16);
+  for (std::size_t i = 0; i < t.cost_ms.size(); ++i) {
+    ASSERT_NEAR(r.cost_ms[i], t.cost_ms[i], t.cost_ms[i] * (1.0 / 2048) + 1e-7) << i;
+  }
+  std::filesystem::remove(p32);
+  std::filesystem::remove(p16);
+}
+
+TEST(Trace, ATruncatedFileIsRefusedWithAClearError) {
+  const Trace t = small_trace();
+  const std::string p = temp_path("brickyard_trace_trunc.bytrace");
+  write_trace(p, t, CostEncoding::float16);
+  const auto full = std::filesystem::file_size(p);
+  for (const std::uintmax_t keep : {full - 1, full / 2, std::uintmax_t{41}, std::uintmax_t{12}, std::uintmax_t{0}}) {
+    write_trace(p, t, CostEncoding::float16);
+    std::filesystem::resize_file(p, keep);
+    try {
+      read_trace(p);
+      FAIL() << "a trace cut to " << keep << " bytes was accepted";
+    } catch (const TraceError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind(p + ": ", 0), 0u) << m;
+      EXPECT_NE(m.find("truncated"), std::string::npos) << m;
+    }
+  }
+  std::filesystem::remove(p);
+}
+
+TEST(Trace, ACorruptedByteAnywhereIsRefused) {
+  const Trace t = small_trace();
+  const std::string p = temp_path("brickyard_trace_corrupt.bytrace");
+  write_trace(p, t, CostEncoding::float16);
+  const auto size = static_cast<std::streamoff>(std::filesystem::file_size(p));
+  for (const std::streamoff at : {std::streamoff{0}, std::streamoff{9}, std::streamoff{45}, size / 2, size - 1}) {
+    write_trace(p, t, CostEncoding::float16);
+    {
+      std::fstream f(p, std::ios::binary | std::ios::in | std::ios::out);
+      f.seekg(at);
+      char c = 0;
+      f.get(c);
+      f.seekp(at);
+      f.put(static_cast<char>(c ^ 0x5A));
+    }
+    EXPECT_THROW(read_trace(p), TraceError) << "byte " << at;
+  }
+  std::filesystem::remove(p);
+  EXPECT_THROW(read_trace(temp_path("brickyard_no_such_trace.bytrace")), TraceError);
+}
+
+TEST(Trace, WriterRefusesInconsistentTraces) {
+  Trace t = small_trace();
+  t.cost_ms.pop_back();
+  EXPECT_THROW(write_trace(temp_path("x.bytrace"), t), TraceError);
+  t = small_trace();
+  t.cost_ms[3] = -1.0f;
+  EXPECT_THROW(write_trace(temp_path("x.bytrace"), t), TraceError);
+  t = small_trace();
+  t.cost_ms[3] = 70000.0f;  // beyond float16
+  EXPECT_NO_THROW(write_trace(temp_path("x.bytrace"), t, CostEncoding::float32));
+  EXPECT_THROW(write_trace(temp_path("x.bytrace"), t, CostEncoding::float16), TraceError);
+  t = small_trace();
+  std::swap(t.boxes[1], t.boxes[2]);
+  EXPECT_THROW(write_trace(temp_path("x.bytrace"), t), TraceError);
+  std::filesystem::remove(temp_path("x.bytrace"));
+}
+
+TEST(Trace, FindsEveryBoxAtItsIndexAndNothingElse) {
+  const Trace t = small_trace();
+  for (std::size_t i = 0; i < t.boxes.size(); ++i) ASSERT_EQ(t.find(t.boxes[i]), i);
+  EXPECT_FALSE(t.find(JobBox{BrickId(0), {3, 0, 0}, {0, 0, 0}}).has_value());  // deeper than K
+  EXPECT_FALSE(t.find(JobBox{BrickId(99), {0, 0, 0}, {0, 0, 0}}).has_value());
+}
+
+TEST(ReachableBoxes, ACubeBrickReaches27BoxesWithinThreeLevels) {
+  const BrickGrid grid({704, 704, 704}, 352);
+  const std::vector<JobBox> boxes = reachable_boxes(grid, BrickId(0), 3, SplitLimits{});
+  std::array<int, 4> per_depth{};
+  for (const JobBox& b : boxes) ++per_depth[static_cast<std::size_t>(b.depth())];
+  // 1 root; 3 axes × 2 halves; then the two remaining tied axes: levels (1,1,0) and permutations × 4; (1,1,1) × 8.
+  EXPECT_EQ(per_depth, (std::array<int, 4>{1, 6, 12, 8}));
+  EXPECT_EQ(boxes.front(), (JobBox{BrickId(0), {0, 0, 0}, {0, 0, 0}}));
+  for (std::size_t i = 1; i < boxes.size(); ++i) EXPECT_TRUE(trace_box_less(boxes[i - 1], boxes[i]));
+}
+
+TEST(ReachableBoxes, AFlatEdgeBrickHasFewerTiesAndFewerBoxes) {
+  // 1024 = 352 + 352 + 320: brick (0, 0, 2) is 352 × 352 × 320. x and y tie at depth 0 (4 boxes), then the other
+  // one of them (4 boxes at levels (1,1,0)), then z (8 boxes).
+  const BrickGrid grid({1024, 1024, 1024}, 352);
+  const BrickId b = grid.id({0, 0, 2});
+  EXPECT_EQ(reachable_boxes(grid, b, 3, SplitLimits{}).size(), 17u);
+  EXPECT_EQ(reachable_boxes(grid, b, 0, SplitLimits{}).size(), 1u);
+  // A min edge of 100 stops the 176 → 88 halving: only depth ≤ 2 boxes remain, and z's 320 → 160 split.
+  SplitLimits coarse;
+  coarse.min_edge = 100;
+  for (const JobBox& j : reachable_boxes(grid, b, 6, coarse)) {
+    const VoxelBox v = job_voxels(grid, j);
+    for (int a = 0; a < 3; ++a) EXPECT_GE(v.extent(a), 100);
+  }
+}
+
+TEST(ReachableBoxes, ContainsEveryLeafTheJobForestProducesUnderAnyViewSequence) {
+  const BrickGrid grid({100, 90, 64}, 50);  // bricks 50×50×50, 50×40×50, 50×50×14, ...: ties and odd halves
+  SplitLimits limits;
+  limits.max_depth = 4;
+  limits.min_edge = 4;
+  std::set<std::tuple<int, int, int, int, unsigned, unsigned, unsigned>> reachable;
+  for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
+    for (const JobBox& j : reachable_boxes(grid, BrickId(b), 4, limits)) {
+      reachable.insert({j.brick.value(), j.level[0], j.level[1], j.level[2], j.index[0], j.index[1], j.index[2]});
+    }
+  }
+  JobForest forest(grid, 1.0);
+  Rng rng(17);
+  std::size_t seen = 0;
+  for (int frame = 0; frame < 300; ++frame) {
+    const Vec3 view{rng.normal(), rng.normal(), rng.normal()};
+    std::vector<double> est;
+    for (std::size_t i = 0; i < forest.job_count(); ++i) est.push_back(rng.uniform(0.0, 4.0));
+    forest.set_estimates(est);
+    forest.update(rng.uniform(0.05, 2.0), view, limits);
+    for (const Job& j : forest.jobs()) {
+      ++seen;
+      ASSERT_TRUE(reachable.contains({j.box.brick.value(), j.box.level[0], j.box.level[1], j.box.level[2],
+                                      j.box.index[0], j.box.index[1], j.box.index[2]}));
+    }
+  }
+  EXPECT_GT(seen, 3000u);
+}
+
+TEST(Crc32, MatchesTheStandardCheckValue) {
+  const std::string s = "123456789";
+  EXPECT_EQ(crc32(std::span(reinterpret_cast<const std::uint8_t*>(s.data()), s.size())), 0xCBF43926u);
+}
+
+TEST(Float16, ConvertsExactValuesAndRoundsToNearestEven) {
+  EXPECT_EQ(float_to_half(1.0f), 0x3C00);
+  EXPECT_EQ(float_to_half(65504.0f), 0x7BFF);
+  EXPECT_EQ(float_to_half(65520.0f), 0x7C00);       // rounds up to infinity
+  EXPECT_EQ(float_to_half(std::ldexp(1.0f, -24)), 0x0001);  // smallest subnormal
+  EXPECT_EQ(float_to_half(std::ldexp(1.0f, -26)), 0x0000);
+  EXPECT_EQ(float_to_half(1.0f + std::ldexp(1.0f, -11)), 0x3C00);  // halfway: to even
+  EXPECT_EQ(float_to_half(1.0f + 3 * std::ldexp(1.0f, -11)), 0x3C02);
+  EXPECT_EQ(float_to_half(-2.0f), 0xC000);
+  for (std::uint32_t h = 0; h < 0x7C00; ++h) {
+    ASSERT_EQ(float_to_half(half_to_float(static_cast<std::uint16_t>(h))), h);
+  }
+}
+
+TEST(TracePythonReader, ReadsTheSameNumbersWithNumpy) {
+  if (std::system("/usr/bin/python3 -c 'import numpy' > /dev/null 2>&1") != 0) GTEST_SKIP() << "no python3 with numpy";
+  const Trace t = small_trace(3);
+  const std::string p = temp_path("brickyard_trace_py.bytrace"), out = temp_path("brickyard_trace_py.txt");
+  write_trace(p, t, CostEncoding::float16);
+  const std::string cmd = std::string("/usr/bin/python3 ") + BRICKYARD_SOURCE_DIR + "/data/read_trace.py " + p + " > " + out;
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream f(out);
+  std::map<std::string, std::string> kv;
+  for (std::string line; std::getline(f, line);) {
+    const auto eq = line.find('=');
+    if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  const Trace r = read_trace(p);
+  double sum = 0;
+  for (const float c : r.cost_ms) sum += c;
+  EXPECT_EQ(kv["frames"], "3");
+  EXPECT_EQ(kv["boxes"], std::to_string(t.boxes.size()));
+  EXPECT_EQ(kv["bricks"], std::to_string(t.brick_offset.size() - 1));
+  EXPECT_NEAR(std::stod(kv["cost_sum"]), sum, 1e-6 * sum);
+  EXPECT_EQ(kv["last_box"], std::to_string(t.boxes.back().brick.value()) + " " +
+                                std::to_string(t.boxes.back().level[0]) + "," + std::to_string(t.boxes.back().level[1]) +
+                                "," + std::to_string(t.boxes.back().level[2]));
+  EXPECT_EQ(kv["brick_size"], "20");
+  EXPECT_EQ(kv["eye0"], "-10.0,3.0,4.0");
+  std::filesystem::remove(p);
+  std::filesystem::remove(out);
+}
+
+}  // namespace
+}  // namespace brickyard

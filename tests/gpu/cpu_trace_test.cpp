@@ -1,0 +1,64 @@
+// Trace capture with the CPU reference timer: the whole pipeline (layout, path, timing, writing) without a GPU.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "gpu/trace_capture.hpp"
+
+namespace brickyard::gpu {
+namespace {
+
+TEST(TraceLayout, TimesEveryBoxOnceRoundRobinOverTheBricks) {
+  const BrickGrid grid({60, 60, 40}, 20);
+  const TraceLayout l = trace_layout(grid, 3, SplitLimits{});
+  ASSERT_EQ(l.timing_order.size(), l.boxes.size());
+  EXPECT_EQ(std::set<std::size_t>(l.timing_order.begin(), l.timing_order.end()).size(), l.boxes.size());
+  for (std::size_t i = 1; i < l.timing_order.size(); ++i) {
+    EXPECT_NE(l.boxes[l.timing_order[i]].brick, l.boxes[l.timing_order[i - 1]].brick) << i;
+  }
+}
+
+TEST(CaptureTrace, WritesAReadableTraceWithOneCostPerFrameAndBox) {
+  const Extent3 vol{24, 24, 24};
+  const HostVolume v = generate_volume({ProceduralKind::shells, 1}, vol, VoxelType::uint8);
+  const BrickGrid grid(vol, 12);
+  const CpuRaycaster rc(v, grid);
+  CaptureParams p;
+  p.header.gpu = "cpu";
+  p.header.volume = vol;
+  p.header.voxel_bytes = 1;
+  p.header.brick_size = 12;
+  p.header.image_width = 24;
+  p.header.image_height = 16;
+  p.header.fov_y_deg = 40;
+  p.header.step = 1.0;
+  p.header.camera.frames = 3;
+  p.header.max_depth = 2;
+  p.header.limits.max_depth = 2;
+  p.header.limits.min_edge = 2;  // 12 → 6 → 3
+  p.warmup_frames = 0;
+  int calls = 0;
+  p.progress = [&calls](int done, int total) {
+    ++calls;
+    EXPECT_EQ(total, 3);
+    EXPECT_EQ(done, calls);
+  };
+  RenderSettings s;
+  CpuJobTimer timer(rc, s);
+  const Trace t = capture_trace(p, timer);
+  EXPECT_EQ(calls, 3);
+  EXPECT_EQ(t.frames, 3);
+  EXPECT_EQ(t.boxes.size(), 8u * 1 + 8u * 6 + 8u * 12);  // 8 cube bricks, depth ≤ 2
+  EXPECT_EQ(t.poses.size(), 3u);
+  const std::string path = (std::filesystem::temp_directory_path() / "brickyard_cpu_trace.bytrace").string();
+  write_trace(path, t, CostEncoding::float16);
+  const Trace r = read_trace(path);
+  EXPECT_EQ(r.boxes, t.boxes);
+  for (const float c : r.cost_ms) EXPECT_TRUE(std::isfinite(c) && c >= 0);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace brickyard::gpu

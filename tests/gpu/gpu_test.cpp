@@ -1,0 +1,173 @@
+// Tests that need a CUDA device; each skips with the reason where there is none.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/camera.hpp"
+#include "core/job_tree.hpp"
+#include "gpu/cpu_raycaster.hpp"
+#include "gpu/device_info.hpp"
+#include "gpu/raycaster.hpp"
+#include "gpu/trace_capture.hpp"
+
+namespace brickyard::gpu {
+namespace {
+
+#define REQUIRE_GPU()                                                          \
+  do {                                                                         \
+    const DeviceInfo dev = query_device();                                     \
+    if (!dev.available) GTEST_SKIP() << "no CUDA device (" << dev.why_unavailable << ")"; \
+  } while (0)
+
+constexpr Extent3 kVolume{40, 36, 44};
+
+const HostVolume& volume() {
+  static const HostVolume v = generate_volume({ProceduralKind::shells, 2}, kVolume, VoxelType::uint16);
+  return v;
+}
+
+RenderSettings settings() {
+  RenderSettings s;
+  s.step = 0.8;
+  s.tf = make_transfer_function("ct", s.step);
+  return s;
+}
+
+const std::vector<CameraPose>& poses() {
+  static const std::vector<CameraPose> p{{{-40, 15, 60}, {20, 18, 22}}, {{20, 18, -50}, {20, 18, 22}},
+                                         {{85, 70, 10}, {18, 20, 25}}, {{40, 36, 44.5}, {10, 5, 20}}};
+  return p;
+}
+
+class GpuVoxels : public ::testing::TestWithParam<VoxelType> {};
+
+TEST_P(GpuVoxels, TheGpuGeneratorGivesTheCpuGeneratorsBricksBitForBit) {
+  REQUIRE_GPU();
+  const BrickGrid grid(kVolume, 16);
+  for (const ProceduralKind kind : {ProceduralKind::shells, ProceduralKind::marschner_lobb}) {
+    const HostVolume v = generate_volume({kind, 7}, kVolume, GetParam());
+    const Raycaster rc(grid, ProceduralSpec{kind, 7}, GetParam());
+    for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
+      ASSERT_EQ(rc.download_brick(BrickId(b)), extract_brick_bytes(v, grid.voxels(BrickId(b))))
+          << "brick " << b << " of " << to_string(kind);
+    }
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Types, GpuVoxels, ::testing::Values(VoxelType::uint8, VoxelType::uint16, VoxelType::float32),
+                         [](const auto& p) { return std::string(to_string(p.param)); });
+
+TEST(Gpu, ImagesMatchTheCpuReferenceWithinTheBoundOfEightBitTextureWeights) {
+  REQUIRE_GPU();
+  const BrickGrid grid(kVolume, 16);
+  Raycaster rc(grid, volume());
+  rc.set_settings(settings());
+  const CpuRaycaster cpu(volume(), grid);
+  double worst_ratio = 0, worst_error = 0, seen = 0;
+  for (const CameraPose& pose : poses()) {
+    const Camera cam = make_camera(pose, 45.0, 48, 40);
+    const std::vector<JobSpec> jobs = brick_jobs(grid);
+    const std::vector<SubImage> gpu_subs = rc.render_jobs(cam, jobs);
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      std::vector<float> bound;
+      const SubImage want = cpu.render_job(cam, jobs[j], settings(), Precision::single, &bound);
+      ASSERT_EQ(gpu_subs[j].rect, want.rect);
+      for (std::size_t i = 0; i < want.pixels.size(); ++i) {
+        const Pixel& g = gpu_subs[j].pixels[i];
+        const Pixel& c = want.pixels[i];
+        for (const double e : {std::abs(double{g.r} - c.r), std::abs(double{g.g} - c.g), std::abs(double{g.b} - c.b),
+                               std::abs(double{g.a} - c.a)}) {
+          ASSERT_LE(e, bound[i]) << "job " << j << " pixel " << i;
+          worst_error = std::max(worst_error, e);
+          worst_ratio = std::max(worst_ratio, e / bound[i]);
+        }
+        seen += c.a;
+      }
+    }
+  }
+  EXPECT_GT(seen, 50.0);
+  RecordProperty("worst_abs_error", std::to_string(worst_error));
+  RecordProperty("worst_error_over_bound", std::to_string(worst_ratio));
+  std::printf("GPU vs CPU: worst absolute error %.3g, worst error / bound %.3f\n", worst_error, worst_ratio);
+}
+
+TEST(Gpu, TheCompositedFrameMatchesTheCpuFrame) {
+  REQUIRE_GPU();
+  const BrickGrid grid(kVolume, 12);
+  Raycaster rc(grid, volume());
+  rc.set_settings(settings());
+  const CpuRaycaster cpu(volume(), grid);
+  const Camera cam = make_camera(poses()[2], 45.0, 50, 50);
+  const Image g = rc.render_frame(cam, brick_jobs(grid));
+  const Image c = cpu.render_frame(cam, brick_jobs(grid), settings(), Precision::single);
+  double err = 0, mass = 0;
+  for (std::size_t i = 0; i < c.pixels.size(); ++i) {
+    err = std::max(err, std::abs(double{g.pixels[i].a} - c.pixels[i].a));
+    mass += c.pixels[i].a;
+  }
+  EXPECT_GT(mass, 50.0);
+  EXPECT_LT(err, 0.02);  // per-job bounds summed over the bricks a ray crosses stay far below this
+}
+
+TEST(Gpu, TheSamplesOfASplitJobsChildrenSumToTheParentsAndMatchTheCpuCount) {
+  REQUIRE_GPU();
+  const BrickGrid grid(kVolume, 20);
+  Raycaster rc(grid, volume());
+  const CpuRaycaster cpu(volume(), grid);
+  for (const CameraPose& pose : poses()) {
+    const Camera cam = make_camera(pose, 45.0, 64, 48);
+    for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
+      const JobBox root{BrickId(b), {0, 0, 0}, {0, 0, 0}};
+      std::vector<JobSpec> jobs{{BrickId(b), job_voxels(grid, root)}};
+      for (int axis = 0; axis < 3; ++axis) {
+        for (const JobBox& c : split_job(root, axis)) jobs.push_back({BrickId(b), job_voxels(grid, c)});
+      }
+      const std::vector<std::int64_t> n = rc.count_samples(cam, jobs);
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_EQ(n[1 + 2 * axis] + n[2 + 2 * axis], n[0]) << "brick " << b << " axis " << axis;
+      }
+      for (std::size_t j = 0; j < jobs.size(); ++j) EXPECT_EQ(n[j], cpu.count_samples(cam, jobs[j], 1.0));
+    }
+  }
+}
+
+TEST(Gpu, EveryTimingIsFiniteAndPositive) {
+  REQUIRE_GPU();
+  const BrickGrid grid(kVolume, 16);
+  Raycaster rc(grid, ProceduralSpec{ProceduralKind::shells, 1}, VoxelType::uint16);
+  CaptureParams p;
+  p.header.volume = kVolume;
+  p.header.brick_size = 16;
+  p.header.image_width = 64;
+  p.header.image_height = 64;
+  p.header.fov_y_deg = 40;
+  p.header.step = 1.0;
+  p.header.camera.frames = 4;
+  p.header.max_depth = 2;
+  p.header.limits.max_depth = 2;
+  p.warmup_frames = 1;
+  GpuJobTimer timer(rc);
+  const Trace t = capture_trace(p, timer);
+  ASSERT_EQ(t.cost_ms.size(), 4 * t.boxes.size());
+  for (const float ms : t.cost_ms) {
+    ASSERT_TRUE(std::isfinite(ms));
+    ASSERT_GT(ms, 0.0f);
+  }
+}
+
+TEST(Gpu, AFailingCudaCallThrowsNamingTheCallAndTheError) {
+  REQUIRE_GPU();
+  // 16000³ floats (16 TB) cannot be allocated.
+  const BrickGrid grid({16000, 16000, 16000}, 16000);
+  try {
+    Raycaster rc(grid, ProceduralSpec{}, VoxelType::float32);
+    FAIL() << "a 16 TB texture was allocated";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("cudaMalloc3DArray: cudaError", 0), 0u) << m;
+  }
+}
+
+}  // namespace
+}  // namespace brickyard::gpu
