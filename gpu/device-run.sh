@@ -14,8 +14,35 @@ echo "== $(date -u +%FT%TZ) $(hostname) mode=$mode frames=$frames"
 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv,noheader || true
 nvcc --version | tail -1
 t0=$(date +%s)
-cmake -S . -B build-gpu -DCMAKE_CUDA_ARCHITECTURES=90 -DBRICKYARD_BENCH=OFF -DCMAKE_BUILD_TYPE=Release > "$out/cmake.txt" 2>&1 \
-  || { tail -30 "$out/cmake.txt"; exit 1; }
+extra=()
+# The GPU image has Boost's headers but not the compiled Boost.Program_options. When the caller carried its sources
+# (.boost-po-src, from Debian's boost source package), build it and point CMake at a small package config for it.
+if [ ! -e /usr/lib/x86_64-linux-gnu/libboost_program_options.so ] && [ -d .boost-po-src ]; then
+  shim="$PWD/build-gpu/boost-po"
+  mkdir -p "$shim/obj"
+  for f in .boost-po-src/*.cpp; do
+    g++ -O2 -std=c++17 -fPIC -DBOOST_ALL_NO_LIB -c "$f" -o "$shim/obj/$(basename "$f" .cpp).o" &
+  done
+  wait
+  ar rcs "$shim/libboost_program_options.a" "$shim"/obj/*.o
+  ver=$(sed -n 's/#define BOOST_LIB_VERSION "\(.*\)"/\1/p' /usr/include/boost/version.hpp | tr _ .)
+  [ "$(echo "$ver" | tr -cd . | wc -c)" = 1 ] && ver="$ver.0"
+  cat > "$shim/boost_program_options-config.cmake" <<CMAKE
+if(NOT TARGET Boost::program_options)
+  add_library(Boost::program_options STATIC IMPORTED)
+  set_target_properties(Boost::program_options PROPERTIES IMPORTED_LOCATION "$shim/libboost_program_options.a")
+endif()
+CMAKE
+  cat > "$shim/boost_program_options-config-version.cmake" <<CMAKE
+set(PACKAGE_VERSION "$ver")
+set(PACKAGE_VERSION_EXACT TRUE)
+set(PACKAGE_VERSION_COMPATIBLE TRUE)
+CMAKE
+  extra+=("-Dboost_program_options_DIR=$shim")
+  echo "built Boost.Program_options $ver from the carried sources"
+fi
+cmake -S . -B build-gpu -DCMAKE_CUDA_ARCHITECTURES=90 -DBRICKYARD_BENCH=OFF -DCMAKE_BUILD_TYPE=Release "${extra[@]}" \
+  > "$out/cmake.txt" 2>&1 || { tail -30 "$out/cmake.txt"; exit 1; }
 cmake --build build-gpu -j16 > "$out/build.txt" 2>&1 || { grep -E "error|Error" "$out/build.txt" | head -30; }
 echo "build: $(( $(date +%s) - t0 )) s"
 
