@@ -24,6 +24,8 @@ int cmd_trace(int argc, char** argv) {
       ("min-edge", po::value<std::int64_t>()->default_value(limits.min_edge),
        "a box is split only if both halves keep at least this many voxels on the split axis")
       ("warmup", po::value<std::int64_t>()->default_value(3), "untimed renders of frame 0 before timing")
+      ("time-limit", po::value<double>()->default_value(0.0),
+       "stop after this many seconds and keep the frames measured so far (0: no limit)")
       ("encoding", po::value<std::string>()->default_value("float16"), "cost encoding: float16 or float32")
       ("json", "print a summary as one JSON document on stdout");
   const CommandSpec spec{"trace", "--out FILE [--frames N] [--brick-size S] [--max-depth K] [scene options]",
@@ -53,6 +55,7 @@ int cmd_trace(int argc, char** argv) {
   h.volume_source = scene.volume_source();
   h.transfer_function = gpu::describe(scene.render.tf);
   params.warmup_frames = static_cast<int>(option_int(vm, "warmup", 0, 1000));
+  params.time_limit_s = option_number(vm, "time-limit", 0.0, false);
   char renderer[256];
   std::snprintf(renderer, sizeof renderer,
                 "%s; voxels %s; ert %g; unroll %d; jobs timed round robin over bricks, one CUDA event between "

@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
 # Runs on the GPU machine (see data/README.md): builds with CUDA for Hopper, runs the GPU tests, the speed benchmark
 # and trace captures, and copies results into $OUT. Usage:
-#   bash gpu/device-run.sh quick           build, GPU tests, speed, a 50-frame trace of each brick size
-#   bash gpu/device-run.sh full [FRAMES]   build, speed, the full traces (default 5000 frames) of both brick sizes
+#   bash gpu/device-run.sh [FRAMES] [LIMIT352] [LIMIT256]
+# builds, runs the GPU tests and the speed benchmark, then captures the traces of 352^3 and 256^3 bricks along the
+# first FRAMES frames (default 5000) of the camera path, each stopping after LIMIT seconds (default 150 and 200)
+# with the frames done, so that everything fits one 10-minute call.
 set -uo pipefail
-mode="${1:-quick}"
-frames="${2:-5000}"
+
+frames="${1:-5000}"
+limit352="${2:-150}"
+limit256="${3:-200}"
 out="${OUT:-/tmp/brickyard-out}"
 mkdir -p "$out"
 log="$out/log.txt"
 exec > >(tee -a "$log") 2>&1
-echo "== $(date -u +%FT%TZ) $(hostname) mode=$mode frames=$frames"
+echo "== $(date -u +%FT%TZ) $(hostname) frames=$frames"
 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv,noheader || true
 nvcc --version | tail -1
 t0=$(date +%s)
@@ -46,10 +50,8 @@ cmake -S . -B build-gpu -DCMAKE_CUDA_ARCHITECTURES=90 -DBRICKYARD_BENCH=OFF -DCM
 cmake --build build-gpu -j16 > "$out/build.txt" 2>&1 || { grep -E "error|Error" "$out/build.txt" | head -30; }
 echo "build: $(( $(date +%s) - t0 )) s"
 
-if [ "$mode" = quick ]; then
-  ./build-gpu/tests/brickyard_gpu_tests 2>&1 | tail -25
-  ./build-gpu/tests/brickyard_core_tests --gtest_filter='Trace*:Reachable*' 2>&1 | tail -3
-fi
+./build-gpu/tests/brickyard_gpu_tests > "$out/gpu_tests.txt" 2>&1; echo "gpu tests rc=$?"
+grep -E "^\[  (PASSED|FAILED|SKIPPED) |GPU vs CPU|Failure" "$out/gpu_tests.txt" | head -20
 
 ./build-gpu/brickyard_gpu_speed > "$out/speed.json" 2> "$out/speed.txt"; cat "$out/speed.txt"
 unroll=$(python3 -c "import json;print(json.load(open('$out/speed.json'))['best_unroll'])" 2>/dev/null || echo 4)
@@ -78,12 +80,12 @@ CPP
     build-gpu/gpu/libbrickyard_gpu.a build-gpu/core/libbrickyard_core.a -lboost_program_options \
     -o build-gpu/brickyard || { echo "no brickyard executable: no traces"; exit 1; }
 fi
-[ "$mode" = quick ] && frames=50
 for bs in 352 256; do
   t1=$(date +%s)
+  limit=$limit352; [ "$bs" = 256 ] && limit=$limit256
   ./build-gpu/brickyard trace --volume 1024 --voxel-type uint16 --source shells --brick-size "$bs" --image 1024 \
-    --frames "$frames" --max-depth 3 --unroll "$unroll" --out "$out/trace-$bs.bytrace" --force --backend gpu \
-    2> "$out/trace-$bs.txt"
+    --frames "$frames" --max-depth 3 --unroll "$unroll" --time-limit "$limit" --out "$out/trace-$bs.bytrace" --force \
+    --backend gpu 2> "$out/trace-$bs.txt"
   tail -2 "$out/trace-$bs.txt"
   echo "trace $bs: $(( $(date +%s) - t1 )) s"
 done

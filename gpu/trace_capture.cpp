@@ -61,7 +61,16 @@ Trace capture_trace(const CaptureParams& params, JobTimer& timer) {
   for (int w = 0; w < params.warmup_frames; ++w) {
     timer.time(make_camera(trace.poses[0], h.fov_y_deg, h.image_width, h.image_height), jobs, ms);
   }
+  const auto start = std::chrono::steady_clock::now();
   for (std::int32_t f = 0; f < trace.frames; ++f) {
+    if (params.time_limit_s > 0 && f > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > params.time_limit_s) {
+      trace.frames = f;
+      trace.header.camera.frames = f;
+      trace.poses.resize(static_cast<std::size_t>(f));
+      trace.cost_ms.resize(static_cast<std::size_t>(f) * trace.boxes.size());
+      break;
+    }
     const Camera cam = make_camera(trace.poses[static_cast<std::size_t>(f)], h.fov_y_deg, h.image_width, h.image_height);
     timer.time(cam, jobs, ms);
     float* row = trace.cost_ms.data() + static_cast<std::size_t>(f) * trace.boxes.size();

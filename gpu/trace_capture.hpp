@@ -50,6 +50,9 @@ struct CaptureParams {
   // Everything the trace's header says; header.camera.volume is overwritten with header.volume.
   TraceHeader header;
   int warmup_frames{3};  // renders of frame 0, untimed, before the first timed frame
+  // Stop after the frame that passes this many seconds of capture (0: no limit); the trace then holds the path's
+  // first frames, and its header says how many.
+  double time_limit_s{0};
   // Called after every frame with (frames done, frames total).
   std::function<void(int, int)> progress;
 };
