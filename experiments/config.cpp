@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/brick_grid.hpp"
+#include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 
 namespace brickyard {
@@ -423,8 +424,7 @@ JsonWhere where_of(const Origins& origins, std::string_view key, const std::stri
   return JsonWhere(source, pointer_of(key));
 }
 
-std::string mib_text(std::int64_t bytes) { return std::to_string(bytes / (1024 * 1024)) + "." +
-                                                  std::to_string((bytes % (1024 * 1024)) * 10 / (1024 * 1024)); }
+std::string mib_text(std::int64_t bytes) { return fixed(static_cast<double>(bytes) / static_cast<double>(mib(1)), 2); }
 
 // What only a whole point can tell: list lengths against the device count, memory for bricks, the trace file.
 void validate_point(const SimConfig& c, const Origins& origins, const std::string& source) {

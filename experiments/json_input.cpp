@@ -177,7 +177,10 @@ const Json& read_object(const Json& value, const JsonWhere& where) {
 
 const Json& read_array(const Json& value, const JsonWhere& where, std::size_t min_size) {
   if (!value.is_array()) where.fail(min_size > 0 ? "a non-empty list" : "a list", value);
-  if (value.size() < min_size) where.fail("a list of at least " + std::to_string(min_size) + " values", value);
+  if (value.size() < min_size) {
+    where.fail(min_size == 1 ? std::string("a non-empty list") : "a list of at least " + std::to_string(min_size) + " values",
+               value);
+  }
   return value;
 }
 
@@ -185,7 +188,9 @@ std::string closest_name(std::string_view key, const std::vector<std::string>& n
   std::string best;
   std::size_t best_distance = std::max<std::size_t>(2, key.size() / 3) + 1;
   for (const auto& n : names) {
-    const std::size_t d = edit_distance(key, n);
+    // A key that is the start of a name (ns_per_pixel → ns_per_pixel_layer) is as good as one typo.
+    const bool prefix = key.size() >= 3 && n.starts_with(key);
+    const std::size_t d = prefix ? 1 : edit_distance(key, n);
     if (d < best_distance) {
       best_distance = d;
       best = n;

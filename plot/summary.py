@@ -1,0 +1,60 @@
+"""Reading brickyard result files for the plot scripts: summary.json only, never the simulator's internals."""
+
+import argparse
+import json
+import os
+import sys
+
+SKIP = 77  # ctest's skip code (SKIP_RETURN_CODE)
+
+
+def pyplot():
+    """matplotlib.pyplot with the Agg backend, or exit 77 with the reason when matplotlib is missing."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        print(f"skipped: matplotlib is not importable ({e}); install python3-matplotlib", file=sys.stderr)
+        sys.exit(SKIP)
+    return plt
+
+
+def arguments(description, default_name):
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("summary", help="summary.json written by brickyard run --out DIR (or its --json output)")
+    parser.add_argument("-o", "--output", help=f"image to write (default: {default_name} next to the summary)")
+    args = parser.parse_args()
+    if args.output is None:
+        args.output = os.path.join(os.path.dirname(os.path.abspath(args.summary)), default_name)
+    return args
+
+
+def load(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            summary = json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{path}: expected a brickyard summary.json, got {e}")
+    if not isinstance(summary, dict) or not isinstance(summary.get("points"), list):
+        fail(f"{path}: expected a brickyard summary (an object with \"points\")")
+    return summary
+
+
+def fail(message):
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
+
+def param(point, key, path):
+    """A swept key's value at a point; the plot needs the key to be swept."""
+    params = point.get("params", {})
+    if key not in params:
+        fail(f"{path}: expected every point to sweep {key}, got params {json.dumps(params)}")
+    return params[key]
+
+
+def save(fig, path):
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    print(f"wrote {path}", file=sys.stderr)

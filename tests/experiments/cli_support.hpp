@@ -1,0 +1,45 @@
+#pragma once
+// Running the built `brickyard` binary from tests: arguments in, exit code, stdout and stderr out.
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace brickyard::testing {
+
+struct CommandResult {
+  int exit_code{-1};  // the exit status, or 128 + signal
+  std::string out;
+  std::string err;
+};
+
+// The brickyard binary of this build.
+std::string brickyard_binary();
+
+// Runs brickyard with `args` (no shell) in `cwd` (empty: the current directory). `while_running`, when given, is
+// called every 10 ms with the process id and the stderr read so far until it returns false or the process ends.
+CommandResult run_brickyard(const std::vector<std::string>& args, const std::string& cwd = {},
+                            const std::function<bool(int pid, const std::string& err)>& while_running = {});
+
+// A fresh directory under the system temporary directory, removed with everything in it on destruction.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  // Writes `text` to path()/name and returns the full path.
+  std::string write(const std::string& name, const std::string& text) const;
+
+ private:
+  std::filesystem::path path_;
+};
+
+std::string read_file(const std::filesystem::path& path);
+
+// The lines of a text.
+std::vector<std::string> lines_of(const std::string& text);
+
+}  // namespace brickyard::testing

@@ -1,0 +1,277 @@
+// The experiment schema in process: defaults from the structs, every key reaching its field, sweeps crossing in
+// order, --set parsing, effects, and the shipped experiment files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "core/brick_grid.hpp"
+#include "experiments/commands.hpp"
+#include "experiments/config.hpp"
+
+namespace brickyard {
+namespace {
+
+Experiment parse(const char* text, const std::string& base_dir = "") {
+  return parse_experiment(Json::parse(text), "exp.json", base_dir);
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(ExperimentSchema, AnEmptyExperimentIsTheDefaultConfiguration) {
+  const Experiment e = parse("{}");
+  EXPECT_EQ(config_to_json(e.base), config_to_json(SimConfig{}));
+  EXPECT_EQ(e.name, "exp");
+  EXPECT_TRUE(e.sweep.empty());
+  EXPECT_EQ(expand_points(e).size(), 1u);
+}
+
+TEST(ExperimentSchema, EveryKeyReachesItsField) {
+  const Experiment e = parse(R"({
+    "scene": {"volume": [100, 200, 300], "voxel_bytes": 4, "brick_size": 50, "image": [640, 480], "fov_deg": 40,
+              "step": 0.5},
+    "cluster": {"devices": 3, "memory_mib": [512, 1024, 2048], "reserve_mib": 64, "speeds": [1, 2, 0.5],
+                "network": {"latency_us": 2, "bandwidth_gbps": 100}},
+    "policy": {"variant": "cluster-no-split", "r_ms": 2.5, "max_depth": 4, "min_edge": 16, "scheduler": "improved"},
+    "camera": {"frames": 77, "seed": 9, "candidates": 3, "max_distance": 1.5, "max_step": 0.02},
+    "costs": {"source": "model", "alpha": 2e-6, "beta": 1e-5, "gamma": 0.01, "subsample": 4},
+    "effects": ["device_speeds", {"name": "estimate_noise", "relative_sigma": 0.1}],
+    "seed": 42
+  })");
+  const SimConfig& c = e.base;
+  EXPECT_EQ(c.scene.volume, (Extent3{100, 200, 300}));
+  EXPECT_EQ(c.scene.voxel_bytes, 4);
+  EXPECT_EQ(c.scene.brick_size, 50);
+  EXPECT_EQ(c.scene.image_width, 640);
+  EXPECT_EQ(c.scene.image_height, 480);
+  EXPECT_EQ(c.scene.fov_y_deg, 40);
+  EXPECT_EQ(c.scene.step, 0.5);
+  EXPECT_EQ(c.cluster.devices, 3);
+  EXPECT_EQ(c.cluster.memory_mib, (std::vector<std::int64_t>{512, 1024, 2048}));
+  EXPECT_EQ(c.cluster.reserve_mib, 64);
+  EXPECT_EQ(c.cluster.speeds, (std::vector<double>{1, 2, 0.5}));
+  EXPECT_EQ(c.cluster.network.latency_us, 2);
+  EXPECT_EQ(c.cluster.network.bandwidth_gbps, 100);
+  EXPECT_EQ(c.policy.variant, PolicyVariant::cluster_no_split);
+  EXPECT_EQ(c.policy.r_ms, 2.5);
+  EXPECT_EQ(c.policy.limits.max_depth, 4);
+  EXPECT_EQ(c.policy.limits.min_edge, 16);
+  EXPECT_EQ(c.policy.scheduler, SchedulerKind::improved);
+  EXPECT_EQ(c.camera.frames, 77);
+  EXPECT_EQ(c.camera.seed, 9u);
+  EXPECT_EQ(c.camera.candidates, 3);
+  EXPECT_EQ(c.camera.max_distance, 1.5);
+  EXPECT_EQ(c.camera.max_step, 0.02);
+  EXPECT_EQ(c.costs.source, CostSourceKind::model);
+  EXPECT_EQ(c.costs.coefficients.alpha, 2e-6);
+  EXPECT_EQ(c.costs.coefficients.beta, 1e-5);
+  EXPECT_EQ(c.costs.coefficients.gamma, 0.01);
+  EXPECT_EQ(c.costs.subsample, 4);
+  EXPECT_TRUE(c.effects.device_speeds);
+  ASSERT_TRUE(c.effects.estimate_noise.has_value());
+  EXPECT_EQ(c.effects.estimate_noise->relative_sigma, 0.1);
+  EXPECT_FALSE(c.effects.image_transfer.has_value());
+  EXPECT_EQ(c.seed, 42u);
+}
+
+TEST(ExperimentSchema, AKeyNotWrittenKeepsTheStructDefault) {
+  const Experiment e = parse(R"({"scene": {"brick_size": 128}})");
+  EXPECT_EQ(e.base.scene.volume, SceneParams{}.volume);
+  EXPECT_EQ(e.base.scene.image_width, SceneParams{}.image_width);
+  EXPECT_EQ(e.base.policy.r_ms, PolicyParams{}.r_ms);
+}
+
+TEST(ExperimentSchema, TheResolvedConfigurationParsesBackToItself) {
+  const Experiment e = parse(R"({
+    "scene": {"volume": [64, 96, 128], "brick_size": 32},
+    "cluster": {"devices": 2, "memory_mib": [10, 20], "speeds": [1, 3]},
+    "effects": ["device_speeds", "image_transfer", {"name": "compositing", "ns_per_pixel_layer": 1.5},
+                {"name": "scheduler_time", "measured": true}, "timing_broadcast", "brick_upload", "estimate_noise"],
+    "camera": {"seed": 18446744073709551615}
+  })");
+  const Json resolved = config_to_json(e.base);
+  const Experiment back = parse_experiment(resolved, "resolved.json", "");
+  EXPECT_EQ(config_to_json(back.base), resolved);
+  EXPECT_EQ(back.base.camera.seed, 18446744073709551615ULL);
+}
+
+TEST(ExperimentSchema, SweepKeysCrossInFileOrderWithTheFirstVaryingSlowest) {
+  const Experiment e = parse(R"({"sweep": {"policy.variant": ["standard", "cluster"], "cluster.devices": [4, 6, 8]}})");
+  const auto points = expand_points(e);
+  ASSERT_EQ(points.size(), 6u);
+  const std::vector<std::pair<PolicyVariant, int>> expected{
+      {PolicyVariant::standard, 4}, {PolicyVariant::standard, 6}, {PolicyVariant::standard, 8},
+      {PolicyVariant::cluster, 4},  {PolicyVariant::cluster, 6},  {PolicyVariant::cluster, 8}};
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    EXPECT_EQ(points[i].config.policy.variant, expected[i].first) << i;
+    EXPECT_EQ(points[i].config.cluster.devices, expected[i].second) << i;
+    EXPECT_EQ(points[i].params.dump(), Json({{"policy.variant", to_string(expected[i].first)},
+                                             {"cluster.devices", expected[i].second}})
+                                           .dump());
+  }
+}
+
+TEST(ExperimentSchema, ASweptSectionMergesItsKeysIntoThatSection) {
+  const Experiment e = parse(R"({"cluster": {"network": {"latency_us": 7}},
+                                 "sweep": {"cluster.network": [{"bandwidth_gbps": 1}, {"bandwidth_gbps": 100}]}})");
+  const auto points = expand_points(e);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[1].config.cluster.network.bandwidth_gbps, 100);
+  EXPECT_EQ(points[1].config.cluster.network.latency_us, 7) << "keys the swept object does not name stay";
+}
+
+TEST(ExperimentSchema, AnEffectParameterCanBeSweptWhenTheEffectIsListed) {
+  const Experiment e =
+      parse(R"({"effects": ["estimate_noise"], "sweep": {"effects.estimate_noise.relative_sigma": [0, 0.2]}})");
+  const auto points = expand_points(e);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[1].config.effects.estimate_noise->relative_sigma, 0.2);
+  const Experiment unlisted = parse(R"({"sweep": {"effects.estimate_noise.relative_sigma": [0.2]}})");
+  EXPECT_EQ(error_of([&] { expand_points(unlisted); }),
+            "exp.json: /sweep/effects.estimate_noise.relative_sigma/0: expected the effect estimate_noise to be "
+            "listed in effects, got a configuration without it");
+}
+
+TEST(ExperimentSchema, EffectsAreListedOnceEach) {
+  EXPECT_EQ(error_of([] { parse(R"({"effects": ["compositing", {"name": "compositing"}]})"); }),
+            "exp.json: /effects/1/name: expected each effect listed once, got \"compositing\" again");
+}
+
+TEST(SetOption, ValuesSplitAtCommasOutsideBracketsAndStrings) {
+  const SetOption a = parse_set_option("cluster.devices=3,4,5");
+  EXPECT_EQ(a.key, "cluster.devices");
+  EXPECT_EQ(Json(a.values).dump(), "[3,4,5]");
+  const SetOption b = parse_set_option("scene.volume=[512,512,256]");
+  EXPECT_EQ(Json(b.values).dump(), "[[512,512,256]]");
+  const SetOption c = parse_set_option("policy.variant=standard,cluster-no-split");
+  EXPECT_EQ(Json(c.values).dump(), R"(["standard","cluster-no-split"])");
+  const SetOption d = parse_set_option(R"(costs.trace="a,b.trace")");
+  EXPECT_EQ(Json(d.values).dump(), R"(["a,b.trace"])");
+  const SetOption e = parse_set_option(R"(effects=["image_transfer",{"name":"compositing"}],[])");
+  EXPECT_EQ(e.values.size(), 2u);
+}
+
+TEST(SetOption, AnEmptyValueIsRefused) {
+  EXPECT_EQ(error_of([] { parse_set_option("cluster.devices=3,,5"); }),
+            "--set cluster.devices: expected a value after = (values are separated by commas), got an empty value");
+}
+
+TEST(SetOption, SeveralValuesOnAnUnsweptKeyAddAnAxisAfterTheFilesAxes) {
+  Experiment e = parse(R"({"sweep": {"cluster.devices": [4, 8]}})");
+  apply_set(e, parse_set_option("seed=1,2,3"));
+  const auto points = expand_points(e);
+  ASSERT_EQ(points.size(), 6u);
+  EXPECT_EQ(points[1].config.seed, 2u);
+  EXPECT_EQ(points[1].config.cluster.devices, 4);
+  EXPECT_EQ(points[3].config.cluster.devices, 8);
+}
+
+TEST(SetOption, ValuesOnASweptKeyReplaceThatAxis) {
+  Experiment e = parse(R"({"sweep": {"cluster.devices": [4, 8]}})");
+  apply_set(e, parse_set_option("cluster.devices=3,5,7"));
+  const auto points = expand_points(e);
+  ASSERT_EQ(points.size(), 3u);
+  EXPECT_EQ(points[2].config.cluster.devices, 7);
+  EXPECT_EQ(points[2].params.dump(), R"({"cluster.devices":7})");
+}
+
+TEST(SetOption, AnOverrideWinsOverTheFile) {
+  Experiment e = parse(R"({"scene": {"brick_size": 128}})");
+  apply_set(e, parse_set_option("scene.brick_size=256"));
+  EXPECT_EQ(expand_points(e)[0].config.scene.brick_size, 256);
+}
+
+TEST(ExperimentSchema, ATracePathIsRelativeToTheExperimentFile) {
+  const Experiment e = parse(R"({"costs": {"trace": "../data/paper.trace"}})", "experiments");
+  EXPECT_EQ(e.base.costs.trace_path, "data/paper.trace");
+  Experiment s = parse("{}", "experiments");
+  apply_set(s, parse_set_option("costs.trace=data/other.trace"));
+  EXPECT_EQ(expand_points(s)[0].config.costs.trace_path, "data/other.trace") << "--set paths are relative to the "
+                                                                                  "working directory";
+}
+
+TEST(ExperimentSchema, SpeedsWithoutTheDeviceSpeedsEffectAreRefused) {
+  const Experiment e = parse(R"({"cluster": {"devices": 2, "speeds": [1, 2]}})");
+  EXPECT_EQ(error_of([&] { expand_points(e); }),
+            "exp.json: /cluster/speeds: expected the device_speeds effect in effects when speeds are given, got "
+            "speeds without it");
+}
+
+TEST(ExperimentSchema, TooLittleMemoryForEveryBrickNeedsBrickUpload) {
+  // 1024³ in 352³ bricks: 27 bricks, 10 per 1 GiB device: 2 devices hold 20.
+  const Experiment e = parse(R"({"cluster": {"devices": 2}})");
+  EXPECT_EQ(error_of([&] { expand_points(e); }),
+            "exp.json: /cluster/memory_mib: expected room for each of the 27 bricks at least once (or the "
+            "brick_upload effect), got room for 20 on 2 devices");
+  const Experiment upload = parse(R"({"cluster": {"devices": 2}, "effects": ["brick_upload"]})");
+  EXPECT_EQ(expand_points(upload).size(), 1u);
+}
+
+TEST(ExperimentSchema, APerDeviceMemoryListMustMatchTheDeviceCount) {
+  const Experiment e = parse(R"({"cluster": {"devices": 4, "memory_mib": [1024, 2048]}})");
+  EXPECT_EQ(error_of([&] { expand_points(e); }),
+            "exp.json: /cluster/memory_mib: expected one memory size or 4 (one per device), got 2");
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ExperimentSchema, EveryKeyIsDocumentedInTheReadme) {
+  const std::string readme = slurp(std::string(BRICKYARD_SOURCE_DIR) + "/experiments/README.md");
+  ASSERT_FALSE(readme.empty());
+  for (const auto& key : schema_keys()) EXPECT_NE(readme.find("`" + key + "`"), std::string::npos) << key;
+}
+
+const std::vector<std::string> kShipped{"table1",  "scaling", "variants", "bricksize",
+                                        "hetero",  "network", "scale"};
+
+class ShippedExperiment : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedExperiment, LoadsAndExpandsWithoutError) {
+  const Experiment e = load_experiment(std::string(BRICKYARD_SOURCE_DIR) + "/experiments/" + GetParam() + ".json");
+  EXPECT_EQ(e.name, GetParam());
+  EXPECT_FALSE(e.description.empty());
+  EXPECT_GE(expand_points(e).size(), 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(ExperimentSchema, ShippedExperiment, ::testing::ValuesIn(kShipped));
+
+TEST(ExperimentSchema, Table1IsThePapersSetupCrossingSixVariantsWithFourAndEightDevices) {
+  const Experiment e = load_experiment(std::string(BRICKYARD_SOURCE_DIR) + "/experiments/table1.json");
+  EXPECT_EQ(e.compare, "table1");
+  const auto points = expand_points(e);
+  ASSERT_EQ(points.size(), 12u);
+  std::set<std::pair<PolicyVariant, int>> cells;
+  for (const auto& p : points) {
+    const SimConfig& c = p.config;
+    cells.emplace(c.policy.variant, c.cluster.devices);
+    EXPECT_EQ(c.scene.volume, (Extent3{1024, 1024, 1024}));
+    EXPECT_EQ(c.scene.voxel_bytes, 2);
+    EXPECT_EQ(c.scene.brick_size, 352);
+    EXPECT_EQ(c.scene.image_width, 1024);
+    EXPECT_EQ(c.scene.image_height, 1024);
+    EXPECT_EQ(c.camera.frames, 5000);
+    const BrickGrid grid(c.scene.volume, c.scene.brick_size);
+    ASSERT_EQ(c.cluster.memory_mib.size(), 1u);
+    EXPECT_EQ(bricks_per_device(mib(c.cluster.memory_mib[0]), mib(c.cluster.reserve_mib), grid.max_device_bytes(2)),
+              10);
+  }
+  EXPECT_EQ(cells.size(), 12u);
+}
+
+}  // namespace
+}  // namespace brickyard

@@ -1,0 +1,312 @@
+// The contract of `brickyard run`, on the built binary with a tiny scene: the summary's shape, sweeps and --set,
+// threads, result files, --out protection, SIGINT, and one error line per kind of bad input.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cli_support.hpp"
+
+namespace brickyard {
+namespace {
+
+using nlohmann::json;
+using testing::CommandResult;
+using testing::lines_of;
+using testing::read_file;
+using testing::run_brickyard;
+using testing::TempDir;
+
+// 64³ voxels in 32³ bricks (8 bricks), a 32² image, a few frames: milliseconds per point.
+json tiny_experiment() {
+  return json::parse(R"({
+    "name": "tiny",
+    "scene": {"volume": 64, "brick_size": 32, "image": [32, 32]},
+    "cluster": {"memory_mib": 1, "reserve_mib": 0},
+    "camera": {"frames": 4},
+    "sweep": {"cluster.devices": [2, 3]}
+  })");
+}
+
+json parse_stdout(const CommandResult& r) {
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return json::parse(r.out);
+}
+
+std::string expect_input_error(const CommandResult& r) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  return r.err.substr(0, r.err.find('\n'));
+}
+
+json run_json(const TempDir& dir, const json& experiment, std::vector<std::string> extra = {}) {
+  std::vector<std::string> args{"run", dir.write("exp.json", experiment.dump()), "--json"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return parse_stdout(run_brickyard(args));
+}
+
+// The summary without the wall-clock times, which are the only values allowed to differ between runs.
+json without_wall_times(json summary) {
+  for (auto& p : summary["points"]) p["metrics"].erase("sim_wall_s");
+  return summary;
+}
+
+TEST(Run, TheSummaryHasOnePointPerSweepValueWithEveryDocumentedMetric) {
+  TempDir dir;
+  const json s = run_json(dir, tiny_experiment());
+  EXPECT_EQ(s["experiment"], "tiny");
+  ASSERT_EQ(s["points"].size(), 2u);
+  const std::set<std::string> metrics{"mean_max_render_ms", "mean_min_render_ms", "mean_frame_ms", "redundancy",
+                                      "jobs_per_frame",     "frames",             "events",        "sim_wall_s"};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const json& p = s["points"][i];
+    EXPECT_EQ(p["params"], json({{"cluster.devices", i + 2}}));
+    std::set<std::string> keys;
+    for (const auto& [k, v] : p["metrics"].items()) {
+      keys.insert(k);
+      EXPECT_TRUE(v.is_number() && std::isfinite(v.get<double>())) << k << " = " << v;
+    }
+    EXPECT_EQ(keys, metrics);
+    EXPECT_EQ(p["metrics"]["frames"], 4);
+    EXPECT_GE(p["metrics"]["mean_max_render_ms"].get<double>(), p["metrics"]["mean_min_render_ms"].get<double>());
+    EXPECT_GE(p["metrics"]["redundancy"].get<double>(), 1.0);
+  }
+}
+
+TEST(Run, SetWithSeveralValuesAddsAnAxisThatCrossesTheFilesSweep) {
+  TempDir dir;
+  const json s = run_json(dir, tiny_experiment(), {"--set", "policy.variant=standard,no-redundancy"});
+  ASSERT_EQ(s["points"].size(), 4u);
+  const std::vector<std::pair<int, std::string>> expected{
+      {2, "standard"}, {2, "no-redundancy"}, {3, "standard"}, {3, "no-redundancy"}};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(s["points"][i]["params"],
+              json({{"cluster.devices", expected[i].first}, {"policy.variant", expected[i].second}}));
+  }
+  // No redundancy: every brick exactly once.
+  EXPECT_DOUBLE_EQ(s["points"][1]["metrics"]["redundancy"].get<double>(), 1.0);
+}
+
+TEST(Run, SetWithOneValueOnASweptKeyNarrowsTheSweepAndOnAnotherKeyOverridesIt) {
+  TempDir dir;
+  const json s = run_json(dir, tiny_experiment(), {"--set", "cluster.devices=3", "--set", "camera.frames=2"});
+  ASSERT_EQ(s["points"].size(), 1u);
+  EXPECT_EQ(s["points"][0]["params"], json({{"cluster.devices", 3}}));
+  EXPECT_EQ(s["points"][0]["metrics"]["frames"], 2);
+}
+
+TEST(Run, FramesIsShorthandForSettingCameraFrames) {
+  TempDir dir;
+  const json a = run_json(dir, tiny_experiment(), {"--frames", "3"});
+  const json b = run_json(dir, tiny_experiment(), {"--set", "camera.frames=3"});
+  EXPECT_EQ(a["points"][0]["metrics"]["frames"], 3);
+  EXPECT_EQ(without_wall_times(a), without_wall_times(b));
+}
+
+TEST(Run, OneAndTwoThreadsGiveIdenticalSummaries) {
+  TempDir dir;
+  json e = tiny_experiment();
+  e["sweep"]["policy.variant"] = {"standard", "cluster", "no-split"};
+  const json one = run_json(dir, e, {"--threads", "1"});
+  const json two = run_json(dir, e, {"--threads", "2"});
+  EXPECT_EQ(one["points"].size(), 6u);
+  EXPECT_EQ(without_wall_times(one), without_wall_times(two));
+}
+
+TEST(Run, WithoutJsonStdoutStaysEmptyAndTheTableGoesToStderr) {
+  TempDir dir;
+  const CommandResult r = run_brickyard({"run", dir.write("exp.json", tiny_experiment().dump())});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(r.err.find("max render ms"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cluster.devices"), std::string::npos) << r.err;
+}
+
+TEST(Run, OutWritesSummaryFramesAndResolvedConfiguration) {
+  TempDir dir;
+  const std::string out = (dir.path() / "result").string();
+  const json printed = run_json(dir, tiny_experiment(), {"--out", out});
+  const json summary = json::parse(read_file(out + "/summary.json"));
+  EXPECT_EQ(summary, printed);
+
+  const auto rows = lines_of(read_file(out + "/frames.csv"));
+  ASSERT_EQ(rows.size(), 1u + 2 * 4);  // header + 2 points × 4 frames
+  EXPECT_EQ(rows[0].rfind("point,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits", 0), 0u) << rows[0];
+  EXPECT_NE(rows[0].find(",render_ms_d2"), std::string::npos) << "one column per device of the largest point";
+  EXPECT_EQ(rows[1].rfind("0,0,", 0), 0u);
+  EXPECT_EQ(rows[8].rfind("1,3,", 0), 0u);
+  // A row's max render time is the largest of its per-device times.
+  const auto cells = [](const std::string& row) {
+    std::vector<std::string> c;
+    std::size_t start = 0;
+    for (std::size_t comma; (comma = row.find(',', start)) != std::string::npos; start = comma + 1) {
+      c.push_back(row.substr(start, comma - start));
+    }
+    c.push_back(row.substr(start));
+    return c;
+  };
+  const auto header = cells(rows[0]);
+  const auto last = cells(rows[8]);
+  const auto first_device = std::find(header.begin(), header.end(), "render_ms_d0") - header.begin();
+  double largest = 0;
+  for (std::size_t c = static_cast<std::size_t>(first_device); c < last.size(); ++c) {
+    largest = std::max(largest, std::stod(last[c]));
+  }
+  EXPECT_DOUBLE_EQ(std::stod(last[2]), largest);
+
+  const json config = json::parse(read_file(out + "/config.json"));
+  EXPECT_EQ(config["brickyard_version"], BRICKYARD_VERSION);
+  EXPECT_NE(config["command_line"].get<std::string>().find("brickyard run "), std::string::npos);
+  EXPECT_FALSE(config["date"].get<std::string>().empty());
+  ASSERT_EQ(config["points"].size(), 2u);
+  EXPECT_EQ(config["points"][1]["config"]["cluster"]["devices"], 3);
+  EXPECT_EQ(config["points"][1]["config"]["scene"]["brick_size"], 32);
+  EXPECT_TRUE(config["points"][0]["config"]["policy"].contains("r_ms")) << "defaults are written out";
+}
+
+TEST(Run, AResolvedPointConfigurationRunsAgainToTheSameMetrics) {
+  TempDir dir;
+  const std::string out = (dir.path() / "result").string();
+  const json summary = run_json(dir, tiny_experiment(), {"--out", out});
+  const json config = json::parse(read_file(out + "/config.json"));
+  json again = config["points"][1]["config"];
+  again["name"] = "again";
+  const json rerun = run_json(dir, again);
+  ASSERT_EQ(rerun["points"].size(), 1u);
+  json a = summary["points"][1]["metrics"], b = rerun["points"][0]["metrics"];
+  a.erase("sim_wall_s");
+  b.erase("sim_wall_s");
+  EXPECT_EQ(a, b);
+}
+
+TEST(Run, OutNeverOverwritesAnEarlierResultWithoutForce) {
+  TempDir dir;
+  const std::string out = (dir.path() / "result").string();
+  const std::string file = dir.write("exp.json", tiny_experiment().dump());
+  ASSERT_EQ(run_brickyard({"run", file, "--out", out}).exit_code, 0);
+  const std::string before = read_file(out + "/summary.json");
+  const std::string line = expect_input_error(run_brickyard({"run", file, "--out", out, "--frames", "2", "--json"}));
+  EXPECT_EQ(line, "--out " + out + ": expected a directory without an earlier result, got one with summary.json "
+                                   "(pass --force to overwrite it)");
+  EXPECT_EQ(read_file(out + "/summary.json"), before);
+  ASSERT_EQ(run_brickyard({"run", file, "--out", out, "--frames", "2", "--force"}).exit_code, 0);
+  EXPECT_EQ(json::parse(read_file(out + "/summary.json"))["points"][0]["metrics"]["frames"], 2);
+}
+
+TEST(Run, SigintKeepsThePointsFinishedSoFarAndExits130) {
+  TempDir dir;
+  json e = tiny_experiment();
+  // Point 0 has 3 frames, point 1 has so many that it is still running when the signal comes.
+  e["sweep"] = {{"camera.frames", {3, 50000}}, {"seed", {1, 2}}};
+  const std::string out = (dir.path() / "result").string();
+  const std::string file = dir.write("exp.json", e.dump());
+  const CommandResult r =
+      run_brickyard({"run", file, "--out", out, "--threads", "1"}, {}, [](int pid, const std::string& err) {
+        if (err.find("done (1/") == std::string::npos) return true;
+        kill(pid, SIGINT);
+        return false;
+      });
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  const json summary = json::parse(read_file(out + "/summary.json"));
+  EXPECT_EQ(summary["interrupted"], true);
+  ASSERT_EQ(summary["points"].size(), 1u);
+  EXPECT_EQ(summary["points"][0]["index"], 0);
+  EXPECT_EQ(summary["points"][0]["metrics"]["frames"], 3);
+  EXPECT_EQ(lines_of(read_file(out + "/frames.csv")).size(), 1u + 3);
+  EXPECT_NE(r.err.find("interrupted: 1 of 4 points finished"), std::string::npos) << r.err;
+}
+
+// ---- bad input: one line "SOURCE: /pointer: expected …, got …"
+
+struct BadExperiment {
+  const char* name;
+  const char* patch;  // merged into the tiny experiment (JSON merge patch)
+  const char* line;   // the expected error line after "FILE: "
+};
+
+class RunBadInput : public ::testing::TestWithParam<BadExperiment> {};
+
+TEST_P(RunBadInput, IsOneLineWithTheFileThePointerAndWhatWasExpected) {
+  TempDir dir;
+  json e = tiny_experiment();
+  e.merge_patch(json::parse(GetParam().patch));
+  const std::string file = dir.write("exp.json", e.dump());
+  EXPECT_EQ(expect_input_error(run_brickyard({"run", file, "--json"})), file + ": " + GetParam().line);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Run, RunBadInput,
+    ::testing::Values(
+        BadExperiment{"UnknownKey", R"({"scene": {"brik_size": 32}})",
+                      "/scene/brik_size: expected one of volume, voxel_bytes, brick_size, image, fov_deg, step (did "
+                      "you mean brick_size?), got the unknown key \"brik_size\""},
+        BadExperiment{"UnknownTopLevelKey", R"({"sweeps": {}})",
+                      "/sweeps: expected one of name, description, compare, sweep, scene, cluster, policy, camera, "
+                      "costs, effects, seed (did you mean sweep?), got the unknown key \"sweeps\""},
+        BadExperiment{"WrongType", R"({"cluster": {"reserve_mib": "0"}})",
+                      "/cluster/reserve_mib: expected an integer in [0, 1099511627776], got \"0\""},
+        BadExperiment{"OutOfRange", R"({"scene": {"fov_deg": 0}})",
+                      "/scene/fov_deg: expected a number in (0, 179], got 0"},
+        BadExperiment{"UnknownVariant", R"({"policy": {"variant": "fast"}})",
+                      "/policy/variant: expected one of standard, cluster, no-redundancy, cluster-no-redundancy, "
+                      "no-split, cluster-no-split, got \"fast\""},
+        BadExperiment{"BadSweepValue", R"({"sweep": {"cluster.devices": [2, 0]}})",
+                      "/sweep/cluster.devices/1: expected an integer in [1, 1048576], got 0"},
+        BadExperiment{"UnknownSweepKey", R"({"sweep": {"cluster.device": [2]}})",
+                      "/sweep/cluster.device: expected a dotted key of the experiment schema (see "
+                      "experiments/README.md), such as cluster.devices, got the unknown key \"cluster.device\""},
+        BadExperiment{"EmptySweep", R"({"sweep": {"cluster.devices": []}})",
+                      "/sweep/cluster.devices: expected a non-empty list, got []"},
+        BadExperiment{"UnknownEffect", R"({"effects": ["render", "network"]})",
+                      "/effects/1: expected an effect, one of render, image_transfer, compositing, timing_broadcast, "
+                      "scheduler_time, brick_upload, estimate_noise, device_speeds, got \"network\""},
+        BadExperiment{"UnknownEffectParameter", R"({"effects": [{"name": "compositing", "ns_per_pixel": 1}]})",
+                      "/effects/0/ns_per_pixel: expected one of name, ns_per_pixel_layer (did you mean "
+                      "ns_per_pixel_layer?), got the unknown key \"ns_per_pixel\""},
+        BadExperiment{"MemoryTooSmall", R"({"cluster": {"memory_mib": 1, "reserve_mib": 1}})",
+                      "/cluster/memory_mib: expected room for at least one brick of 78608 bytes (0.07 MiB) above the "
+                      "reserve of 1 MiB, got 1 MiB (at point 0: cluster.devices=2)"},
+        BadExperiment{"SpeedsOfTheWrongLength", R"({"cluster": {"speeds": [1, 2, 3]}, "effects": ["device_speeds"]})",
+                      "/cluster/speeds: expected no speeds or 2 (one per device), got 3 (at point 0: "
+                      "cluster.devices=2)"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Run, AMissingTraceFileNamesTheKeyAndThePathResolvedAgainstTheExperiment) {
+  TempDir dir;
+  json e = tiny_experiment();
+  e["costs"] = {{"source", "trace"}, {"trace", "missing.trace"}};
+  const std::string file = dir.write("exp.json", e.dump());
+  const std::string line = expect_input_error(run_brickyard({"run", file, "--json"}));
+  const std::string resolved = (dir.path() / "missing.trace").string();
+  EXPECT_EQ(line, file + ": /costs/trace: expected an existing trace file, got \"" + resolved +
+                      "\" (no such file) (at point 0: cluster.devices=2)");
+}
+
+TEST(Run, AMissingExperimentFileIsOneLineNamingIt) {
+  const std::string line = expect_input_error(run_brickyard({"run", "/nonexistent/exp.json"}));
+  EXPECT_EQ(line, "/nonexistent/exp.json: cannot open the file (expected a readable JSON file)");
+}
+
+TEST(Run, SetErrorsNameTheOptionAndKeyInsteadOfTheFile) {
+  TempDir dir;
+  const std::string file = dir.write("exp.json", tiny_experiment().dump());
+  EXPECT_EQ(expect_input_error(run_brickyard({"run", file, "--set", "cluster.devices=0"})),
+            "--set cluster.devices: expected an integer in [1, 1048576], got 0");
+  EXPECT_EQ(expect_input_error(run_brickyard({"run", file, "--set", "scene.brik_size=3"})),
+            "--set scene.brik_size: expected a dotted key of the experiment schema (see experiments/README.md), such "
+            "as scene.brick_size, got the unknown key \"scene.brik_size\"");
+  EXPECT_EQ(expect_input_error(run_brickyard({"run", file, "--set", "policy.variant=fast"})),
+            "--set policy.variant: expected one of standard, cluster, no-redundancy, cluster-no-redundancy, no-split, "
+            "cluster-no-split, got \"fast\"");
+  EXPECT_EQ(expect_input_error(run_brickyard({"run", file, "--set", "cluster.devices"})),
+            "--set cluster.devices: expected KEY=VALUE[,VALUE...], got no KEY=");
+}
+
+}  // namespace
+}  // namespace brickyard

@@ -1,0 +1,144 @@
+# Smoke tests: every shipped experiment file and every command-line example runs as a ctest and its printed output
+# is checked (SimGrid's habit: every example is also a test), and every plot script draws from a generated summary.
+#
+# This file has two modes. Included from tests/CMakeLists.txt it registers the tests; run as
+# `cmake -DMODE=... -P smoke.cmake` it is the checker one test runs.
+
+if(CMAKE_SCRIPT_MODE_FILE)
+  # ---- checker mode. ARGS is a |-separated argument list (ctest would split a ;-list).
+  string(REPLACE "|" ";" args "${ARGS}")
+  execute_process(COMMAND ${BRICKYARD} ${args} OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "brickyard ${args} exited with ${rc}:\n${err}")
+  endif()
+  # --json prints one compact document and a newline: exactly one line on stdout.
+  string(REGEX MATCHALL "\n" newlines "${out}")
+  list(LENGTH newlines lines)
+  if(NOT lines EQUAL 1)
+    message(FATAL_ERROR "expected one line (one JSON document) on stdout, got ${lines}:\n${out}")
+  endif()
+  string(JSON type ERROR_VARIABLE json_error TYPE "${out}")
+  if(json_error OR NOT type STREQUAL "OBJECT")
+    message(FATAL_ERROR "expected a JSON object on stdout, got (${json_error}):\n${out}")
+  endif()
+
+  if(MODE STREQUAL "run")
+    string(JSON points LENGTH "${out}" points)
+    if(NOT points EQUAL POINTS)
+      message(FATAL_ERROR "expected ${POINTS} points, got ${points}")
+    endif()
+    math(EXPR last "${points} - 1")
+    foreach(i RANGE ${last})
+      foreach(metric mean_max_render_ms mean_min_render_ms mean_frame_ms redundancy jobs_per_frame frames events
+                     sim_wall_s)
+        # nlohmann/json writes NaN and infinity as null: a finite metric is a NUMBER.
+        string(JSON t TYPE "${out}" points ${i} metrics ${metric})
+        if(NOT t STREQUAL "NUMBER")
+          string(JSON p GET "${out}" points ${i} params)
+          message(FATAL_ERROR "point ${i} (${p}): ${metric} is ${t}, expected a finite number")
+        endif()
+      endforeach()
+      string(JSON frames GET "${out}" points ${i} metrics frames)
+      if(NOT frames EQUAL FRAMES)
+        message(FATAL_ERROR "point ${i}: expected ${FRAMES} frames, got ${frames}")
+      endif()
+    endforeach()
+    if(COMPARE)
+      string(JSON cells GET "${out}" comparison cells_compared)
+      if(NOT cells EQUAL COMPARE)
+        message(FATAL_ERROR "expected the Table 1 comparison over ${COMPARE} cells, got ${cells}")
+      endif()
+      string(JSON error_type TYPE "${out}" comparison mean_relative_error_of_ratios)
+      if(NOT error_type STREQUAL "NUMBER")
+        message(FATAL_ERROR "the Table 1 comparison has no mean relative error")
+      endif()
+    endif()
+    if(OUT)
+      foreach(file summary.json frames.csv config.json)
+        if(NOT EXISTS "${OUT}/${file}")
+          message(FATAL_ERROR "--out ${OUT} has no ${file}")
+        endif()
+      endforeach()
+    endif()
+  else()
+    # A core subcommand: the documented keys are there.
+    string(REPLACE "|" ";" keys "${KEYS}")
+    foreach(key ${keys})
+      string(JSON t ERROR_VARIABLE missing TYPE "${out}" ${key})
+      if(missing)
+        message(FATAL_ERROR "expected the key ${key} in:\n${out}")
+      endif()
+    endforeach()
+  endif()
+  message(STATUS "ok: brickyard ${args}")
+  return()
+endif()
+
+# ---- registration mode
+if(NOT TARGET brickyard)
+  return()
+endif()
+# The CLI tests of brickyard_experiments_tests run the binary.
+if(TARGET brickyard_experiments_tests)
+  add_dependencies(brickyard_experiments_tests brickyard)
+endif()
+
+set(_smoke_out ${PROJECT_BINARY_DIR}/smoke)
+
+# brickyard_smoke_run(NAME FILE POINTS FRAMES [COMPARE cells] [ARGS a|b|c])
+function(brickyard_smoke_run name file points frames)
+  cmake_parse_arguments(S "" "COMPARE;ARGS" "" ${ARGN})
+  set(out ${_smoke_out}/${name})
+  set(args "run|${PROJECT_SOURCE_DIR}/experiments/${file}|--frames|${frames}|--json|--out|${out}|--force")
+  if(S_ARGS)
+    string(APPEND args "|${S_ARGS}")
+  endif()
+  add_test(NAME smoke.${name}
+           COMMAND ${CMAKE_COMMAND} -DMODE=run -DBRICKYARD=$<TARGET_FILE:brickyard> "-DARGS=${args}"
+                   -DPOINTS=${points} -DFRAMES=${frames} -DCOMPARE=${S_COMPARE} -DOUT=${out}
+                   -P ${CMAKE_CURRENT_LIST_FILE})
+  set_tests_properties(smoke.${name} PROPERTIES LABELS smoke FIXTURES_SETUP smoke_${name} TIMEOUT 300)
+endfunction()
+
+brickyard_smoke_run(table1 table1.json 12 20 COMPARE 10)
+brickyard_smoke_run(scaling scaling.json 6 20)
+brickyard_smoke_run(variants variants.json 24 20)
+brickyard_smoke_run(bricksize bricksize.json 10 10)
+brickyard_smoke_run(hetero hetero.json 4 20)
+brickyard_smoke_run(network network.json 6 20)
+brickyard_smoke_run(scale scale.json 2 2)
+
+# The command-line examples of the README.
+function(brickyard_smoke_command name args keys)
+  add_test(NAME smoke.${name}
+           COMMAND ${CMAKE_COMMAND} -DMODE=command -DBRICKYARD=$<TARGET_FILE:brickyard> "-DARGS=${args}"
+                   "-DKEYS=${keys}" -P ${CMAKE_CURRENT_LIST_FILE})
+  set_tests_properties(smoke.${name} PROPERTIES LABELS smoke TIMEOUT 60)
+endfunction()
+
+brickyard_smoke_command(distribute
+  "distribute|--volume|1024|--brick-size|352|--devices|8|--memory-mib|1024|--json" "grid|bricks|devices|quality|redundancy")
+brickyard_smoke_command(schedule
+  "schedule|--input|${PROJECT_SOURCE_DIR}/experiments/examples/jobs.json|--scheduler|improved|--json"
+  "assignment|loads|makespan|lower_bound")
+brickyard_smoke_command(camera-path "camera-path|--frames|100|--seed|3|--volume|1024|--json" "frames")
+
+# Plots: each script draws from the summary a smoke test wrote. Skipped (exit 77) without python3 + matplotlib.
+find_program(BRICKYARD_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT BRICKYARD_PYTHON3)
+  find_program(BRICKYARD_PYTHON3 NAMES python3)
+endif()
+foreach(plot fig9:scaling fig10:variants table1:table1)
+  string(REPLACE ":" ";" pair ${plot})
+  list(GET pair 0 script)
+  list(GET pair 1 source)
+  if(BRICKYARD_PYTHON3)
+    add_test(NAME plot.${script}
+             COMMAND ${BRICKYARD_PYTHON3} ${PROJECT_SOURCE_DIR}/plot/${script}.py ${_smoke_out}/${source}/summary.json
+                     -o ${_smoke_out}/plot-${script}.png)
+  else()
+    add_test(NAME plot.${script} COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
+  endif()
+  set_tests_properties(plot.${script} PROPERTIES LABELS plot FIXTURES_REQUIRED smoke_${source} SKIP_RETURN_CODE 77
+                                                 TIMEOUT 120)
+endforeach()
