@@ -18,8 +18,8 @@ Camera make_camera(const CameraPose& pose, double fov_y_deg, int width, int heig
     throw std::invalid_argument("make_camera: fov_y_deg must be in (0, 180), got " + std::to_string(fov_y_deg));
   }
   if (width < 1 || height < 1) {
-    throw std::invalid_argument("make_camera: image size must be at least 1x1, got " + std::to_string(width) +
-                                "x" + std::to_string(height));
+    throw std::invalid_argument("make_camera: image size must be at least 1x1, got " + std::to_string(width) + "x" +
+                                std::to_string(height));
   }
   const Vec3 view = pose.focus - pose.eye;
   if (!(length(view) > 0.0)) {
@@ -44,15 +44,13 @@ namespace {
 // constraints leave (next to) no room to move.
 constexpr int max_empty_candidate_sets = 1000;
 
-Vec3 volume_size(Extent3 v) {
-  return {static_cast<double>(v.x), static_cast<double>(v.y), static_cast<double>(v.z)};
-}
+Vec3 volume_size(Extent3 v) { return {static_cast<double>(v.x), static_cast<double>(v.y), static_cast<double>(v.z)}; }
 
 void validate(const CameraPathParams& p) {
   const auto fail = [](const std::string& what) { throw std::invalid_argument("camera_path: " + what); };
   if (p.volume.x < 1 || p.volume.y < 1 || p.volume.z < 1) {
-    fail("volume dimensions must be >= 1, got " + std::to_string(p.volume.x) + "x" + std::to_string(p.volume.y) +
-         "x" + std::to_string(p.volume.z));
+    fail("volume dimensions must be >= 1, got " + std::to_string(p.volume.x) + "x" + std::to_string(p.volume.y) + "x" +
+         std::to_string(p.volume.z));
   }
   if (p.frames < 1) fail("frames must be >= 1, got " + std::to_string(p.frames));
   if (p.candidates < 1) fail("candidates must be >= 1, got " + std::to_string(p.candidates));
@@ -62,8 +60,10 @@ void validate(const CameraPathParams& p) {
   // Above half the diagonal the ball around the centre contains the whole box, so the eye's region is one
   // connected shell; below, it falls apart into caps over the faces and the walk could never leave the first.
   if (!(p.max_distance > 0.5) || !std::isfinite(p.max_distance)) {
-    fail("max_distance must be a finite value > 0.5 (half the diagonal: the eye must fit outside the volume all "
-         "around it), got " + std::to_string(p.max_distance));
+    fail(
+        "max_distance must be a finite value > 0.5 (half the diagonal: the eye must fit outside the volume all "
+        "around it), got " +
+        std::to_string(p.max_distance));
   }
   if (p.max_distance / p.max_step > 1e9) {
     fail("max_distance / max_step must be <= 1e9 (more steps than that to cross the region is no walk), got " +
@@ -175,11 +175,11 @@ std::vector<Vec3> walk(const CameraPathParams& params, PathPoint point, Vec3 sta
       }
     }
     if (best_sq < 0.0) {
-      throw std::invalid_argument(
-          std::string("camera_path: no valid ") + (point == PathPoint::eye ? "eye" : "focus") + " step in " +
-          std::to_string(max_empty_candidate_sets) + " candidate sets at frame " + std::to_string(positions.size()) +
-          " (max_step " + std::to_string(params.max_step) + ", max_distance " + std::to_string(params.max_distance) +
-          ", candidates " + std::to_string(params.candidates) + "): the constraints leave no room to move");
+      throw std::invalid_argument(std::string("camera_path: no valid ") + (point == PathPoint::eye ? "eye" : "focus") +
+                                  " step in " + std::to_string(max_empty_candidate_sets) + " candidate sets at frame " +
+                                  std::to_string(positions.size()) + " (max_step " + std::to_string(params.max_step) +
+                                  ", max_distance " + std::to_string(params.max_distance) + ", candidates " +
+                                  std::to_string(params.candidates) + "): the constraints leave no room to move");
     }
     positions.push_back(best);
     earlier.insert(best);

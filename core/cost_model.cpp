@@ -85,15 +85,14 @@ void validate(const Box3& box) {
   for (int a = 0; a < 3; ++a) {
     if (!(box.lo[a] <= box.hi[a])) {
       throw std::invalid_argument("cost model: box lo must be <= hi on every axis, got lo " +
-                                  std::to_string(box.lo[a]) + " > hi " + std::to_string(box.hi[a]) +
-                                  " on axis " + std::to_string(a));
+                                  std::to_string(box.lo[a]) + " > hi " + std::to_string(box.hi[a]) + " on axis " +
+                                  std::to_string(a));
     }
   }
 }
 
 bool contains_closed(const Box3& box, Vec3 p) {
-  return p.x >= box.lo.x && p.x <= box.hi.x && p.y >= box.lo.y && p.y <= box.hi.y && p.z >= box.lo.z &&
-         p.z <= box.hi.z;
+  return p.x >= box.lo.x && p.x <= box.hi.x && p.y >= box.lo.y && p.y <= box.hi.y && p.z >= box.lo.z && p.z <= box.hi.z;
 }
 
 Vec3 corner(const Box3& box, int c) {
@@ -249,8 +248,7 @@ RayStats trace_box(const Camera& cam, const Box3& box, double step, int subsampl
                       [&](int i, int j) { return block_ray(cam, scale, bx, by, i, j); });
 }
 
-void trace_boxes(const Camera& cam, std::span<const Box3> boxes, double step, int subsample,
-                 std::span<RayStats> out) {
+void trace_boxes(const Camera& cam, std::span<const Box3> boxes, double step, int subsample, std::span<RayStats> out) {
   validate(step, subsample);
   if (out.size() != boxes.size()) {
     throw std::invalid_argument("trace_boxes: out has " + std::to_string(out.size()) + " entries for " +

@@ -1,3 +1,5 @@
+#include "core/camera.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "core/camera.hpp"
 #include "core/cost_model.hpp"
 
 namespace brickyard {
@@ -35,7 +36,7 @@ TEST(Camera, LooksAtTheFocusWithWorldZUpAndAnOrthonormalBasis) {
   const Camera c = make_camera({{-100, 20, 30}, {50, 60, 70}}, 30, 640, 480);
   EXPECT_NEAR(distance(c.forward, normalize(Vec3{150, 40, 40})), 0.0, 1e-12);
   expect_orthonormal_right_handed(c);
-  EXPECT_GT(c.up.z, 0.0);         // world up is +z
+  EXPECT_GT(c.up.z, 0.0);              // world up is +z
   EXPECT_NEAR(c.right.z, 0.0, 1e-12);  // right is horizontal
 }
 
@@ -75,8 +76,7 @@ TEST(Camera, ImageEdgesSpanTheVerticalFieldOfViewAndPixelsAreSquare) {
   EXPECT_NEAR(angle_deg(c.image_dir(150, 0), c.forward), 25.0, 1e-10);
   EXPECT_NEAR(angle_deg(c.image_dir(150, 100), c.forward), 25.0, 1e-10);
   // Horizontal half-extent on the image plane is aspect × vertical half-extent: tan(h/2) = 3·tan(25°).
-  EXPECT_NEAR(angle_deg(c.image_dir(300, 50), c.forward), std::atan(3 * std::tan(25 * pi / 180)) * 180 / pi,
-              1e-10);
+  EXPECT_NEAR(angle_deg(c.image_dir(300, 50), c.forward), std::atan(3 * std::tan(25 * pi / 180)) * 180 / pi, 1e-10);
   // Neighbouring pixel centres are equally far apart horizontally and vertically on the image plane.
   const Vec3 a = c.image_dir(150.5, 50.5), b = c.image_dir(151.5, 50.5), d = c.image_dir(150.5, 51.5);
   EXPECT_NEAR(distance(a, b), distance(a, d), 1e-15);
@@ -200,15 +200,19 @@ TEST_P(CameraPathTest, TheSameSeedGivesTheSamePathAndAnotherSeedADifferentOne) {
 
 INSTANTIATE_TEST_SUITE_P(
     Volumes, CameraPathTest,
-    ::testing::Values(PathCase{"Cube", {.volume = {64, 64, 64}, .frames = 400, .seed = 3}},
-                      PathCase{"FlatBoxThreeCandidatesLongSteps",
-                               {.volume = {200, 100, 12}, .frames = 300, .seed = 9, .candidates = 3,
-                                .max_distance = 0.6, .max_step = 0.05}},
-                      PathCase{"OneCandidateHugeSteps",
-                               {.volume = {30, 40, 50}, .frames = 200, .seed = 5, .candidates = 1,
-                                .max_distance = 3.0, .max_step = 0.7}},
-                      PathCase{"ManyCandidates",
-                               {.volume = {1024, 1024, 1024}, .frames = 300, .seed = 11, .candidates = 12}}),
+    ::testing::Values(
+        PathCase{"Cube", {.volume = {64, 64, 64}, .frames = 400, .seed = 3}},
+        PathCase{"FlatBoxThreeCandidatesLongSteps",
+                 {.volume = {200, 100, 12},
+                  .frames = 300,
+                  .seed = 9,
+                  .candidates = 3,
+                  .max_distance = 0.6,
+                  .max_step = 0.05}},
+        PathCase{
+            "OneCandidateHugeSteps",
+            {.volume = {30, 40, 50}, .frames = 200, .seed = 5, .candidates = 1, .max_distance = 3.0, .max_step = 0.7}},
+        PathCase{"ManyCandidates", {.volume = {1024, 1024, 1024}, .frames = 300, .seed = 11, .candidates = 12}}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 // Octant of p around c as a number 0..7.
@@ -247,18 +251,22 @@ TEST(CameraPath, TheDefaultStepsChangeTheVolumesCostByAFewPercentPerFrameAtMost)
   EXPECT_LT(change[change.size() * 95 / 100], 0.05);
 }
 
-TEST(CameraPath, FarthestPointSamplingSpreadsFartherThanAPlainRandomWalk) {
-  // With one candidate the walk is a plain random walk; with five it keeps moving away from where it was.
-  CameraPathParams p{.volume = {256, 256, 256}, .frames = 1000, .seed = 2};
-  const auto five = camera_path(p);
-  p.candidates = 1;
-  const auto one = camera_path(p);
-  const auto spread = [](const std::vector<CameraPose>& path) {
-    double max_d = 0;
-    for (const auto& pose : path) max_d = std::max(max_d, distance(pose.focus, path.front().focus));
-    return max_d;
+TEST(CameraPath, FarthestPointSamplingCoversMoreGroundThanAPlainRandomWalk) {
+  // With one candidate the walk is a plain random walk that keeps crossing its own track; with five it moves on
+  // to fresh ground. Count the distinct cells of two steps' side the focus visits (seeds 1–10 give 2.2–2.9×).
+  CameraPathParams p{.volume = {256, 256, 256}, .frames = 1000, .seed = 1};
+  const double cell = 2 * p.max_step * length(size_of(p.volume));
+  const auto cells_visited = [cell](const std::vector<CameraPose>& path) {
+    std::set<std::array<double, 3>> cells;
+    for (const auto& pose : path) {
+      cells.insert({std::floor(pose.focus.x / cell), std::floor(pose.focus.y / cell), std::floor(pose.focus.z / cell)});
+    }
+    return static_cast<double>(cells.size());
   };
-  EXPECT_GT(spread(five), 2 * spread(one));
+  const double five = cells_visited(camera_path(p));
+  p.candidates = 1;
+  const double one = cells_visited(camera_path(p));
+  EXPECT_GT(five, 1.8 * one);
 }
 
 TEST(CameraPath, StepDirectionsAreUniformAndLengthsUniformUpToTheMaximum) {

@@ -1,3 +1,5 @@
+#include "core/cost_model.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,7 +12,6 @@
 #include <vector>
 
 #include "core/camera.hpp"
-#include "core/cost_model.hpp"
 
 namespace brickyard {
 namespace {
@@ -41,8 +42,8 @@ TEST_P(AxisParallelRay, EntersAndExitsAtTheFacesItCrosses) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllAxesBothWays, AxisParallelRay,
-                         ::testing::Values(AxisRay{0, 1}, AxisRay{0, -1}, AxisRay{1, 1}, AxisRay{1, -1},
-                                           AxisRay{2, 1}, AxisRay{2, -1}));
+                         ::testing::Values(AxisRay{0, 1}, AxisRay{0, -1}, AxisRay{1, 1}, AxisRay{1, -1}, AxisRay{2, 1},
+                                           AxisRay{2, -1}));
 
 TEST(IntersectRayBox, ZeroDirectionComponentsGiveFiniteParametersOnAFacePlane) {
   // Origin on the plane x = 0 of the box's face, direction with exact zeros and a negative zero.
@@ -78,9 +79,9 @@ TEST(IntersectRayBox, ARayFromInsideEntersAtZero) {
 
 TEST(IntersectRayBox, RaysPassingBesideOrPointingAwayMiss) {
   double t0 = 0, t1 = 0;
-  EXPECT_FALSE(intersect_ray_box({-5, 5, 5}, normalize({1, 2, 0}), cube10, t0, t1));   // y = 15 at x = 0
-  EXPECT_FALSE(intersect_ray_box({-5, 12, 5}, {1, 0, 0}, cube10, t0, t1));             // parallel, outside
-  EXPECT_FALSE(intersect_ray_box({20, 5, 5}, {1, 0, 0}, cube10, t0, t1));              // box behind
+  EXPECT_FALSE(intersect_ray_box({-5, 5, 5}, normalize({1, 2, 0}), cube10, t0, t1));  // y = 15 at x = 0
+  EXPECT_FALSE(intersect_ray_box({-5, 12, 5}, {1, 0, 0}, cube10, t0, t1));            // parallel, outside
+  EXPECT_FALSE(intersect_ray_box({20, 5, 5}, {1, 0, 0}, cube10, t0, t1));             // box behind
   EXPECT_FALSE(intersect_ray_box({-5, -5, -5}, normalize({-1, -1, -1}), cube10, t0, t1));
 }
 
@@ -146,7 +147,8 @@ class TraceBoxView : public ::testing::TestWithParam<View> {
 
 TEST_P(TraceBoxView, SubsampleOneTracesExactlyEveryPixelCentre) {
   const Camera cam = camera();
-  for (const Box3& box : {Box3{{0, 0, 0}, {64, 64, 64}}, Box3{{32, 0, 16}, {64, 32, 48}}, Box3{{5, 40, 0}, {9, 64, 3}}}) {
+  for (const Box3& box :
+       {Box3{{0, 0, 0}, {64, 64, 64}}, Box3{{32, 0, 16}, {64, 32, 48}}, Box3{{5, 40, 0}, {9, 64, 3}}}) {
     EXPECT_EQ(trace_box(cam, box, 0.5, 1), brute_force(cam, box, 0.5));
   }
 }
@@ -170,7 +172,8 @@ std::vector<Box3> grid_split(const Box3& b, const std::array<std::vector<double>
   for (std::size_t k = 0; k + 1 < planes[2].size(); ++k) {
     for (std::size_t j = 0; j + 1 < planes[1].size(); ++j) {
       for (std::size_t i = 0; i + 1 < planes[0].size(); ++i) {
-        out.push_back({{planes[0][i], planes[1][j], planes[2][k]}, {planes[0][i + 1], planes[1][j + 1], planes[2][k + 1]}});
+        out.push_back(
+            {{planes[0][i], planes[1][j], planes[2][k]}, {planes[0][i + 1], planes[1][j + 1], planes[2][k + 1]}});
       }
     }
   }
@@ -232,7 +235,7 @@ TEST_P(TraceBoxView, TraceBoxesGivesTraceBoxBitForBit) {
   const Camera cam = camera();
   std::vector<Box3> boxes = grid_split({{0, 0, 0}, {64, 64, 64}}, {{{8, 16, 40}, {32}, {1, 60}}});
   boxes.push_back({{-500, -500, -500}, {-400, -400, -400}});  // off screen or behind
-  boxes.push_back({{0, 0, 0}, {0, 64, 64}});                   // zero thickness
+  boxes.push_back({{0, 0, 0}, {0, 64, 64}});                  // zero thickness
   for (const int s : {1, 5}) {
     std::vector<RayStats> out(boxes.size());
     trace_boxes(cam, boxes, 0.8, s, out);
@@ -340,8 +343,9 @@ TEST(ScreenFootprint, ContainsEveryPixelWhoseRayHitsABoxInFrontAndIsTight) {
 TEST(ScreenFootprint, ClipsABoxReachingBehindTheEyeWithoutLosingAPixel) {
   // Eye just outside a long slab that extends behind it; boxes beside the eye; a box containing the eye.
   const Camera cam = make_camera({{0, 0, 0}, {10, 3, 1}}, 50, 80, 60);
-  for (const Box3& box : {Box3{{-50, 2, -5}, {50, 8, 5}}, Box3{{-50, -20, -20}, {30, -1, 20}},
-                          Box3{{-5, -5, 1}, {5, 5, 3}}, Box3{{-1, -1, -1}, {1, 1, 1}}, Box3{{-30, 0, 0}, {0.5, 5, 5}}}) {
+  for (const Box3& box :
+       {Box3{{-50, 2, -5}, {50, 8, 5}}, Box3{{-50, -20, -20}, {30, -1, 20}}, Box3{{-5, -5, 1}, {5, 5, 3}},
+        Box3{{-1, -1, -1}, {1, 1, 1}}, Box3{{-30, 0, 0}, {0.5, 5, 5}}}) {
     const ScreenRect rect = screen_footprint(cam, box);
     int outside = 0;
     const HitBounds hits = hit_pixels(cam, box, rect, outside);
@@ -368,9 +372,9 @@ TEST(EstimateBox, AgreesWithTracingForBoxesFarFromTheEye) {
     double depth, right, up;
     Vec3 size;
   };
-  for (const Case& c : {Case{1000, 0, 0, {64, 64, 64}}, Case{1500, 0.2, -0.15, {64, 64, 64}},
-                        Case{800, -0.2, 0.2, {32, 32, 32}}, Case{1200, 0.1, 0.1, {128, 128, 16}},
-                        Case{1200, -0.1, -0.2, {32, 128, 32}}}) {
+  for (const Case& c :
+       {Case{1000, 0, 0, {64, 64, 64}}, Case{1500, 0.2, -0.15, {64, 64, 64}}, Case{800, -0.2, 0.2, {32, 32, 32}},
+        Case{1200, 0.1, 0.1, {128, 128, 16}}, Case{1200, -0.1, -0.2, {32, 128, 32}}}) {
     const Vec3 centre = cam.eye + (cam.forward + cam.right * c.right + cam.up * c.up) * c.depth;
     const Box3 box{centre - c.size * 0.5, centre + c.size * 0.5};
     const RayStats traced = trace_box(cam, box, 1.0, 1);
