@@ -72,13 +72,13 @@ void validate(const CameraPathParams& p) {
 }
 
 // Exact nearest-neighbour queries over a growing point set: a uniform grid hashed by cell, one linked list of
-// points per cell. With cell side c, every point within c/2 of a query lies in the 3×3×3 cells around it (the
-// cell coordinates of two points closer than c/2 per axis differ by at most 1, with a wide margin for rounding),
-// so a nearest distance ≤ c/2 found there is exact; beyond that the query falls back to a full scan. The walk
-// uses c = 2·step, and the current position is always within one step of a candidate, so the scan never runs.
+// points per cell. With cell side c, the cell coordinates of two points less than c apart per axis differ by at
+// most 1 (rounding moves x/c by ~1e-16 relative, and validate() keeps |x/c| below ~1e9), so every point within
+// c/2 of a query lies in the 3×3×3 cells around it. A query is therefore exact when some inserted point lies within
+// c/2 of it: the walk uses c = 2·step and always has its current position within one step of a candidate.
 class NearestGrid {
  public:
-  NearestGrid(double cell, std::size_t capacity) : inv_cell_(1.0 / cell), half_cell_sq_(0.25 * cell * cell) {
+  NearestGrid(double cell, std::size_t capacity) : inv_cell_(1.0 / cell) {
     std::size_t slots = 16;
     while (slots < 2 * capacity) slots *= 2;
     slots_.resize(slots);
@@ -97,6 +97,7 @@ class NearestGrid {
     points_.push_back(p);
   }
 
+  // Squared distance to the nearest inserted point; requires one within cell/2 of q (see above).
   [[nodiscard]] double nearest_sq(Vec3 q) const {
     const Key k = key_of(q);
     double best = std::numeric_limits<double>::infinity();
@@ -111,8 +112,6 @@ class NearestGrid {
         }
       }
     }
-    if (best <= half_cell_sq_) return best;
-    for (const Vec3& p : points_) best = std::min(best, dot(p - q, p - q));
     return best;
   }
 
@@ -143,7 +142,6 @@ class NearestGrid {
   }
 
   double inv_cell_;
-  double half_cell_sq_;
   std::vector<Slot> slots_;
   std::size_t mask_{0};
   std::vector<Vec3> points_;
