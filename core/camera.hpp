@@ -63,21 +63,26 @@ Camera make_camera(const CameraPose& pose, double fov_y_deg, int width, int heig
 //     away, where a 1024³ volume (bounding sphere radius diag/2) still spans ±30° and fills a 30° view: the range
 //     from "inside the data, a few bricks on screen" to "the whole volume on screen", as in the paper's Fig. 6.
 //     Farther away every brick is cheap and the balancing problem disappears.
-//   max_step = 0.01 (about 18 voxels for 1024³, under 1° of rotation about the centre): the paper's Fig. 8 shows
-//     previous-frame render times predicting the next within a few percent. Measured with the cost model
-//     (1024³, 352³ bricks, 1024², 30°, seeds 1–3): the whole volume's samples change by 0.7% per frame (median;
-//     95th percentile 2.2%), a brick's by 2.8% (95th percentile 13%, mostly bricks sliding across the image
-//     border). The price is coverage: the walk is diffusive, about √frames steps wide, so in 5000 frames the eye
-//     sees 1–4 of the 8 octants around the volume (the focus all 8). max_step = 0.02 doubles the change per
-//     frame and reaches 2–6 octants; 0.05 reaches 7–8 with brick changes of 12% (median); 0.1 reaches all 8.
-//     We keep frame coherence, which the paper measures and the estimates rely on.
+//   max_step = 0.03 (about 53 voxels for 1024³). Two demands of Sec. 6 pull against each other: the path must
+//     "eventually sample all possible areas" for the Table 1 averages to mean anything, and the previous frame must
+//     predict the next "within a few percent" (Fig. 8, whole-frame totals). Measured with the cost model (1024³,
+//     1024², 30°, whole-volume samples over the first 400 frames; eye octants visited in 5000 frames; seeds 1–4):
+//       max_step  median change  95th pct  eye octants
+//       0.01      0.7%           2.2%      1–4
+//       0.02      1.5–2.5%       6–8%      4–5
+//       0.03      2.7–5.1%       10–14%    4–8
+//       0.05      3.4–6.0%       16–23%    7–8
+//     The walk is about as diffusive as a self-avoiding walk, so coverage grows slowly with the step. 0.03 keeps the
+//     median change within a few percent and lets the eye reach most of the shell; the paper itself says its path is
+//     less coherent than a typical session. (Reproduce: tests/core/camera_test.cpp, the two CameraPath tests on
+//     coverage and coherence.)
 struct CameraPathParams {
   Extent3 volume{1024, 1024, 1024};
   int frames{5000};
   std::uint64_t seed{1};
   int candidates{5};
   double max_distance{1.0};  // eye within max_distance × diagonal of the volume centre; must be > 0.5
-  double max_step{0.01};     // each step at most max_step × diagonal; > 0
+  double max_step{0.03};     // each step at most max_step × diagonal; > 0
 };
 
 // Farthest-point random walk. Frame 0: focus at the volume centre, eye uniform in its allowed region (rejection

@@ -6,6 +6,9 @@
 namespace brickyard {
 
 namespace {
+// GCC and Clang both have a 128-bit integer; __extension__ keeps -Wpedantic quiet about it.
+__extension__ using Uint128 = unsigned __int128;
+
 constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 }  // namespace
 
@@ -32,12 +35,12 @@ std::uint64_t Rng::next_u64() {
 }
 
 std::uint64_t Rng::below(std::uint64_t bound) {
-  unsigned __int128 m = static_cast<unsigned __int128>(next_u64()) * bound;
+  Uint128 m = static_cast<Uint128>(next_u64()) * bound;
   auto low = static_cast<std::uint64_t>(m);
   if (low < bound) {
     const std::uint64_t threshold = (0 - bound) % bound;
     while (low < threshold) {
-      m = static_cast<unsigned __int128>(next_u64()) * bound;
+      m = static_cast<Uint128>(next_u64()) * bound;
       low = static_cast<std::uint64_t>(m);
     }
   }

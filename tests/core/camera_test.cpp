@@ -219,8 +219,8 @@ INSTANTIATE_TEST_SUITE_P(
 int octant(Vec3 p, Vec3 c) { return (p.x > c.x) + 2 * (p.y > c.y) + 4 * (p.z > c.z); }
 
 TEST(CameraPath, WithLongEnoughStepsThePathVisitsEveryOctantAroundTheVolumeWithEyeAndFocus) {
-  // The walk spreads about √frames steps; the default max_step = 0.01 explores only a few octants of the eye's
-  // shell in 5000 frames (camera.hpp says why that default), 0.1 sweeps around the whole volume.
+  // The walk is diffusive: the default max_step = 0.03 lets the eye reach 4–8 of the octants of its shell in 5000
+  // frames, depending on the seed (camera.hpp gives the table); 0.1 sweeps around the whole volume for any seed.
   const CameraPathParams p{.max_step = 0.1};  // 1024³, 5000 frames
   const auto path = camera_path(p);
   const Vec3 centre = size_of(p.volume) * 0.5;
@@ -247,8 +247,9 @@ TEST(CameraPath, TheDefaultStepsChangeTheVolumesCostByAFewPercentPerFrameAtMost)
     previous = samples;
   }
   std::sort(change.begin(), change.end());
-  EXPECT_LT(change[change.size() / 2], 0.02);
-  EXPECT_LT(change[change.size() * 95 / 100], 0.05);
+  // Measured for seed 1 (camera.hpp's table): median 2.7%, 95th percentile 9.5%.
+  EXPECT_LT(change[change.size() / 2], 0.05);
+  EXPECT_LT(change[change.size() * 95 / 100], 0.15);
 }
 
 TEST(CameraPath, FarthestPointSamplingCoversMoreGroundThanAPlainRandomWalk) {
