@@ -107,6 +107,12 @@ struct SimConfig {
   std::uint64_t seed{1};    // distribution and effect noise; the camera path has its own seed in camera.seed
 };
 
+// Throws std::invalid_argument naming the field in dotted form after the struct members ("cluster.speeds: expected 8
+// values, got 3") for a configuration no run can use: sizes < 1, list lengths against the device count, a memory
+// without room for one brick, a non-positive step or bandwidth, an effect parameter out of range. simulate() calls it;
+// checks that need a file (a trace that does not match the scene) happen in simulate().
+void validate_config(const SimConfig& config);
+
 struct FrameRecord {
   std::int32_t frame{0};
   std::vector<double> device_render_ms;  // per device: sum of its jobs' render times
@@ -137,6 +143,7 @@ struct RunResult {
   std::vector<FrameRecord> frames;  // filled when RunOptions::keep_frames
   Distribution distribution;
   std::vector<std::string> effects;  // enabled effect names
+  bool reproducible{true};           // false when a measured wall time entered the results (scheduler_time.measured)
 };
 
 struct RunOptions {

@@ -1,0 +1,266 @@
+#include "sim/frame_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace brickyard {
+
+FrameEngine::FrameEngine(const EngineParams& params) : params_(params) {
+  if (params.devices < 1) throw std::invalid_argument("devices: expected >= 1, got " + std::to_string(params.devices));
+  if (params.compositor < 0 || params.compositor >= params.devices) {
+    throw std::invalid_argument("compositor: expected a device id in [0, " + std::to_string(params.devices) +
+                                "), got " + std::to_string(params.compositor));
+  }
+  network_ = params.image_transfer || params.timing_broadcast || params.brick_upload;
+  if (network_ && !(params.bytes_per_ns > 0 && std::isfinite(params.bytes_per_ns))) {
+    throw std::invalid_argument("network bandwidth: expected > 0, got " + std::to_string(params.bytes_per_ns));
+  }
+  const auto n = static_cast<std::size_t>(params.devices);
+  next_job_.resize(n);
+  waiting_.resize(n);
+  out_.busy.resize(n);
+  if (network_) {
+    queue_head_.resize(n);
+    queue_tail_.resize(n);
+    links_.resize(n);
+  }
+}
+
+const FrameOutcome& FrameEngine::run(const FramePlan& plan) {
+  if (plan.device_offset.size() != static_cast<std::size_t>(params_.devices) + 1) {
+    throw std::invalid_argument("frame plan: expected " + std::to_string(params_.devices + 1) +
+                                " device offsets, got " + std::to_string(plan.device_offset.size()));
+  }
+  plan_ = &plan;
+  queue_.reset();
+  out_.end = plan.start;
+  out_.bytes_moved = 0;
+  out_.events = 0;
+  std::fill(out_.busy.begin(), out_.busy.end(), SimTime::zero());
+  std::fill(waiting_.begin(), waiting_.end(), -1);
+  devices_done_ = 0;
+  composite_started_ = false;
+  images_arrived_ = 0;
+  images_expected_ = 0;
+  layer_pixels_ = 0;
+  if (params_.compositing) {
+    for (const FrameJob& j : plan.jobs) layer_pixels_ += j.pixels;
+  }
+  if (params_.image_transfer) {
+    const auto c = static_cast<std::size_t>(params_.compositor);
+    images_expected_ =
+        static_cast<std::int64_t>(plan.jobs.size()) - (plan.device_offset[c + 1] - plan.device_offset[c]);
+  }
+  if (network_) {
+    messages_.clear();
+    std::fill(queue_head_.begin(), queue_head_.end(), -1);
+    std::fill(queue_tail_.begin(), queue_tail_.end(), -1);
+    for (Link& l : links_) {
+      l.virtual_bytes = 0;
+      l.last = plan.start;
+      l.active.clear();
+    }
+  }
+  if (params_.brick_upload) {
+    uploaded_.assign(plan.uploads.size(), 0);
+    for (std::size_t u = 0; u < plan.uploads.size(); ++u) {
+      queue_.push(plan.start + params_.upload_constant, EventKind::upload_ready, static_cast<std::int32_t>(u));
+    }
+  } else if (!plan.uploads.empty()) {
+    throw std::invalid_argument("frame plan: uploads without the brick_upload effect");
+  }
+
+  for (std::int32_t d = 0; d < params_.devices; ++d) {
+    next_job_[static_cast<std::size_t>(d)] = plan.device_offset[static_cast<std::size_t>(d)];
+    start_next_job(d, plan.start);
+  }
+  while (!queue_.empty()) {
+    const Event e = queue_.pop();
+    if (handle(e)) {
+      ++out_.events;
+      out_.end = e.time;
+    }
+  }
+  plan_ = nullptr;
+  return out_;
+}
+
+bool FrameEngine::handle(const Event& e) {
+  switch (e.kind) {
+    case EventKind::job_done: {
+      const auto d = static_cast<std::size_t>(e.a);
+      const FrameJob& job = plan_->jobs[static_cast<std::size_t>(next_job_[d])];
+      out_.busy[d] += job.render;
+      // The compositor's own sub-images are already where they are blended (and not in images_expected_).
+      if (params_.image_transfer && e.a != params_.compositor) {
+        send(e.a, params_.compositor, job.pixels * params_.bytes_per_pixel, MessageKind::image, -1, e.time);
+      }
+      ++next_job_[d];
+      start_next_job(e.a, e.time);
+      return true;
+    }
+    case EventKind::upload_ready: {
+      const FrameUpload& u = plan_->uploads[static_cast<std::size_t>(e.a)];
+      send(-1, u.device, u.bytes, MessageKind::upload, e.a, e.time);
+      return true;
+    }
+    case EventKind::link_done: {
+      const auto node = static_cast<std::size_t>(e.a);
+      Link& link = links_[node];
+      if (static_cast<std::uint32_t>(e.b) != link.generation) return false;
+      advance(link, e.time);
+      std::pop_heap(link.active.begin(), link.active.end(), finishes_later);
+      const Transfer done = link.active.back();
+      link.active.pop_back();
+      // Finish times are rounded up to whole nanoseconds, so the link may be a hair past the tag; never before it.
+      link.virtual_bytes = std::max(link.virtual_bytes, done.finish);
+      reschedule(e.a, e.time);
+      data_sent(done.message, e.time);
+      return true;
+    }
+    case EventKind::arrival:
+      arrived(e.a, e.time);
+      return true;
+    case EventKind::composite_done:
+      return true;
+  }
+  return false;
+}
+
+void FrameEngine::start_next_job(std::int32_t device, SimTime t) {
+  const auto d = static_cast<std::size_t>(device);
+  const std::int32_t j = next_job_[d];
+  if (j == plan_->device_offset[d + 1]) {
+    device_finished(device, t);
+    return;
+  }
+  const FrameJob& job = plan_->jobs[static_cast<std::size_t>(j)];
+  if (job.upload >= 0 && !uploaded_[static_cast<std::size_t>(job.upload)]) {
+    waiting_[d] = job.upload;
+    return;
+  }
+  queue_.push(t + job.render, EventKind::job_done, device);
+}
+
+void FrameEngine::device_finished(std::int32_t device, SimTime t) {
+  ++devices_done_;
+  if (params_.timing_broadcast) {
+    const auto d = static_cast<std::size_t>(device);
+    const std::int64_t bytes = params_.bytes_per_job * (plan_->device_offset[d + 1] - plan_->device_offset[d]);
+    // Staggered order (device + 1, device + 2, ...) so that the nodes do not all send to node 0 first.
+    for (std::int32_t k = 1; k < params_.devices; ++k) {
+      send(device, (device + k) % params_.devices, bytes, MessageKind::broadcast, -1, t);
+    }
+  }
+  maybe_composite(t);
+}
+
+void FrameEngine::maybe_composite(SimTime t) {
+  if (!params_.compositing || composite_started_ || devices_done_ < params_.devices) return;
+  if (params_.image_transfer && images_arrived_ < images_expected_) return;
+  composite_started_ = true;
+  const auto ns =
+      static_cast<std::int64_t>(std::llround(params_.ns_per_pixel_layer * static_cast<double>(layer_pixels_)));
+  queue_.push(t + SimTime::from_ns(ns), EventKind::composite_done);
+}
+
+void FrameEngine::send(std::int32_t src, std::int32_t dst, std::int64_t bytes, MessageKind kind, std::int32_t upload,
+                       SimTime t) {
+  const auto m = static_cast<std::int32_t>(messages_.size());
+  messages_.push_back(Message{bytes, src, dst, -1, upload, kind});
+  if (src < 0) {
+    if (bytes > 0) {
+      join_link(dst, m, t);
+    } else {
+      queue_.push(t + params_.latency, EventKind::arrival, m);
+    }
+    return;
+  }
+  const auto s = static_cast<std::size_t>(src);
+  if (queue_head_[s] < 0) {
+    queue_head_[s] = m;
+    queue_tail_[s] = m;
+    transmit_head(src, t);
+  } else {
+    messages_[static_cast<std::size_t>(queue_tail_[s])].next = m;
+    queue_tail_[s] = m;
+  }
+}
+
+void FrameEngine::transmit_head(std::int32_t node, SimTime t) {
+  const auto n = static_cast<std::size_t>(node);
+  while (queue_head_[n] >= 0) {
+    const std::int32_t m = queue_head_[n];
+    const Message& msg = messages_[static_cast<std::size_t>(m)];
+    if (msg.bytes > 0) {
+      join_link(msg.dst, m, t);
+      return;
+    }
+    queue_.push(t + params_.latency, EventKind::arrival, m);  // nothing to send: only the latency
+    queue_head_[n] = msg.next;
+  }
+  queue_tail_[n] = -1;
+}
+
+void FrameEngine::join_link(std::int32_t node, std::int32_t message, SimTime t) {
+  Link& link = links_[static_cast<std::size_t>(node)];
+  advance(link, t);
+  const double bytes = static_cast<double>(messages_[static_cast<std::size_t>(message)].bytes);
+  link.active.push_back(Transfer{link.virtual_bytes + bytes, message});
+  std::push_heap(link.active.begin(), link.active.end(), finishes_later);
+  reschedule(node, t);
+}
+
+void FrameEngine::advance(Link& link, SimTime t) const {
+  if (!link.active.empty()) {
+    link.virtual_bytes +=
+        static_cast<double>((t - link.last).ns()) * params_.bytes_per_ns / static_cast<double>(link.active.size());
+  }
+  link.last = t;
+}
+
+void FrameEngine::reschedule(std::int32_t node, SimTime t) {
+  Link& link = links_[static_cast<std::size_t>(node)];
+  ++link.generation;
+  if (link.active.empty()) return;
+  const double remaining = std::max(0.0, link.active.front().finish - link.virtual_bytes);
+  const double ns = std::ceil(remaining * static_cast<double>(link.active.size()) / params_.bytes_per_ns);
+  queue_.push(t + SimTime::from_ns(static_cast<std::int64_t>(ns)), EventKind::link_done, node,
+              static_cast<std::int32_t>(link.generation));
+}
+
+void FrameEngine::data_sent(std::int32_t message, SimTime t) {
+  const Message& msg = messages_[static_cast<std::size_t>(message)];
+  queue_.push(t + params_.latency, EventKind::arrival, message);
+  if (msg.src >= 0) {
+    const auto s = static_cast<std::size_t>(msg.src);
+    queue_head_[s] = msg.next;
+    transmit_head(msg.src, t);
+  }
+}
+
+void FrameEngine::arrived(std::int32_t message, SimTime t) {
+  const Message& msg = messages_[static_cast<std::size_t>(message)];
+  out_.bytes_moved += msg.bytes;
+  switch (msg.kind) {
+    case MessageKind::image:
+      ++images_arrived_;
+      maybe_composite(t);
+      break;
+    case MessageKind::broadcast:
+      break;
+    case MessageKind::upload: {
+      uploaded_[static_cast<std::size_t>(msg.upload)] = 1;
+      const auto d = static_cast<std::size_t>(msg.dst);
+      if (waiting_[d] == msg.upload) {
+        waiting_[d] = -1;
+        start_next_job(msg.dst, t);
+      }
+      break;
+    }
+  }
+}
+
+}  // namespace brickyard

@@ -1,0 +1,173 @@
+#include "sim/scene.hpp"
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace brickyard {
+
+namespace {
+
+struct VariantName {
+  PolicyVariant variant;
+  std::string_view name;
+};
+constexpr std::array<VariantName, 6> kVariants{{
+    {PolicyVariant::standard, "standard"},
+    {PolicyVariant::cluster, "cluster"},
+    {PolicyVariant::no_redundancy, "no-redundancy"},
+    {PolicyVariant::cluster_no_redundancy, "cluster-no-redundancy"},
+    {PolicyVariant::no_split, "no-split"},
+    {PolicyVariant::cluster_no_split, "cluster-no-split"},
+}};
+
+std::string num(double v) {
+  std::string s = std::to_string(v);
+  // to_string gives six decimals; trim the zeros so "3" reads as 3, not 3.000000.
+  if (s.find('.') != std::string::npos) {
+    while (!s.empty() && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+  }
+  return s;
+}
+
+[[noreturn]] void fail(const std::string& field, const std::string& expected, const std::string& got) {
+  throw std::invalid_argument(field + ": expected " + expected + ", got " + got);
+}
+
+void require(bool ok, const std::string& field, const std::string& expected, const std::string& got) {
+  if (!ok) fail(field, expected, got);
+}
+
+void require_at_least(double v, double lo, const std::string& field) {
+  require(std::isfinite(v) && v >= lo, field, ">= " + num(lo), num(v));
+}
+
+void require_positive(double v, const std::string& field) { require(std::isfinite(v) && v > 0, field, "> 0", num(v)); }
+
+}  // namespace
+
+PolicyVariant parse_policy_variant(std::string_view name) {
+  for (const VariantName& v : kVariants) {
+    if (v.name == name) return v.variant;
+  }
+  std::string valid;
+  for (const VariantName& v : kVariants) valid += (valid.empty() ? "" : " | ") + std::string(v.name);
+  throw std::invalid_argument("policy variant: expected one of " + valid + ", got \"" + std::string(name) + "\"");
+}
+
+std::string_view to_string(PolicyVariant v) {
+  for (const VariantName& n : kVariants) {
+    if (n.variant == v) return n.name;
+  }
+  return "unknown";
+}
+
+DistributionVariant distribution_of(PolicyVariant v) {
+  switch (v) {
+    case PolicyVariant::standard:
+    case PolicyVariant::no_split:
+      return DistributionVariant::standard;
+    case PolicyVariant::cluster:
+    case PolicyVariant::cluster_no_split:
+      return DistributionVariant::cluster;
+    case PolicyVariant::no_redundancy:
+      return DistributionVariant::no_redundancy;
+    case PolicyVariant::cluster_no_redundancy:
+      return DistributionVariant::cluster_no_redundancy;
+  }
+  return DistributionVariant::standard;
+}
+
+bool splits_jobs(PolicyVariant v) { return v != PolicyVariant::no_split && v != PolicyVariant::cluster_no_split; }
+
+std::vector<std::string> EffectsParams::enabled() const {
+  std::vector<std::string> names{"render"};
+  if (image_transfer) names.emplace_back("image_transfer");
+  if (compositing) names.emplace_back("compositing");
+  if (timing_broadcast) names.emplace_back("timing_broadcast");
+  if (scheduler_time) names.emplace_back("scheduler_time");
+  if (brick_upload) names.emplace_back("brick_upload");
+  if (estimate_noise) names.emplace_back("estimate_noise");
+  if (device_speeds) names.emplace_back("device_speeds");
+  return names;
+}
+
+void validate_config(const SimConfig& c) {
+  const SceneParams& s = c.scene;
+  for (int a = 0; a < 3; ++a) {
+    require(s.volume[a] >= 1, "scene.volume", "every dimension >= 1",
+            std::to_string(s.volume.x) + "," + std::to_string(s.volume.y) + "," + std::to_string(s.volume.z));
+  }
+  require(s.voxel_bytes >= 1, "scene.voxel_bytes", ">= 1", std::to_string(s.voxel_bytes));
+  require(s.brick_size >= 1, "scene.brick_size", ">= 1", std::to_string(s.brick_size));
+  require(s.image_width >= 1, "scene.image_width", ">= 1", std::to_string(s.image_width));
+  require(s.image_height >= 1, "scene.image_height", ">= 1", std::to_string(s.image_height));
+  require(std::isfinite(s.fov_y_deg) && s.fov_y_deg > 0 && s.fov_y_deg < 180, "scene.fov_y_deg", "a value in (0, 180)",
+          num(s.fov_y_deg));
+  require_positive(s.step, "scene.step");
+
+  const ClusterParams& cl = c.cluster;
+  require(cl.devices >= 1, "cluster.devices", ">= 1", std::to_string(cl.devices));
+  const auto devices = static_cast<std::size_t>(cl.devices);
+  require(cl.memory_mib.size() == 1 || cl.memory_mib.size() == devices, "cluster.memory_mib",
+          "1 or " + std::to_string(cl.devices) + " values", std::to_string(cl.memory_mib.size()) + " values");
+  for (std::size_t d = 0; d < cl.memory_mib.size(); ++d) {
+    require(cl.memory_mib[d] >= 1, "cluster.memory_mib[" + std::to_string(d) + "]", ">= 1",
+            std::to_string(cl.memory_mib[d]));
+  }
+  require(cl.reserve_mib >= 0, "cluster.reserve_mib", ">= 0", std::to_string(cl.reserve_mib));
+  require(cl.speeds.empty() || cl.speeds.size() == devices, "cluster.speeds", std::to_string(cl.devices) + " values",
+          std::to_string(cl.speeds.size()));
+  for (std::size_t d = 0; d < cl.speeds.size(); ++d) {
+    require_positive(cl.speeds[d], "cluster.speeds[" + std::to_string(d) + "]");
+  }
+  // Room for at least one brick on every device (the largest brick decides, as it does for the capacities).
+  const std::int64_t brick_bytes = BrickGrid(s.volume, s.brick_size).max_device_bytes(s.voxel_bytes);
+  for (std::size_t d = 0; d < cl.memory_mib.size(); ++d) {
+    const std::string field =
+        cl.memory_mib.size() == 1 ? "cluster.memory_mib" : "cluster.memory_mib[" + std::to_string(d) + "]";
+    require(mib(cl.memory_mib[d]) - mib(cl.reserve_mib) >= brick_bytes, field,
+            "room for one brick of " + std::to_string(brick_bytes) +
+                " bytes after cluster.reserve_mib = " + std::to_string(cl.reserve_mib) + " MiB",
+            std::to_string(cl.memory_mib[d]) + " MiB");
+  }
+  require_at_least(cl.network.latency_us, 0, "cluster.network.latency_us");
+  require_positive(cl.network.bandwidth_gbps, "cluster.network.bandwidth_gbps");
+
+  const PolicyParams& p = c.policy;
+  require_at_least(p.r_ms, 0, "policy.r_ms");
+  require(p.limits.max_depth >= 0 && p.limits.max_depth <= 48, "policy.limits.max_depth", "a value in [0, 48]",
+          std::to_string(p.limits.max_depth));
+  require(p.limits.min_edge >= 1, "policy.limits.min_edge", ">= 1", std::to_string(p.limits.min_edge));
+
+  require(c.camera.frames >= 1, "camera.frames", ">= 1", std::to_string(c.camera.frames));
+
+  const CostParams& k = c.costs;
+  require(k.source != CostSourceKind::trace || !k.trace_path.empty(), "costs.trace_path",
+          "a trace file for costs.source = trace", "\"\"");
+  require_at_least(k.coefficients.alpha, 0, "costs.coefficients.alpha");
+  require_at_least(k.coefficients.beta, 0, "costs.coefficients.beta");
+  require_at_least(k.coefficients.gamma, 0, "costs.coefficients.gamma");
+  require(k.subsample >= 1, "costs.subsample", ">= 1", std::to_string(k.subsample));
+
+  const EffectsParams& e = c.effects;
+  if (e.image_transfer) {
+    require(e.image_transfer->bytes_per_pixel >= 0, "effects.image_transfer.bytes_per_pixel", ">= 0",
+            std::to_string(e.image_transfer->bytes_per_pixel));
+    require(e.image_transfer->compositor >= 0 && e.image_transfer->compositor < cl.devices,
+            "effects.image_transfer.compositor", "a device id in [0, " + std::to_string(cl.devices) + ")",
+            std::to_string(e.image_transfer->compositor));
+  }
+  if (e.compositing) require_at_least(e.compositing->ns_per_pixel_layer, 0, "effects.compositing.ns_per_pixel_layer");
+  if (e.timing_broadcast) {
+    require(e.timing_broadcast->bytes_per_job >= 0, "effects.timing_broadcast.bytes_per_job", ">= 0",
+            std::to_string(e.timing_broadcast->bytes_per_job));
+  }
+  if (e.scheduler_time) require_at_least(e.scheduler_time->ns_per_job, 0, "effects.scheduler_time.ns_per_job");
+  if (e.brick_upload) require_at_least(e.brick_upload->constant_ms, 0, "effects.brick_upload.constant_ms");
+  if (e.estimate_noise) require_at_least(e.estimate_noise->relative_sigma, 0, "effects.estimate_noise.relative_sigma");
+}
+
+}  // namespace brickyard

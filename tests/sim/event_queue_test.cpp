@@ -1,0 +1,82 @@
+#include "sim/event_queue.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+#include "core/rng.hpp"
+
+namespace brickyard {
+namespace {
+
+TEST(EventQueue, EqualTimeEventsPopInInsertionOrder) {
+  EventQueue q;
+  for (std::int32_t i = 0; i < 100; ++i) q.push(SimTime::from_ns(7), EventKind::arrival, i);
+  for (std::int32_t i = 0; i < 100; ++i) {
+    const Event e = q.pop();
+    EXPECT_EQ(e.a, i);
+    EXPECT_EQ(e.time, SimTime::from_ns(7));
+  }
+  EXPECT_TRUE(q.empty());
+}
+
+TEST(EventQueue, PopsByTimeThenInsertionOrderLikeAStableSort) {
+  EventQueue q;
+  Rng rng(42);
+  struct Pushed {
+    std::int64_t time;
+    std::int32_t id;
+  };
+  std::vector<Pushed> pushed;
+  for (std::int32_t i = 0; i < 5000; ++i) {
+    const auto t = static_cast<std::int64_t>(rng.below(50));  // many ties
+    pushed.push_back({t, i});
+    q.push(SimTime::from_ns(t), EventKind::job_done, i);
+  }
+  std::stable_sort(pushed.begin(), pushed.end(), [](const Pushed& a, const Pushed& b) { return a.time < b.time; });
+  for (const Pushed& p : pushed) {
+    const Event e = q.pop();
+    ASSERT_EQ(e.a, p.id);
+    ASSERT_EQ(e.time.ns(), p.time);
+    ASSERT_EQ(q.now().ns(), p.time);
+  }
+}
+
+TEST(EventQueue, EventsPushedWhilePoppingKeepTheOrder) {
+  EventQueue q;
+  q.push(SimTime::from_ns(10), EventKind::job_done, 1);
+  q.push(SimTime::from_ns(20), EventKind::job_done, 2);
+  const Event first = q.pop();
+  EXPECT_EQ(first.a, 1);
+  // At the current time, and after the pending event at 20 with an equal time: pops after it.
+  q.push(SimTime::from_ns(10), EventKind::arrival, 3);
+  q.push(SimTime::from_ns(20), EventKind::arrival, 4);
+  EXPECT_EQ(q.pop().a, 3);
+  EXPECT_EQ(q.pop().a, 2);
+  EXPECT_EQ(q.pop().a, 4);
+}
+
+TEST(EventQueue, AnEventScheduledInThePastIsAnError) {
+  EventQueue q;
+  q.push(SimTime::from_ns(100), EventKind::job_done);
+  (void)q.pop();
+  EXPECT_THROW(q.push(SimTime::from_ns(99), EventKind::job_done), std::invalid_argument);
+  EXPECT_NO_THROW(q.push(SimTime::from_ns(100), EventKind::job_done));
+}
+
+TEST(EventQueue, ResetEmptiesTheQueueAndRewindsTheClock) {
+  EventQueue q;
+  q.push(SimTime::from_ns(5), EventKind::job_done, 1);
+  q.push(SimTime::from_ns(9), EventKind::job_done, 2);
+  (void)q.pop();
+  q.reset();
+  EXPECT_TRUE(q.empty());
+  EXPECT_EQ(q.now(), SimTime::zero());
+  q.push(SimTime::from_ns(1), EventKind::job_done, 3);  // before the old clock: allowed after reset
+  EXPECT_EQ(q.pop().a, 3);
+}
+
+}  // namespace
+}  // namespace brickyard
