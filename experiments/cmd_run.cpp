@@ -3,12 +3,14 @@
 
 #include <csignal>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/config.hpp"
+#include "experiments/mpi_points.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/results.hpp"
 #include "experiments/runner.hpp"
@@ -116,8 +118,14 @@ int cmd_run(int argc, char** argv) {
   std::vector<std::string> command_line{"brickyard"};
   for (int i = 0; i < argc; ++i) command_line.emplace_back(argv[i]);
 
+  // Under mpirun every rank reads and checks the same input above; rank 0 alone draws, writes and prints.
+  std::optional<MpiSession> mpi;
+  if (launched_as_mpi_rank()) mpi.emplace();
+  const bool root = !mpi || mpi->rank() == 0;
+  const int ranks = mpi ? mpi->size() : 1;
+
   const bool tty = isatty(STDERR_FILENO) != 0;
-  ProgressBar bar(tty);
+  ProgressBar bar(tty && root);
   SigintGuard sigint;
   RunnerOptions run;
   run.threads = threads;
@@ -132,10 +140,11 @@ int cmd_run(int argc, char** argv) {
               << ": max render " << fixed(r.metrics.mean_max_render_ms, 2) << " ms, frame "
               << fixed(r.metrics.mean_frame_ms, 2) << " ms, " << fixed(r.metrics.sim_wall_s, 3) << " s" << std::endl;
   };
-  const std::vector<PointResult> results = run_points(points, run);
+  const std::vector<PointResult> results = mpi ? run_points_mpi(points, run, *mpi) : run_points(points, run);
   bar.finish();
+  if (!root) return sigint.interrupted() ? 130 : 0;
 
-  RunRecord record{experiment, points, results, command_line, threads, 1, sigint.interrupted()};
+  RunRecord record{experiment, points, results, command_line, threads, ranks, sigint.interrupted()};
   const Json summary = summary_json(record);
   if (!out_dir.empty()) write_results(out_dir, record, summary);
   if (json) {
@@ -150,7 +159,9 @@ int cmd_run(int argc, char** argv) {
     if (!out_dir.empty()) std::cerr << "results in " << out_dir << "/ (summary.json, frames.csv, config.json)\n";
   }
   if (record.interrupted) {
-    std::cerr << "interrupted: " << finished << " of " << points.size() << " points finished and kept" << std::endl;
+    std::size_t kept = 0;
+    for (const auto& r : results) kept += r.finished ? 1 : 0;
+    std::cerr << "interrupted: " << kept << " of " << points.size() << " points finished and kept" << std::endl;
     return 130;
   }
   return 0;

@@ -283,7 +283,7 @@ const std::vector<Field>& fields() {
       {"policy.r_ms", [](SimConfig& c, const Json& v, W w, S) { c.policy.r_ms = read_number(v, w, 0.0); },
        [](const SimConfig& c) { return Json(c.policy.r_ms); }},
       {"policy.max_depth",
-       [](SimConfig& c, const Json& v, W w, S) { c.policy.limits.max_depth = static_cast<int>(read_int(v, w, 0, 60)); },
+       [](SimConfig& c, const Json& v, W w, S) { c.policy.limits.max_depth = static_cast<int>(read_int(v, w, 0, 32)); },
        [](const SimConfig& c) { return Json(c.policy.limits.max_depth); }},
       {"policy.min_edge",
        [](SimConfig& c, const Json& v, W w, S) { c.policy.limits.min_edge = read_int(v, w, 1, kMaxVoxels); },
@@ -478,6 +478,12 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
     if (!std::filesystem::is_regular_file(c.costs.trace_path, ec)) {
       at("costs.trace").fail_text("an existing trace file", "\"" + c.costs.trace_path + "\" (no such file)");
     }
+  }
+  // The simulator's own checks, in case it knows a rule this schema does not (its message names the field).
+  try {
+    validate_config(c);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source + ": " + e.what());
   }
 }
 

@@ -18,10 +18,18 @@ std::vector<std::size_t> points_of_rank(std::size_t point_count, int rank, int r
   return mine;
 }
 
-std::vector<PointResult> run_points(const std::vector<Point>& points, const RunnerOptions& options) {
+std::vector<PointResult> run_points(const std::vector<Point>& points, const RunnerOptions& options,
+                                    const std::vector<std::size_t>* only) {
   std::vector<PointResult> results(points.size());
+  std::vector<std::size_t> order;
+  if (only != nullptr) {
+    order = *only;
+  } else {
+    order.resize(points.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  }
   std::int64_t total_frames = 0;
-  for (const auto& p : points) total_frames += p.config.camera.frames;
+  for (const std::size_t i : order) total_frames += points[i].config.camera.frames;
 
   CostCache cache;
   std::mutex mutex;  // serialises the callbacks
@@ -31,7 +39,8 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
   std::exception_ptr error;
 
   auto worker = [&] {
-    for (std::size_t i = next++; i < points.size() && !failed; i = next++) {
+    for (std::size_t k = next++; k < order.size() && !failed; k = next++) {
+      const std::size_t i = order[k];
       if (options.stop_requested && options.stop_requested()) return;
       bool stopped = false;
       std::int64_t seen = 0;
@@ -65,7 +74,7 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
   };
 
   const std::size_t threads =
-      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)), std::max<std::size_t>(1, points.size()));
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)), std::max<std::size_t>(1, order.size()));
   if (threads == 1) {
     worker();
   } else {

@@ -26,7 +26,9 @@ struct RunnerOptions {
   std::function<bool()> stop_requested;
 };
 
-std::vector<PointResult> run_points(const std::vector<Point>& points, const RunnerOptions& options);
+// Runs the points whose indices are in `only` (every point when null); the others come back unfinished.
+std::vector<PointResult> run_points(const std::vector<Point>& points, const RunnerOptions& options,
+                                    const std::vector<std::size_t>* only = nullptr);
 
 // The indices of the points this process runs when `ranks` processes share the sweep: static round robin.
 std::vector<std::size_t> points_of_rank(std::size_t point_count, int rank, int ranks);

@@ -22,6 +22,36 @@ if(CMAKE_SCRIPT_MODE_FILE)
     message(FATAL_ERROR "expected a JSON object on stdout, got (${json_error}):\n${out}")
   endif()
 
+  if(MODE STREQUAL "mpi")
+    # The same run under mpirun with several ranks: the same summary, wall times aside.
+    string(REPLACE "|" ";" launcher "${LAUNCHER}")
+    execute_process(COMMAND ${launcher} ${BRICKYARD} ${args} OUTPUT_VARIABLE mpi_out ERROR_VARIABLE mpi_err
+                    RESULT_VARIABLE mpi_rc)
+    if(NOT mpi_rc EQUAL 0)
+      message(FATAL_ERROR "${launcher} brickyard ${args} exited with ${mpi_rc}:\n${mpi_err}")
+    endif()
+    string(JSON points LENGTH "${out}" points)
+    string(JSON mpi_points LENGTH "${mpi_out}" points)
+    if(NOT points EQUAL mpi_points OR points EQUAL 0)
+      message(FATAL_ERROR "one process gave ${points} points, ${launcher} gave ${mpi_points}")
+    endif()
+    math(EXPR last "${points} - 1")
+    foreach(i RANGE ${last})
+      foreach(path "index" "params" "effects" "metrics|mean_max_render_ms" "metrics|mean_min_render_ms"
+                   "metrics|mean_frame_ms" "metrics|redundancy" "metrics|jobs_per_frame" "metrics|frames"
+                   "metrics|events")
+        string(REPLACE "|" ";" keys "${path}")
+        string(JSON a GET "${out}" points ${i} ${keys})
+        string(JSON b GET "${mpi_out}" points ${i} ${keys})
+        if(NOT a STREQUAL b)
+          message(FATAL_ERROR "point ${i}: ${path} is ${a} in one process but ${b} under ${launcher}")
+        endif()
+      endforeach()
+    endforeach()
+    message(STATUS "ok: ${points} points identical under ${launcher}")
+    return()
+  endif()
+
   if(MODE STREQUAL "run")
     string(JSON points LENGTH "${out}" points)
     if(NOT points EQUAL POINTS)
@@ -122,6 +152,17 @@ brickyard_smoke_command(schedule
   "schedule|--input|${PROJECT_SOURCE_DIR}/experiments/examples/jobs.json|--scheduler|improved|--json"
   "assignment|loads|makespan|lower_bound")
 brickyard_smoke_command(camera-path "camera-path|--frames|100|--seed|3|--volume|1024|--json" "frames")
+
+# MPI: the sweep shared by 2 ranks gives the one-process summary.
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME smoke.mpi
+           COMMAND ${CMAKE_COMMAND} -DMODE=mpi -DBRICKYARD=$<TARGET_FILE:brickyard>
+                   "-DARGS=run|${PROJECT_SOURCE_DIR}/experiments/scaling.json|--frames|10|--threads|1|--json"
+                   "-DLAUNCHER=${MPIEXEC_EXECUTABLE}|${MPIEXEC_NUMPROC_FLAG}|2|--oversubscribe"
+                   -P ${CMAKE_CURRENT_LIST_FILE})
+  set_tests_properties(smoke.mpi PROPERTIES LABELS "smoke;mpi" TIMEOUT 300
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endif()
 
 # Plots: each script draws from the summary a smoke test wrote. Skipped (exit 77) without python3 + matplotlib.
 find_program(BRICKYARD_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

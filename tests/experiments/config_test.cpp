@@ -236,6 +236,18 @@ TEST(ExperimentSchema, EveryKeyIsDocumentedInTheReadme) {
   for (const auto& key : schema_keys()) EXPECT_NE(readme.find("`" + key + "`"), std::string::npos) << key;
 }
 
+TEST(ExperimentSchema, TheReadmesDefaultConfigurationIsTheStructsDefaults) {
+  const std::string readme = slurp(std::string(BRICKYARD_SOURCE_DIR) + "/experiments/README.md");
+  const std::string marker = "<!-- defaults -->\n```json\n";
+  const auto start = readme.find(marker);
+  ASSERT_NE(start, std::string::npos);
+  const auto begin = start + marker.size();
+  const auto end = readme.find("```", begin);
+  const Json documented = Json::parse(readme.substr(begin, end - begin));
+  EXPECT_EQ(documented, config_to_json(SimConfig{})) << "update experiments/README.md to:\n"
+                                                     << config_to_json(SimConfig{}).dump(2);
+}
+
 const std::vector<std::string> kShipped{"table1",  "scaling", "variants", "bricksize",
                                         "hetero",  "network", "scale"};
 
