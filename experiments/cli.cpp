@@ -35,9 +35,9 @@ bool parse_command_line(const CommandSpec& spec, po::options_description& option
 std::int64_t option_int(const po::variables_map& vm, const std::string& name, std::int64_t lo, std::int64_t hi) {
   const std::int64_t v = vm[name].as<std::int64_t>();
   if (v < lo || v > hi) {
-    const std::string expected = hi == INT64_MAX ? "an integer >= " + std::to_string(lo)
-                                                 : "an integer in [" + std::to_string(lo) + ", " +
-                                                       std::to_string(hi) + "]";
+    const std::string expected = hi == INT64_MAX
+                                     ? "an integer >= " + std::to_string(lo)
+                                     : "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     throw InputError("--" + name + ": expected " + expected + ", got " + std::to_string(v));
   }
   return v;

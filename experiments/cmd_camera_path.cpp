@@ -12,6 +12,8 @@ namespace brickyard {
 int cmd_camera_path(int argc, char** argv) {
   const CameraPathParams defaults;
   po::options_description options("options");
+  // One option per line reads better than what the formatter makes of the chain.
+  // clang-format off
   options.add_options()
       ("frames", po::value<std::int64_t>()->default_value(defaults.frames), "frames on the path")
       ("seed", po::value<std::int64_t>()->default_value(static_cast<std::int64_t>(defaults.seed)), "path seed")
@@ -22,6 +24,7 @@ int cmd_camera_path(int argc, char** argv) {
       ("max-step", po::value<double>()->default_value(defaults.max_step),
        "each step of eye and focus is at most this many volume diagonals")
       ("json", "print the path as one JSON document on stdout");
+  // clang-format on
   const CommandSpec spec{"camera-path",
                          "[--frames N] [--seed S] [--volume X[,Y,Z]] [--candidates K] [--max-distance F] "
                          "[--max-step F] [--json]",

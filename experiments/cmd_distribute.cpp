@@ -38,6 +38,8 @@ DistributionVariant variant_option(const std::string& name) {
 
 int cmd_distribute(int argc, char** argv) {
   po::options_description options("options");
+  // One option per line reads better than what the formatter makes of the chain.
+  // clang-format off
   options.add_options()
       ("volume", po::value<std::string>()->required(), "volume size in voxels: X (a cube) or X,Y,Z")
       ("brick-size", po::value<std::int64_t>()->required(), "brick edge in voxels (edge bricks may be smaller)")
@@ -51,6 +53,7 @@ int cmd_distribute(int argc, char** argv) {
       ("seed", po::value<std::int64_t>()->default_value(1), "seed of Listing 1's shuffles")
       ("no-optimize", "skip Listing 2 (keep the random fair initial distribution)")
       ("json", "print the result as one JSON document on stdout");
+  // clang-format on
   const CommandSpec spec{"distribute",
                          "--volume X[,Y,Z] --brick-size S --devices D (--bricks-per-device N | --memory-mib M "
                          "[--reserve-mib R] [--voxel-bytes B]) [--variant V] [--seed N] [--no-optimize] [--json]",
@@ -70,8 +73,9 @@ int cmd_distribute(int argc, char** argv) {
                      std::string(by_count ? "both" : "neither"));
   }
   if (by_count && (!vm["reserve-mib"].defaulted() || !vm["voxel-bytes"].defaulted())) {
-    throw InputError("brickyard distribute: --reserve-mib and --voxel-bytes go with --memory-mib, not with "
-                     "--bricks-per-device");
+    throw InputError(
+        "brickyard distribute: --reserve-mib and --voxel-bytes go with --memory-mib, not with "
+        "--bricks-per-device");
   }
 
   const BrickGrid grid(volume, brick_size);
@@ -85,8 +89,9 @@ int cmd_distribute(int argc, char** argv) {
     const std::int64_t brick_bytes = grid.max_device_bytes(voxel_bytes);
     if (mib(memory) - mib(reserve) < brick_bytes) {
       throw InputError("--memory-mib: expected room for at least one brick of " + std::to_string(brick_bytes) +
-                       " bytes (" + fixed(static_cast<double>(brick_bytes) / mib(1), 1) + " MiB) after the reserve of " +
-                       std::to_string(reserve) + " MiB, got " + std::to_string(memory) + " MiB");
+                       " bytes (" + fixed(static_cast<double>(brick_bytes) / mib(1), 1) +
+                       " MiB) after the reserve of " + std::to_string(reserve) + " MiB, got " + std::to_string(memory) +
+                       " MiB");
     }
     capacity = bricks_per_device(mib(memory), mib(reserve), brick_bytes);
   }

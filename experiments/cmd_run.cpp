@@ -56,8 +56,8 @@ std::string params_line(const Json& params) {
 void print_summary_table(const RunRecord& record, std::ostream& out) {
   std::vector<std::string> headers{"#"};
   for (const auto& axis : record.experiment.sweep) headers.push_back(axis.key);
-  for (const char* h : {"max render ms", "min render ms", "frame ms", "redundancy", "jobs/frame", "frames", "events",
-                        "wall s"}) {
+  for (const char* h :
+       {"max render ms", "min render ms", "frame ms", "redundancy", "jobs/frame", "frames", "events", "wall s"}) {
     headers.emplace_back(h);
   }
   TextTable table(headers);
@@ -83,6 +83,8 @@ void print_summary_table(const RunRecord& record, std::ostream& out) {
 
 int cmd_run(int argc, char** argv) {
   po::options_description options("options");
+  // One option per line reads better than what the formatter makes of the chain.
+  // clang-format off
   options.add_options()
       ("file", po::value<std::string>()->required(), "the experiment file (JSON; keys in experiments/README.md)")
       ("set", po::value<std::vector<std::string>>()->composing(),
@@ -92,10 +94,12 @@ int cmd_run(int argc, char** argv) {
       ("force", "let --out overwrite an earlier result")
       ("threads", po::value<std::int64_t>()->default_value(2), "points run on up to this many threads")
       ("json", "print the summary as one JSON document on stdout");
+  // clang-format on
   po::positional_options_description positional;
   positional.add("file", 1);
-  const CommandSpec spec{"run", "FILE [--set KEY=VALUE[,VALUE...]]... [--frames N] [--out DIR] [--force] "
-                                "[--threads N] [--json]",
+  const CommandSpec spec{"run",
+                         "FILE [--set KEY=VALUE[,VALUE...]]... [--frames N] [--out DIR] [--force] "
+                         "[--threads N] [--json]",
                          "Runs every point of the experiment's sweep (keys cross) through the simulator and prints a "
                          "table on stderr, or the summary on stdout with --json."};
   po::variables_map vm;
@@ -136,9 +140,10 @@ int cmd_run(int argc, char** argv) {
   run.on_point_done = [&](std::size_t i, const RunResult& r) {
     ++finished;
     if (tty) return;
-    std::cerr << "point " << i << " done (" << finished << "/" << points.size() << "): " << params_line(points[i].params)
-              << ": max render " << fixed(r.metrics.mean_max_render_ms, 2) << " ms, frame "
-              << fixed(r.metrics.mean_frame_ms, 2) << " ms, " << fixed(r.metrics.sim_wall_s, 3) << " s" << std::endl;
+    std::cerr << "point " << i << " done (" << finished << "/" << points.size()
+              << "): " << params_line(points[i].params) << ": max render " << fixed(r.metrics.mean_max_render_ms, 2)
+              << " ms, frame " << fixed(r.metrics.mean_frame_ms, 2) << " ms, " << fixed(r.metrics.sim_wall_s, 3) << " s"
+              << std::endl;
   };
   const std::vector<PointResult> results = mpi ? run_points_mpi(points, run, *mpi) : run_points(points, run);
   bar.finish();

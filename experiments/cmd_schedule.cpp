@@ -69,13 +69,17 @@ ScheduleInput read_jobs(const Json& doc, const JsonWhere& where, bool upload_all
 
 int cmd_schedule(int argc, char** argv) {
   po::options_description options("options");
+  // One option per line reads better than what the formatter makes of the chain.
+  // clang-format off
   options.add_options()
       ("input", po::value<std::string>()->required(), "JOBS.json: {\"devices\":D, \"jobs\":[{\"cost\":c, "
        "\"holders\":[device ids]},...], \"speeds\":[optional, per device]}")
       ("scheduler", po::value<std::string>()->default_value("greedy"), "greedy | improved | exact")
       ("allow-upload", po::value<double>(), "a job no device holds may go to any device for its cost plus C")
       ("json", "print the schedule as one JSON document on stdout");
-  const CommandSpec spec{"schedule", "--input JOBS.json [--scheduler greedy|improved|exact] [--allow-upload C] [--json]",
+  // clang-format on
+  const CommandSpec spec{"schedule",
+                         "--input JOBS.json [--scheduler greedy|improved|exact] [--allow-upload C] [--json]",
                          "Assigns every job to a device (Sec. 5.2) and reports the loads, the makespan and a lower "
                          "bound on the optimal makespan."};
   po::variables_map vm;

@@ -48,9 +48,9 @@ E read_enum(const Json& v, const JsonWhere& w, const std::array<E, N>& all) {
   return all[static_cast<std::size_t>(it - names.begin())];
 }
 
-constexpr std::array kPolicyVariants{PolicyVariant::standard,    PolicyVariant::cluster,
+constexpr std::array kPolicyVariants{PolicyVariant::standard,      PolicyVariant::cluster,
                                      PolicyVariant::no_redundancy, PolicyVariant::cluster_no_redundancy,
-                                     PolicyVariant::no_split,    PolicyVariant::cluster_no_split};
+                                     PolicyVariant::no_split,      PolicyVariant::cluster_no_split};
 constexpr std::array kSchedulers{SchedulerKind::greedy, SchedulerKind::improved, SchedulerKind::exact};
 
 std::string_view cost_source_name(CostSourceKind k) { return k == CostSourceKind::model ? "model" : "trace"; }
@@ -220,7 +220,9 @@ const std::vector<Field>& fields() {
   using S = const std::string&;
   static const std::vector<Field> list{
       {"scene.volume", [](SimConfig& c, const Json& v, W w, S) { c.scene.volume = read_volume(v, w); },
-       [](const SimConfig& c) { return Json{c.scene.volume.x, c.scene.volume.y, c.scene.volume.z}; }},
+       [](const SimConfig& c) {
+         return Json{c.scene.volume.x, c.scene.volume.y, c.scene.volume.z};
+       }},
       {"scene.voxel_bytes",
        [](SimConfig& c, const Json& v, W w, S) {
          const std::int64_t b = read_int(v, w, 1, 4);
@@ -228,7 +230,8 @@ const std::vector<Field>& fields() {
          c.scene.voxel_bytes = static_cast<int>(b);
        },
        [](const SimConfig& c) { return Json(c.scene.voxel_bytes); }},
-      {"scene.brick_size", [](SimConfig& c, const Json& v, W w, S) { c.scene.brick_size = read_int(v, w, 1, kMaxVoxels); },
+      {"scene.brick_size",
+       [](SimConfig& c, const Json& v, W w, S) { c.scene.brick_size = read_int(v, w, 1, kMaxVoxels); },
        [](const SimConfig& c) { return Json(c.scene.brick_size); }},
       {"scene.image",
        [](SimConfig& c, const Json& v, W w, S) {
@@ -240,8 +243,11 @@ const std::vector<Field>& fields() {
          c.scene.image_width = static_cast<int>(read_int(v[0], w / 0, 1, 65536));
          c.scene.image_height = static_cast<int>(read_int(v[1], w / 1, 1, 65536));
        },
-       [](const SimConfig& c) { return Json{c.scene.image_width, c.scene.image_height}; }},
-      {"scene.fov_deg", [](SimConfig& c, const Json& v, W w, S) { c.scene.fov_y_deg = read_number(v, w, 0.0, true, 179.0); },
+       [](const SimConfig& c) {
+         return Json{c.scene.image_width, c.scene.image_height};
+       }},
+      {"scene.fov_deg",
+       [](SimConfig& c, const Json& v, W w, S) { c.scene.fov_y_deg = read_number(v, w, 0.0, true, 179.0); },
        [](const SimConfig& c) { return Json(c.scene.fov_y_deg); }},
       {"scene.step", [](SimConfig& c, const Json& v, W w, S) { c.scene.step = read_number(v, w, 0.0, true); },
        [](const SimConfig& c) { return Json(c.scene.step); }},
@@ -262,7 +268,8 @@ const std::vector<Field>& fields() {
        [](const SimConfig& c) {
          return c.cluster.memory_mib.size() == 1 ? Json(c.cluster.memory_mib[0]) : Json(c.cluster.memory_mib);
        }},
-      {"cluster.reserve_mib", [](SimConfig& c, const Json& v, W w, S) { c.cluster.reserve_mib = read_int(v, w, 0, kMaxMib); },
+      {"cluster.reserve_mib",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.reserve_mib = read_int(v, w, 0, kMaxMib); },
        [](const SimConfig& c) { return Json(c.cluster.reserve_mib); }},
       {"cluster.speeds",
        [](SimConfig& c, const Json& v, W w, S) {
@@ -278,7 +285,8 @@ const std::vector<Field>& fields() {
        [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.bandwidth_gbps = read_number(v, w, 0.0, true); },
        [](const SimConfig& c) { return Json(c.cluster.network.bandwidth_gbps); }},
 
-      {"policy.variant", [](SimConfig& c, const Json& v, W w, S) { c.policy.variant = read_enum(v, w, kPolicyVariants); },
+      {"policy.variant",
+       [](SimConfig& c, const Json& v, W w, S) { c.policy.variant = read_enum(v, w, kPolicyVariants); },
        [](const SimConfig& c) { return Json(std::string(to_string(c.policy.variant))); }},
       {"policy.r_ms", [](SimConfig& c, const Json& v, W w, S) { c.policy.r_ms = read_number(v, w, 0.0); },
        [](const SimConfig& c) { return Json(c.policy.r_ms); }},
@@ -298,23 +306,28 @@ const std::vector<Field>& fields() {
       {"camera.seed", [](SimConfig& c, const Json& v, W w, S) { c.camera.seed = read_seed(v, w); },
        [](const SimConfig& c) { return Json(c.camera.seed); }},
       {"camera.candidates",
-       [](SimConfig& c, const Json& v, W w, S) { c.camera.candidates = static_cast<int>(read_int(v, w, 1, 1'000'000)); },
+       [](SimConfig& c, const Json& v, W w, S) {
+         c.camera.candidates = static_cast<int>(read_int(v, w, 1, 1'000'000));
+       },
        [](const SimConfig& c) { return Json(c.camera.candidates); }},
-      {"camera.max_distance", [](SimConfig& c, const Json& v, W w, S) { c.camera.max_distance = read_number(v, w, 0.0, true); },
+      {"camera.max_distance",
+       [](SimConfig& c, const Json& v, W w, S) { c.camera.max_distance = read_number(v, w, 0.0, true); },
        [](const SimConfig& c) { return Json(c.camera.max_distance); }},
       {"camera.max_step", [](SimConfig& c, const Json& v, W w, S) { c.camera.max_step = read_number(v, w, 0.0, true); },
        [](const SimConfig& c) { return Json(c.camera.max_step); }},
 
       {"costs.source",
        [](SimConfig& c, const Json& v, W w, S) {
-         c.costs.source = read_choice(v, w, {"model", "trace"}) == "model" ? CostSourceKind::model : CostSourceKind::trace;
+         c.costs.source =
+             read_choice(v, w, {"model", "trace"}) == "model" ? CostSourceKind::model : CostSourceKind::trace;
        },
        [](const SimConfig& c) { return Json(std::string(cost_source_name(c.costs.source))); }},
       {"costs.trace",
        [](SimConfig& c, const Json& v, W w, S base_dir) {
          const std::filesystem::path p = read_string(v, w);
-         c.costs.trace_path =
-             p.empty() || p.is_absolute() || base_dir.empty() ? p.string() : (std::filesystem::path(base_dir) / p).lexically_normal().string();
+         c.costs.trace_path = p.empty() || p.is_absolute() || base_dir.empty()
+                                  ? p.string()
+                                  : (std::filesystem::path(base_dir) / p).lexically_normal().string();
        },
        [](const SimConfig& c) { return Json(c.costs.trace_path); }},
       {"costs.alpha", [](SimConfig& c, const Json& v, W w, S) { c.costs.coefficients.alpha = read_number(v, w, 0.0); },
@@ -408,7 +421,8 @@ void apply_key(SimConfig& config, Origins& origins, std::string_view key, const 
   read_object(value, where);
   for (const auto& [child, child_value] : value.items()) {
     const std::string child_key = key.empty() ? child : std::string(key) + "." + child;
-    if (find_field(child_key) == nullptr && !is_section(child_key)) fail_unknown_key(where / child, child, children(key));
+    if (find_field(child_key) == nullptr && !is_section(child_key))
+      fail_unknown_key(where / child, child, children(key));
     apply_key(config, origins, child_key, child_value, where / child, base_dir);
   }
 }
@@ -439,11 +453,13 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
   const auto& memory = c.cluster.memory_mib;
   if (memory.size() != 1 && memory.size() != devices) {
     at("cluster.memory_mib")
-        .fail_text("one memory size or " + std::to_string(devices) + " (one per device)", std::to_string(memory.size()));
+        .fail_text("one memory size or " + std::to_string(devices) + " (one per device)",
+                   std::to_string(memory.size()));
   }
   if (!c.cluster.speeds.empty() && c.cluster.speeds.size() != devices) {
     at("cluster.speeds")
-        .fail_text("no speeds or " + std::to_string(devices) + " (one per device)", std::to_string(c.cluster.speeds.size()));
+        .fail_text("no speeds or " + std::to_string(devices) + " (one per device)",
+                   std::to_string(c.cluster.speeds.size()));
   }
   if (!c.cluster.speeds.empty() && !c.effects.device_speeds) {
     at("cluster.speeds").fail_text("the device_speeds effect in effects when speeds are given", "speeds without it");
@@ -507,7 +523,8 @@ std::vector<std::string> schema_keys() {
     keys.emplace_back(f.key);
     if (f.key == "effects") {
       for (const auto& spec : effect_specs()) {
-        for (const auto& p : spec.params) keys.push_back("effects." + std::string(spec.name) + "." + std::string(p.name));
+        for (const auto& p : spec.params)
+          keys.push_back("effects." + std::string(spec.name) + "." + std::string(p.name));
       }
     }
   }

@@ -20,8 +20,8 @@ namespace brickyard {
 using Origins = std::map<std::string, JsonWhere, std::less<>>;
 
 struct SweepAxis {
-  std::string key;              // a dotted key: a field ("cluster.devices") or a section ("cluster.network")
-  std::vector<Json> values;     // as written
+  std::string key;               // a dotted key: a field ("cluster.devices") or a section ("cluster.network")
+  std::vector<Json> values;      // as written
   std::vector<JsonWhere> where;  // where each value came from
 };
 
@@ -32,19 +32,19 @@ struct Override {
 };
 
 struct Experiment {
-  std::string source;       // the file as named on the command line (error lines start with it)
-  std::string base_dir;     // relative paths inside the file (costs.trace) are relative to this
-  std::string name;         // "name", or the file's stem
+  std::string source;    // the file as named on the command line (error lines start with it)
+  std::string base_dir;  // relative paths inside the file (costs.trace) are relative to this
+  std::string name;      // "name", or the file's stem
   std::string description;
-  std::string compare;      // "" or "table1": print the comparison with the paper's Table 1
-  SimConfig base;           // the file without its sweep
+  std::string compare;  // "" or "table1": print the comparison with the paper's Table 1
+  SimConfig base;       // the file without its sweep
   Origins base_origins;
-  std::vector<SweepAxis> sweep;      // crossed in this order, the first axis varying slowest
-  std::vector<Override> overrides;   // --set with one value on a key that is not swept, applied last
+  std::vector<SweepAxis> sweep;     // crossed in this order, the first axis varying slowest
+  std::vector<Override> overrides;  // --set with one value on a key that is not swept, applied last
 };
 
 struct Point {
-  Json params;      // every swept key → its value at this point, in sweep order
+  Json params;  // every swept key → its value at this point, in sweep order
   SimConfig config;
   Origins origins;
 };

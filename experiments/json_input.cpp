@@ -116,7 +116,8 @@ Json read_json_file(const std::string& path, const std::string& display_name) {
 std::int64_t read_int(const Json& value, const JsonWhere& where, std::int64_t lo, std::int64_t hi) {
   std::int64_t v = 0;
   auto expected = [&] {
-    if (lo == std::numeric_limits<int>::min() && hi == std::numeric_limits<int>::max()) return std::string("an integer");
+    if (lo == std::numeric_limits<int>::min() && hi == std::numeric_limits<int>::max())
+      return std::string("an integer");
     if (hi == std::numeric_limits<int>::max() || hi == std::numeric_limits<std::int64_t>::max()) {
       return "an integer >= " + std::to_string(lo);
     }
@@ -178,8 +179,9 @@ const Json& read_object(const Json& value, const JsonWhere& where) {
 const Json& read_array(const Json& value, const JsonWhere& where, std::size_t min_size) {
   if (!value.is_array()) where.fail(min_size > 0 ? "a non-empty list" : "a list", value);
   if (value.size() < min_size) {
-    where.fail(min_size == 1 ? std::string("a non-empty list") : "a list of at least " + std::to_string(min_size) + " values",
-               value);
+    where.fail(
+        min_size == 1 ? std::string("a non-empty list") : "a list of at least " + std::to_string(min_size) + " values",
+        value);
   }
   return value;
 }

@@ -69,8 +69,9 @@ std::vector<std::uint8_t> encode(const std::vector<PointResult>& results, const 
     const RunResult& r = results[i].result;
     const RunMetrics& m = r.metrics;
     list.push_back({{"index", i},
-                    {"metrics", {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy,
-                                 m.jobs_per_frame, m.frames, m.events, m.sim_wall_s}},
+                    {"metrics",
+                     {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame,
+                      m.frames, m.events, m.sim_wall_s}},
                     {"effects", r.effects},
                     {"reproducible", r.reproducible},
                     {"frames", frames_json(r.frames)}});

@@ -29,8 +29,8 @@ void ProgressBar::update(std::int64_t done, std::int64_t total) {
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   constexpr int width = 30;
   const int filled = static_cast<int>(fraction * width);
-  const std::string bar = std::string(static_cast<std::size_t>(filled), '#') +
-                          std::string(static_cast<std::size_t>(width - filled), '.');
+  const std::string bar =
+      std::string(static_cast<std::size_t>(filled), '#') + std::string(static_cast<std::size_t>(width - filled), '.');
   const std::string eta = done > 0 ? duration_text(elapsed * (1 - fraction) / fraction) : std::string("?");
   std::fprintf(stderr, "\r[%s] %3.0f%%  %lld/%lld frames  %s elapsed, ETA %s\033[K", bar.c_str(), 100 * fraction,
                static_cast<long long>(done), static_cast<long long>(total), duration_text(elapsed).c_str(),

@@ -37,7 +37,8 @@ void put_number(std::string& line, double v) {
 }
 
 void write_file(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.parent_path() / std::string(".").append(path.filename().string()).append(".tmp");
+  const std::filesystem::path tmp =
+      path.parent_path() / std::string(".").append(path.filename().string()).append(".tmp");
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << text;
@@ -114,7 +115,8 @@ Json config_record_json(const RunRecord& record, const std::string& date) {
 void write_frames_csv(std::ostream& out, const RunRecord& record) {
   std::size_t devices = 0;
   for (std::size_t i = 0; i < record.points.size(); ++i) {
-    if (record.results[i].finished) devices = std::max(devices, static_cast<std::size_t>(record.points[i].config.cluster.devices));
+    if (record.results[i].finished)
+      devices = std::max(devices, static_cast<std::size_t>(record.points[i].config.cluster.devices));
   }
   std::string line = "point,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits,merges,bytes_moved,events";
   for (std::size_t d = 0; d < devices; ++d) {
@@ -128,8 +130,8 @@ void write_frames_csv(std::ostream& out, const RunRecord& record) {
       line = std::to_string(i);
       (line += ',') += std::to_string(f.frame);
       for (const double v : {f.max_render_ms, f.min_render_ms, f.frame_ms}) put_number(line += ',', v);
-      for (const std::int64_t v : {std::int64_t{f.jobs}, std::int64_t{f.splits}, std::int64_t{f.merges}, f.bytes_moved,
-                                   f.events}) {
+      for (const std::int64_t v :
+           {std::int64_t{f.jobs}, std::int64_t{f.splits}, std::int64_t{f.merges}, f.bytes_moved, f.events}) {
         (line += ',') += std::to_string(v);
       }
       for (std::size_t d = 0; d < devices; ++d) {

@@ -73,8 +73,8 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
     }
   };
 
-  const std::size_t threads =
-      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)), std::max<std::size_t>(1, order.size()));
+  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)),
+                                                    std::max<std::size_t>(1, order.size()));
   if (threads == 1) {
     worker();
   } else {

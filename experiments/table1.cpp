@@ -84,8 +84,8 @@ Json compare_table1(const std::vector<Point>& points, const std::vector<PointRes
 
 void print_table1(const Json& comparison, std::ostream& out) {
   const auto& paper = table1_paper();
-  TextTable table({"Table 1 (ms)", "ours 8", "paper 8", "ours 4", "paper 4", "ratio 8", "paper 8", "ratio 4",
-                   "paper 4"});
+  TextTable table(
+      {"Table 1 (ms)", "ours 8", "paper 8", "ours 4", "paper 4", "ratio 8", "paper 8", "ratio 4", "paper 4"});
   for (const auto& entry : paper) {
     std::array<double, 2> ms{kNaN, kNaN}, paper_ms{kNaN, kNaN}, ratio{kNaN, kNaN}, paper_ratio{kNaN, kNaN};
     bool any = false;

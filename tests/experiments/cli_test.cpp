@@ -113,8 +113,8 @@ TEST(Distribute, PrintsExactlyTheDocumentedKeys) {
 }
 
 TEST(Distribute, BrickPositionIsItsIdInTheGrid) {
-  const json doc = distribute({"--volume", "100,40,70", "--brick-size", "32", "--devices", "3",
-                               "--bricks-per-device", "30"});
+  const json doc =
+      distribute({"--volume", "100,40,70", "--brick-size", "32", "--devices", "3", "--bricks-per-device", "30"});
   EXPECT_EQ(doc["grid"], json({4, 2, 3}));
   ASSERT_EQ(doc["bricks"].size(), 24u);
   for (int id = 0; id < 24; ++id) EXPECT_EQ(doc["bricks"][id], json({id % 4, (id / 4) % 2, id / 8})) << id;
@@ -140,7 +140,8 @@ TEST(Distribute, TheOneGibDeviceOfThePaperHoldsTenBricksAndRedundancyIsHeldOverB
 }
 
 TEST(Distribute, QualityIsEquationOneOfEachDevicesBricks) {
-  const json doc = distribute({"--volume", "512", "--brick-size", "128", "--devices", "5", "--bricks-per-device", "20"});
+  const json doc =
+      distribute({"--volume", "512", "--brick-size", "128", "--devices", "5", "--bricks-per-device", "20"});
   ASSERT_EQ(doc["quality"].size(), 5u);
   for (std::size_t d = 0; d < 5; ++d) {
     const double expected = eq1(doc["bricks"], doc["devices"][d]);
@@ -149,8 +150,8 @@ TEST(Distribute, QualityIsEquationOneOfEachDevicesBricks) {
 }
 
 TEST(Distribute, NoRedundancyPlacesEveryBrickExactlyOnce) {
-  const json doc = distribute({"--volume", "1024", "--brick-size", "256", "--devices", "8", "--bricks-per-device",
-                               "16", "--variant", "no-redundancy"});
+  const json doc = distribute({"--volume", "1024", "--brick-size", "256", "--devices", "8", "--bricks-per-device", "16",
+                               "--variant", "no-redundancy"});
   std::vector<int> copies(64, 0);
   for (const auto& device : doc["devices"]) {
     for (const auto& b : device) ++copies[b.get<std::size_t>()];
@@ -166,8 +167,8 @@ double total_quality(const json& doc) {
 }
 
 TEST(Distribute, OptimisingRaisesTheSpreadOfStandardAndLowersItForCluster) {
-  const std::vector<std::string> base{"--volume", "1024", "--brick-size", "128", "--devices", "6",
-                                      "--bricks-per-device", "200", "--seed", "3"};
+  const std::vector<std::string> base{
+      "--volume", "1024", "--brick-size", "128", "--devices", "6", "--bricks-per-device", "200", "--seed", "3"};
   auto with = [&](std::vector<std::string> extra) {
     std::vector<std::string> args = base;
     args.insert(args.end(), extra.begin(), extra.end());
@@ -178,16 +179,17 @@ TEST(Distribute, OptimisingRaisesTheSpreadOfStandardAndLowersItForCluster) {
 }
 
 TEST(Distribute, TheSameSeedPrintsTheSameDistribution) {
-  const std::vector<std::string> args{"distribute", "--volume", "1024", "--brick-size", "256", "--devices", "7",
-                                      "--bricks-per-device", "20", "--seed", "11", "--json"};
+  const std::vector<std::string> args{"distribute", "--volume",  "1024", "--brick-size",
+                                      "256",        "--devices", "7",    "--bricks-per-device",
+                                      "20",         "--seed",    "11",   "--json"};
   const CommandResult a = run_brickyard(args), b = run_brickyard(args);
   EXPECT_EQ(a.exit_code, 0);
   EXPECT_EQ(a.out, b.out);
 }
 
 TEST(Distribute, WithoutJsonTheTableGoesToStderrAndStdoutStaysEmpty) {
-  const CommandResult r = run_brickyard({"distribute", "--volume", "1024", "--brick-size", "352", "--devices", "4",
-                                         "--memory-mib", "1024"});
+  const CommandResult r = run_brickyard(
+      {"distribute", "--volume", "1024", "--brick-size", "352", "--devices", "4", "--memory-mib", "1024"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "");
   EXPECT_NE(r.err.find("min distance"), std::string::npos);
@@ -234,9 +236,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadDistribute{{"--volume", "1024", "--brick-size", "352", "--devices", "4", "--bricks-per-device", "10",
                        "--variant", "spread"},
                       "--variant"},
-        BadDistribute{{"--volume", "1024", "--brick-size", "352", "--devices", "4", "--bricks-per-device", "10",
-                       "--seed", "-1"},
-                      "--seed"}));
+        BadDistribute{
+            {"--volume", "1024", "--brick-size", "352", "--devices", "4", "--bricks-per-device", "10", "--seed", "-1"},
+            "--seed"}));
 
 // ---- schedule
 
@@ -348,7 +350,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadJobs{R"({"devices":2,"jobs":[{"cost":1,"holders":[0]},{"cost":2,"holders":[1]},{"cost":3,"holders":[0]},
                   {"cost":-1,"holders":[1]}]})",
                 "/jobs/3/cost: expected a number >= 0, got -1"},
-        BadJobs{R"({"devices":2,"jobs":[{"cost":"3","holders":[0]}]})", "/jobs/0/cost: expected a number >= 0, got \"3\""},
+        BadJobs{R"({"devices":2,"jobs":[{"cost":"3","holders":[0]}]})",
+                "/jobs/0/cost: expected a number >= 0, got \"3\""},
         BadJobs{R"({"devices":2,"jobs":[{"cost":1,"holders":[]}]})",
                 "/jobs/0/holders: expected at least one device holding the job (or --allow-upload C), got []"},
         BadJobs{R"({"devices":2,"jobs":[{"cost":1,"holders":[2]}]})",

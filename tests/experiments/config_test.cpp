@@ -109,15 +109,14 @@ TEST(ExperimentSchema, SweepKeysCrossInFileOrderWithTheFirstVaryingSlowest) {
   const Experiment e = parse(R"({"sweep": {"policy.variant": ["standard", "cluster"], "cluster.devices": [4, 6, 8]}})");
   const auto points = expand_points(e);
   ASSERT_EQ(points.size(), 6u);
-  const std::vector<std::pair<PolicyVariant, int>> expected{
-      {PolicyVariant::standard, 4}, {PolicyVariant::standard, 6}, {PolicyVariant::standard, 8},
-      {PolicyVariant::cluster, 4},  {PolicyVariant::cluster, 6},  {PolicyVariant::cluster, 8}};
+  const std::vector<std::pair<PolicyVariant, int>> expected{{PolicyVariant::standard, 4}, {PolicyVariant::standard, 6},
+                                                            {PolicyVariant::standard, 8}, {PolicyVariant::cluster, 4},
+                                                            {PolicyVariant::cluster, 6},  {PolicyVariant::cluster, 8}};
   for (std::size_t i = 0; i < points.size(); ++i) {
     EXPECT_EQ(points[i].config.policy.variant, expected[i].first) << i;
     EXPECT_EQ(points[i].config.cluster.devices, expected[i].second) << i;
-    EXPECT_EQ(points[i].params.dump(), Json({{"policy.variant", to_string(expected[i].first)},
-                                             {"cluster.devices", expected[i].second}})
-                                           .dump());
+    EXPECT_EQ(points[i].params.dump(),
+              Json({{"policy.variant", to_string(expected[i].first)}, {"cluster.devices", expected[i].second}}).dump());
   }
 }
 
@@ -197,7 +196,7 @@ TEST(ExperimentSchema, ATracePathIsRelativeToTheExperimentFile) {
   Experiment s = parse("{}", "experiments");
   apply_set(s, parse_set_option("costs.trace=data/other.trace"));
   EXPECT_EQ(expand_points(s)[0].config.costs.trace_path, "data/other.trace") << "--set paths are relative to the "
-                                                                                  "working directory";
+                                                                                "working directory";
 }
 
 TEST(ExperimentSchema, SpeedsWithoutTheDeviceSpeedsEffectAreRefused) {
@@ -248,8 +247,7 @@ TEST(ExperimentSchema, TheReadmesDefaultConfigurationIsTheStructsDefaults) {
                                                      << config_to_json(SimConfig{}).dump(2);
 }
 
-const std::vector<std::string> kShipped{"table1",  "scaling", "variants", "bricksize",
-                                        "hetero",  "network", "scale"};
+const std::vector<std::string> kShipped{"table1", "scaling", "variants", "bricksize", "hetero", "network", "scale"};
 
 class ShippedExperiment : public ::testing::TestWithParam<std::string> {};
 

@@ -2,8 +2,8 @@
 // threads, result files, --out protection, SIGINT, and one error line per kind of bad input.
 #include <gtest/gtest.h>
 
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -62,8 +62,9 @@ TEST(Run, TheSummaryHasOnePointPerSweepValueWithEveryDocumentedMetric) {
   const json s = run_json(dir, tiny_experiment());
   EXPECT_EQ(s["experiment"], "tiny");
   ASSERT_EQ(s["points"].size(), 2u);
-  const std::set<std::string> metrics{"mean_max_render_ms", "mean_min_render_ms", "mean_frame_ms", "redundancy",
-                                      "jobs_per_frame",     "frames",             "events",        "sim_wall_s"};
+  const std::set<std::string> metrics{
+      "mean_max_render_ms", "mean_min_render_ms", "mean_frame_ms", "redundancy", "jobs_per_frame", "frames", "events",
+      "sim_wall_s"};
   for (std::size_t i = 0; i < 2; ++i) {
     const json& p = s["points"][i];
     EXPECT_EQ(p["params"], json({{"cluster.devices", i + 2}}));
@@ -192,8 +193,9 @@ TEST(Run, OutNeverOverwritesAnEarlierResultWithoutForce) {
   ASSERT_EQ(run_brickyard({"run", file, "--out", out}).exit_code, 0);
   const std::string before = read_file(out + "/summary.json");
   const std::string line = expect_input_error(run_brickyard({"run", file, "--out", out, "--frames", "2", "--json"}));
-  EXPECT_EQ(line, "--out " + out + ": expected a directory without an earlier result, got one with summary.json "
-                                   "(pass --force to overwrite it)");
+  EXPECT_EQ(line, "--out " + out +
+                      ": expected a directory without an earlier result, got one with summary.json "
+                      "(pass --force to overwrite it)");
   EXPECT_EQ(read_file(out + "/summary.json"), before);
   ASSERT_EQ(run_brickyard({"run", file, "--out", out, "--frames", "2", "--force"}).exit_code, 0);
   EXPECT_EQ(json::parse(read_file(out + "/summary.json"))["points"][0]["metrics"]["frames"], 2);

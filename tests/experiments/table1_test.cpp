@@ -38,7 +38,9 @@ const Json* row_of(const Json& comparison, std::string_view variant, int devices
 TEST(Table1Comparison, OurRatiosAreToStandardAtTheSameDeviceCount) {
   std::vector<Point> points;
   std::vector<PointResult> results;
-  make({{PolicyVariant::standard, 8, 50}, {PolicyVariant::no_redundancy, 8, 75}, {PolicyVariant::standard, 4, 100},
+  make({{PolicyVariant::standard, 8, 50},
+        {PolicyVariant::no_redundancy, 8, 75},
+        {PolicyVariant::standard, 4, 100},
         {PolicyVariant::no_redundancy, 4, 110}},
        points, results);
   const Json c = compare_table1(points, results);
@@ -72,7 +74,9 @@ TEST(Table1Comparison, ThePapersOwnNumbersGiveZeroError) {
 TEST(Table1Comparison, PointsOfOneCellAreAveragedAndUnfinishedPointsIgnored) {
   std::vector<Point> points;
   std::vector<PointResult> results;
-  make({{PolicyVariant::standard, 8, 40}, {PolicyVariant::standard, 8, 60}, {PolicyVariant::cluster, 8, 66},
+  make({{PolicyVariant::standard, 8, 40},
+        {PolicyVariant::standard, 8, 60},
+        {PolicyVariant::cluster, 8, 66},
         {PolicyVariant::cluster, 8, 1000}},
        points, results);
   results[3].finished = false;
