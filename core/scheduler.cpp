@@ -253,48 +253,68 @@ void improve_core(const Instance& in, ScheduleWorkspace& ws, Schedule& out, std:
     device_of[static_cast<std::size_t>(job)] = static_cast<std::int32_t>(d);
   };
 
+  // A step moves job j from m to e and, optionally, a job k from e on to f (f == m: a swap). With no f, the new loads
+  // of m and e; with one, of m, e and f.
+  struct Step {
+    std::int32_t j{-1}, k{-1};
+    std::size_t e{0}, f{0};
+    double load_m{0}, load_e{0}, load_f{0};
+  };
+  const auto options = [&](std::size_t job) {
+    const std::span<const DeviceId> hs = in.jobs.holders_of(job);
+    return hs.empty() ? d_count : hs.size();
+  };
+  const auto option = [&](std::size_t job, std::size_t o) {
+    const std::span<const DeviceId> hs = in.jobs.holders_of(job);
+    return hs.empty() ? o : hs[o].index();
+  };
   bool changed = false;
   for (std::size_t step = 0; step < max_steps; ++step) {
     const auto m = static_cast<std::size_t>(std::max_element(load.begin(), load.end()) - load.begin());
     const double lm = load[m];
     double best_peak = lm - lm * relative_margin;
-    std::int32_t best_j = -1, best_k = -1;  // best_k < 0: a move
-    std::size_t best_e = 0;
+    Step best;
     for (const std::int32_t job : ws.jobs_on[m]) {
       const auto j = static_cast<std::size_t>(job);
       const double tjm = in.time(j, m);
-      if (tjm <= 0) continue;  // a free job cannot lower m's load, moved or swapped
-      const std::span<const DeviceId> hs = in.jobs.holders_of(j);
-      const std::size_t options = hs.empty() ? d_count : hs.size();
-      for (std::size_t o = 0; o < options; ++o) {
-        const std::size_t e = hs.empty() ? o : hs[o].index();
+      if (tjm <= 0) continue;  // a free job cannot lower m's load
+      for (std::size_t o = 0; o < options(j); ++o) {
+        const std::size_t e = option(j, o);
         if (e == m) continue;
         const double tje = in.time(j, e);
-        const double move_peak = std::max(lm - tjm, load[e] + tje);
-        if (move_peak < best_peak) best_peak = move_peak, best_j = job, best_k = -1, best_e = e;
+        const double peak = std::max(lm - tjm, load[e] + tje);
+        if (peak < best_peak) best_peak = peak, best = {job, -1, e, 0, lm - tjm, load[e] + tje, 0};
         for (const std::int32_t other : ws.jobs_on[e]) {
           const auto k = static_cast<std::size_t>(other);
-          if (!in.can_run(k, DeviceId(static_cast<std::int32_t>(m)))) continue;
-          const double swap_peak = std::max(lm - tjm + in.time(k, m), load[e] - in.time(k, e) + tje);
-          if (swap_peak < best_peak) best_peak = swap_peak, best_j = job, best_k = other, best_e = e;
+          const double tke = in.time(k, e);
+          for (std::size_t q = 0; q < options(k); ++q) {
+            const std::size_t f = option(k, q);
+            if (f == e) continue;
+            const double tkf = in.time(k, f);
+            if (f == m) {
+              const double lm2 = lm - tjm + tkf, le2 = load[e] - tke + tje;
+              const double chain_peak = std::max(lm2, le2);
+              if (chain_peak < best_peak) best_peak = chain_peak, best = {job, other, e, f, lm2, le2, 0};
+            } else {
+              const double le2 = load[e] - tke + tje, lf2 = load[f] + tkf;
+              const double chain_peak = std::max({lm - tjm, le2, lf2});
+              if (chain_peak < best_peak) best_peak = chain_peak, best = {job, other, e, f, lm - tjm, le2, lf2};
+            }
+          }
         }
       }
     }
-    if (best_j < 0) break;
+    if (best.j < 0) break;
     changed = true;
-    const auto j = static_cast<std::size_t>(best_j);
-    if (best_k < 0) {
-      load[m] = lm - in.time(j, m);
-      load[best_e] = load[best_e] + in.time(j, best_e);
-    } else {
-      const auto k = static_cast<std::size_t>(best_k);
-      load[m] = lm - in.time(j, m) + in.time(k, m);
-      load[best_e] = load[best_e] - in.time(k, best_e) + in.time(j, best_e);
-      remove(best_k);
-      place(best_k, m);
+    load[m] = best.load_m;
+    load[best.e] = best.load_e;
+    if (best.k >= 0) {
+      if (best.f != m) load[best.f] = best.load_f;
+      remove(best.k);
+      place(best.k, best.f);
     }
-    remove(best_j);
-    place(best_j, best_e);
+    remove(best.j);
+    place(best.j, best.e);
   }
   if (!changed) return;
   // The steps tracked loads incrementally; judge the result by its canonical loads and keep greedy's schedule unless
@@ -310,6 +330,10 @@ void improve_core(const Instance& in, ScheduleWorkspace& ws, Schedule& out, std:
 
 // Depth-first branch and bound over the jobs in greedy order; ws.scratch_load holds the loads of the partial
 // assignment (summed in greedy order, hence canonical at the leaves).
+//
+// Node bound: jobs whose holders all lie in a device set S can only run on S, so any completion has makespan
+// T ≥ (Σ_{d∈S} load_d · speed_d + unplaced work confined to S) / Σ_{d∈S} speed_d. S ranges over the distinct holder
+// sets (as masks, when the subset bound of schedule_lower_bound() does) and the set of all devices.
 class ExactSearch {
  public:
   ExactSearch(const Instance& in, ScheduleWorkspace& ws, Schedule& out) : in_(in), ws_(ws), out_(out) {}
@@ -318,18 +342,14 @@ class ExactSearch {
     const std::size_t n = in_.jobs.size();
     const auto d_count = static_cast<std::size_t>(in_.devices);
     if (n == 0 || out_.makespan <= out_.lower_bound * (1 + relative_margin)) return;
-    min_speed_ = *std::min_element(ws_.speed.begin(), ws_.speed.end());
-    total_speed_ = 0;
-    for (const double s : ws_.speed) total_speed_ += s;
-    ws_.suffix_work.assign(n + 1, 0.0);
-    for (std::size_t k = n; k-- > 0;) ws_.suffix_work[k] = ws_.suffix_work[k + 1] + work(k, min_speed_);
+    build_sets();
     classify_devices();
     ws_.candidates.resize(n * d_count);
     ws_.scratch_device.assign(n, 0);  // by depth: the device of the job at that depth
     ws_.scratch_load.assign(d_count, 0.0);
+    ws_.set_load.assign((n + 1) * ws_.sets.size(), 0.0);
     best_ = out_.makespan;
-    best_assignment_.clear();
-    search(0, 0.0);
+    search(0);
     if (!found_) return;
     for (std::size_t k = 0; k < n; ++k) {
       out_.device_of_job[static_cast<std::size_t>(ws_.sorted[k].second)] = DeviceId(best_assignment_[k]);
@@ -341,10 +361,58 @@ class ExactSearch {
   }
 
  private:
-  // The least the job at depth k adds to Σ load × speed (its cost; plus C × speed for an upload).
+  // The least the job at depth k adds to Σ load × speed on a device of this speed (its cost; plus C × speed for an
+  // upload).
   [[nodiscard]] double work(std::size_t k, double speed) const {
     const auto j = static_cast<std::size_t>(ws_.sorted[k].second);
     return in_.is_upload(j) ? in_.jobs.cost[j] + in_.upload * speed : in_.jobs.cost[j];
+  }
+
+  [[nodiscard]] std::uint64_t mask_of(std::size_t j) const {
+    std::uint64_t mask = 0;
+    for (const DeviceId h : in_.jobs.holders_of(j)) mask |= std::uint64_t{1} << h.value();
+    return mask;
+  }
+
+  [[nodiscard]] bool contains(std::size_t set, std::size_t d) const {
+    return !use_masks_ || ((ws_.sets[set] >> d) & 1U) != 0;
+  }
+
+  void build_sets() {
+    const std::size_t n = in_.jobs.size();
+    const auto d_count = static_cast<std::size_t>(in_.devices);
+    use_masks_ = in_.devices <= max_subset_devices;
+    const std::uint64_t all = d_count >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << d_count) - 1;
+    ws_.sets.clear();
+    if (use_masks_) {
+      for (std::size_t j = 0; j < n; ++j) {
+        if (!in_.is_upload(j)) ws_.sets.push_back(mask_of(j));
+      }
+      std::sort(ws_.sets.begin(), ws_.sets.end());
+      ws_.sets.erase(std::unique(ws_.sets.begin(), ws_.sets.end()), ws_.sets.end());
+      if (ws_.sets.size() > max_subset_sets) ws_.sets.clear();
+      if (ws_.sets.empty() || ws_.sets.back() != all) ws_.sets.push_back(all);  // the largest mask sorts last
+    } else {
+      ws_.sets.push_back(all);  // stands for every device: contains() is always true
+    }
+    const std::size_t m = ws_.sets.size();
+    ws_.set_speed.assign(m, 0.0);
+    for (std::size_t s = 0; s < m; ++s) {
+      for (std::size_t d = 0; d < d_count; ++d) {
+        if (contains(s, d)) ws_.set_speed[s] += ws_.speed[d];
+      }
+    }
+    const double min_speed = *std::min_element(ws_.speed.begin(), ws_.speed.end());
+    ws_.confined.assign((n + 1) * m, 0.0);
+    for (std::size_t k = n; k-- > 0;) {
+      const auto j = static_cast<std::size_t>(ws_.sorted[k].second);
+      const std::uint64_t mask = in_.is_upload(j) ? all : mask_of(j);
+      const double w = work(k, min_speed);
+      for (std::size_t s = 0; s < m; ++s) {
+        const bool confined = !use_masks_ || (mask & ~ws_.sets[s]) == 0;
+        ws_.confined[k * m + s] = ws_.confined[(k + 1) * m + s] + (confined ? w : 0.0);
+      }
+    }
   }
 
   // Devices with the same speed that hold the same jobs are interchangeable: with equal loads, trying one of them
@@ -374,7 +442,7 @@ class ExactSearch {
 
   [[nodiscard]] double threshold() const { return best_ - best_ * relative_margin; }
 
-  void search(std::size_t k, double placed_work) {
+  void search(std::size_t k) {
     const std::size_t n = in_.jobs.size();
     std::vector<double>& load = ws_.scratch_load;
     if (k == n) {
@@ -396,6 +464,10 @@ class ExactSearch {
       if (l < threshold()) cand[count++] = {l, static_cast<std::int32_t>(d)};
     }
     std::sort(cand, cand + count);  // least loaded first: good schedules early, so the bound bites
+    const std::size_t m = ws_.sets.size();
+    const double* const here = ws_.set_load.data() + k * m;
+    double* const next = ws_.set_load.data() + (k + 1) * m;
+    const double* const unplaced = ws_.confined.data() + (k + 1) * m;
     for (std::size_t i = 0; i < count; ++i) {
       const auto [l, dev] = cand[i];
       const auto d = static_cast<std::size_t>(dev);
@@ -406,12 +478,17 @@ class ExactSearch {
         symmetric = ws_.device_class[e] == ws_.device_class[d] && load[e] == load[d];
       }
       if (symmetric) continue;
-      const double w = placed_work + work(k, ws_.speed[d]);
-      if ((w + ws_.suffix_work[k + 1]) / total_speed_ >= threshold()) continue;
+      const double w = work(k, ws_.speed[d]);
+      double bound = 0;
+      for (std::size_t s = 0; s < m; ++s) {
+        next[s] = contains(s, d) ? here[s] + w : here[s];
+        bound = std::max(bound, (next[s] + unplaced[s]) / ws_.set_speed[s]);
+      }
+      if (bound >= threshold()) continue;
       const double old = load[d];
       load[d] = l;
       ws_.scratch_device[k] = dev;
-      search(k + 1, w);
+      search(k + 1);
       load[d] = old;
       if (done_) return;
     }
@@ -420,7 +497,7 @@ class ExactSearch {
   const Instance& in_;
   ScheduleWorkspace& ws_;
   Schedule& out_;
-  double min_speed_{1}, total_speed_{1};
+  bool use_masks_{false};
   double best_{0};
   std::vector<std::int32_t> best_assignment_;  // by depth
   bool found_{false}, done_{false};

@@ -60,7 +60,10 @@ struct ScheduleWorkspace {
   std::vector<std::int32_t> device_class;                      // exact: interchangeable devices share a class
   std::vector<std::uint64_t> signature;                        // exact: which jobs each device holds
   std::vector<std::pair<double, std::int32_t>> candidates;     // exact: per depth, (new load, device) to try
-  std::vector<double> suffix_work;                             // exact: work of the jobs not yet placed
+  std::vector<std::uint64_t> sets;                             // exact: device sets of the node bound
+  std::vector<double> set_speed;                               // exact: total speed per set
+  std::vector<double> confined;                                // exact: per depth and set, unplaced work inside it
+  std::vector<double> set_load;                                // exact: per depth and set, Σ load × speed
 };
 
 // Throws std::invalid_argument for: devices < 1; a speeds list whose length is not the device count, or a speed
@@ -86,19 +89,24 @@ double schedule_lower_bound(const ScheduleProblem& problem, const JobSet& jobs, 
 Schedule schedule_greedy(const ScheduleProblem& problem, const JobSet& jobs);
 void schedule_greedy(const ScheduleProblem& problem, const JobSet& jobs, ScheduleWorkspace& ws, Schedule& out);
 
-// Greedy followed by steepest local search: each step takes the makespan device m (lowest id on ties) and applies
-// the move of one of its jobs to another holder, or the swap of one of its jobs with one of another device's, that
-// leaves the larger of the two devices' new loads lowest, provided that is below m's old load by a relative 1e-12.
-// Each step thus lowers m's load without raising any device to it, so the makespan never rises and drops once the
-// devices tied at it are relieved. At most max_steps steps; never worse than greedy.
+// Greedy followed by steepest local search. Each step takes the makespan device m (lowest id on ties) and, of all
+// moves of one of m's jobs to another of its holders e, optionally followed by moving one of e's jobs on to another
+// of its holders f (f = m: a swap), applies the one whose largest new load among the devices it touches is lowest,
+// provided that is below m's old load by a relative 1e-12. Each step thus lowers m's load without raising any device
+// to it, so the makespan never rises and drops once the devices tied at it are relieved. A step costs
+// O(Σ over m's jobs of holders × jobs on that holder × their holders). At most max_steps steps; never worse than
+// greedy (the result is judged by its canonical loads).
 Schedule schedule_improved(const ScheduleProblem& problem, const JobSet& jobs, std::size_t max_steps = 10000);
 void schedule_improved(const ScheduleProblem& problem, const JobSet& jobs, ScheduleWorkspace& ws, Schedule& out,
                        std::size_t max_steps = 10000);
 
 // Branch and bound over the jobs in greedy order, starting from the improved schedule; optimal up to a relative
-// 1e-12. Prunes a branch whose makespan so far or whose work bound reaches the best found, stops once the best meets
-// the lower bound, and tries only the lowest of interchangeable devices (same speed, same jobs held) with equal loads.
-// Exponential in the worst case. Throws std::invalid_argument beyond max_jobs jobs.
+// 1e-12. Prunes a branch whose makespan so far reaches the best found, or whose work bound does: for the set of all
+// devices and (devices ≤ 64, at most 256 distinct sets) every holder set S, (Σ_{d∈S} load·speed + unplaced work
+// confined to S) / speed of S. Stops once the best meets the lower bound, and tries only the lowest of
+// interchangeable devices (same speed, same jobs held) with equal loads. Exponential in the worst case: 27 paper-like
+// jobs on 8 devices take milliseconds on average but up to seconds when costs are less heavy-tailed.
+// Throws std::invalid_argument beyond max_jobs jobs.
 Schedule schedule_exact(const ScheduleProblem& problem, const JobSet& jobs, std::size_t max_jobs = 40);
 void schedule_exact(const ScheduleProblem& problem, const JobSet& jobs, ScheduleWorkspace& ws, Schedule& out,
                     std::size_t max_jobs = 40);

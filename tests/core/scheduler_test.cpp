@@ -271,6 +271,20 @@ TEST(ScheduleImproved, MovesAJobOffTheMakespanDevice) {
   EXPECT_EQ(improved.makespan, 3);
 }
 
+// Greedy: job 0 → d0, job 1 → d1 (ties to the lowest id), job 2 → d0 (its only holder): loads 8, 4, 0. No single
+// move or swap helps; moving job 0 to d1 and job 1 on to d2 does.
+TEST(ScheduleImproved, MovesJobsAlongAChainOfTwoDevices) {
+  const ScheduleProblem p{3, {}, {}};
+  JobSet jobs;
+  jobs.add(4, ids({0, 1}));
+  jobs.add(4, ids({1, 2}));
+  jobs.add(4, ids({0}));
+  EXPECT_EQ(schedule_greedy(p, jobs).load, (std::vector<double>{8, 4, 0}));
+  const Schedule improved = schedule_improved(p, jobs);
+  EXPECT_EQ(improved.device_of_job, ids({1, 2, 0}));
+  EXPECT_EQ(improved.makespan, 4);
+}
+
 TEST(ScheduleImproved, ZeroStepsIsGreedy) {
   const RandomCase rc = random_case(4, 30, 4, 0.6, true, false);
   const Schedule greedy = schedule_greedy(rc.problem, rc.jobs);
