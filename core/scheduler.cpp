@@ -97,11 +97,6 @@ struct Instance {
     const double t = jobs.cost[j] / speed[d];
     return is_upload(j) ? t + upload : t;
   }
-  [[nodiscard]] bool can_run(std::size_t j, DeviceId d) const {
-    if (is_upload(j)) return true;
-    const std::span<const DeviceId> hs = jobs.holders_of(j);
-    return std::find(hs.begin(), hs.end(), d) != hs.end();
-  }
 };
 
 Instance instance_of(const ScheduleProblem& problem, const JobSet& jobs, const ScheduleWorkspace& ws) {
@@ -253,8 +248,8 @@ void improve_core(const Instance& in, ScheduleWorkspace& ws, Schedule& out, std:
     device_of[static_cast<std::size_t>(job)] = static_cast<std::int32_t>(d);
   };
 
-  // A step moves job j from m to e and, optionally, a job k from e on to f (f == m: a swap). With no f, the new loads
-  // of m and e; with one, of m, e and f.
+  // A step moves job j from m to e and, optionally (k >= 0), a job k from e on to f (f == m: a swap); load_* are the
+  // loads of the devices it touches after it.
   struct Step {
     std::int32_t j{-1}, k{-1};
     std::size_t e{0}, f{0};
@@ -274,32 +269,38 @@ void improve_core(const Instance& in, ScheduleWorkspace& ws, Schedule& out, std:
     const double lm = load[m];
     double best_peak = lm - lm * relative_margin;
     Step best;
+    // Plain moves first: they are cheap, and the peak they reach prunes most chains below.
     for (const std::int32_t job : ws.jobs_on[m]) {
       const auto j = static_cast<std::size_t>(job);
       const double tjm = in.time(j, m);
-      if (tjm <= 0) continue;  // a free job cannot lower m's load
       for (std::size_t o = 0; o < options(j); ++o) {
         const std::size_t e = option(j, o);
         if (e == m) continue;
         const double tje = in.time(j, e);
         const double peak = std::max(lm - tjm, load[e] + tje);
         if (peak < best_peak) best_peak = peak, best = {job, -1, e, 0, lm - tjm, load[e] + tje, 0};
+      }
+    }
+    for (const std::int32_t job : ws.jobs_on[m]) {
+      const auto j = static_cast<std::size_t>(job);
+      const double tjm = in.time(j, m);
+      if (lm - tjm >= best_peak) continue;  // every step moving j leaves m at lm - tjm or more
+      for (std::size_t o = 0; o < options(j); ++o) {
+        const std::size_t e = option(j, o);
+        if (e == m) continue;
+        const double tje = in.time(j, e);
         for (const std::int32_t other : ws.jobs_on[e]) {
           const auto k = static_cast<std::size_t>(other);
-          const double tke = in.time(k, e);
+          const double le2 = load[e] - in.time(k, e) + tje;
+          if (le2 >= best_peak) continue;  // e's new load, wherever k goes
           for (std::size_t q = 0; q < options(k); ++q) {
             const std::size_t f = option(k, q);
             if (f == e) continue;
             const double tkf = in.time(k, f);
-            if (f == m) {
-              const double lm2 = lm - tjm + tkf, le2 = load[e] - tke + tje;
-              const double chain_peak = std::max(lm2, le2);
-              if (chain_peak < best_peak) best_peak = chain_peak, best = {job, other, e, f, lm2, le2, 0};
-            } else {
-              const double le2 = load[e] - tke + tje, lf2 = load[f] + tkf;
-              const double chain_peak = std::max({lm - tjm, le2, lf2});
-              if (chain_peak < best_peak) best_peak = chain_peak, best = {job, other, e, f, lm - tjm, le2, lf2};
-            }
+            const double lm2 = f == m ? lm - tjm + tkf : lm - tjm;
+            const double lf2 = f == m ? lm2 : load[f] + tkf;
+            const double chain_peak = std::max({lm2, le2, lf2});
+            if (chain_peak < best_peak) best_peak = chain_peak, best = {job, other, e, f, lm2, le2, lf2};
           }
         }
       }
@@ -309,7 +310,7 @@ void improve_core(const Instance& in, ScheduleWorkspace& ws, Schedule& out, std:
     load[m] = best.load_m;
     load[best.e] = best.load_e;
     if (best.k >= 0) {
-      if (best.f != m) load[best.f] = best.load_f;
+      load[best.f] = best.load_f;  // for a swap (f == m) this is load_m again
       remove(best.k);
       place(best.k, best.f);
     }
