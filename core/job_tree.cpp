@@ -82,7 +82,8 @@ std::array<JobBox, 2> split_job(const JobBox& job, int axis) {
 }
 
 double split_threshold(double total_estimated_cost, int devices, int max_copies, double r) {
-  if (devices < 1) throw std::invalid_argument("split threshold: devices: expected >= 1, got " + std::to_string(devices));
+  if (devices < 1)
+    throw std::invalid_argument("split threshold: devices: expected >= 1, got " + std::to_string(devices));
   if (!std::isfinite(total_estimated_cost) || total_estimated_cost < 0) {
     throw std::invalid_argument("split threshold: total estimated cost: expected finite >= 0, got " +
                                 number(total_estimated_cost));
@@ -168,8 +169,8 @@ void JobForest::push_merging(Job job, double a, UpdateStats& stats) {
 
 void JobForest::set_estimates(std::span<const double> costs) {
   if (costs.size() != leaves_.size()) {
-    throw std::invalid_argument("job estimates: expected " + std::to_string(leaves_.size()) + " costs (one per job), got " +
-                                std::to_string(costs.size()));
+    throw std::invalid_argument("job estimates: expected " + std::to_string(leaves_.size()) +
+                                " costs (one per job), got " + std::to_string(costs.size()));
   }
   // Neumaier summation: the total feeds Eq. 2 every frame and must not depend on how many jobs there are.
   double sum = 0, compensation = 0;

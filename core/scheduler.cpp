@@ -20,7 +20,8 @@ constexpr std::size_t max_subset_sets = 256;
 
 std::string job_name(const JobSet& jobs, std::size_t j) {
   std::string name = "job " + std::to_string(j);
-  if (j < jobs.brick.size() && jobs.brick[j].value() >= 0) name += " (brick " + std::to_string(jobs.brick[j].value()) + ")";
+  if (j < jobs.brick.size() && jobs.brick[j].value() >= 0)
+    name += " (brick " + std::to_string(jobs.brick[j].value()) + ")";
   return name;
 }
 
@@ -63,7 +64,8 @@ void validate_into(const ScheduleProblem& problem, const JobSet& jobs, ScheduleW
   }
   ws.stamp.assign(d_count, -1);
   for (std::size_t j = 0; j < n; ++j) {
-    if (jobs.offset[j + 1] < jobs.offset[j]) throw std::invalid_argument("jobs: offsets decrease at " + job_name(jobs, j));
+    if (jobs.offset[j + 1] < jobs.offset[j])
+      throw std::invalid_argument("jobs: offsets decrease at " + job_name(jobs, j));
     const double c = jobs.cost[j];
     if (!std::isfinite(c) || c < 0) {
       throw std::invalid_argument(job_name(jobs, j) + ": cost: expected finite >= 0, got " + number(c));
@@ -168,7 +170,8 @@ double lower_bound_core(const Instance& in, ScheduleWorkspace& ws) {
   for (std::size_t s = 0; s < sets; ++s) {
     const std::uint64_t set = ws.mask_work[s].first;
     double speed = 0;
-    for (std::uint64_t bits = set; bits != 0; bits &= bits - 1) speed += ws.speed[static_cast<std::size_t>(std::countr_zero(bits))];
+    for (std::uint64_t bits = set; bits != 0; bits &= bits - 1)
+      speed += ws.speed[static_cast<std::size_t>(std::countr_zero(bits))];
     double inside = 0;
     for (std::size_t t = 0; t < sets; ++t) {
       if ((ws.mask_work[t].first & ~set) == 0) inside += ws.mask_work[t].second;
@@ -185,8 +188,9 @@ void greedy_core(const Instance& in, ScheduleWorkspace& ws, Schedule& out) {
   ws.sorted.resize(n);
   for (std::size_t j = 0; j < n; ++j) ws.sorted[j] = {in.jobs.cost[j], static_cast<std::int32_t>(j)};
   // Cost descending, ties by job index: a total order, so the result is what a stable sort gives.
-  std::sort(ws.sorted.begin(), ws.sorted.end(),
-            [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+  std::sort(ws.sorted.begin(), ws.sorted.end(), [](const auto& a, const auto& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+  });
   out.device_of_job.assign(n, DeviceId(0));
   out.load.assign(d_count, 0.0);
   out.uploads = 0;
@@ -424,7 +428,8 @@ class ExactSearch {
     const std::size_t words = (n + 63) / 64;
     ws_.signature.assign(d_count * words, 0);
     for (std::size_t j = 0; j < n; ++j) {
-      for (const DeviceId h : in_.jobs.holders_of(j)) ws_.signature[h.index() * words + j / 64] |= std::uint64_t{1} << (j % 64);
+      for (const DeviceId h : in_.jobs.holders_of(j))
+        ws_.signature[h.index() * words + j / 64] |= std::uint64_t{1} << (j % 64);
     }
     ws_.device_class.assign(d_count, -1);
     for (std::size_t d = 0; d < d_count; ++d) {
@@ -529,9 +534,12 @@ SchedulerKind parse_scheduler_kind(std::string_view name) {
 
 std::string_view to_string(SchedulerKind k) {
   switch (k) {
-    case SchedulerKind::greedy: return "greedy";
-    case SchedulerKind::improved: return "improved";
-    case SchedulerKind::exact: return "exact";
+    case SchedulerKind::greedy:
+      return "greedy";
+    case SchedulerKind::improved:
+      return "improved";
+    case SchedulerKind::exact:
+      return "exact";
   }
   throw std::invalid_argument("scheduler kind: unknown value " + std::to_string(static_cast<int>(k)));
 }
@@ -598,9 +606,12 @@ Schedule schedule_exact(const ScheduleProblem& problem, const JobSet& jobs, std:
 void schedule(SchedulerKind kind, const ScheduleProblem& problem, const JobSet& jobs, ScheduleWorkspace& ws,
               Schedule& out) {
   switch (kind) {
-    case SchedulerKind::greedy: return schedule_greedy(problem, jobs, ws, out);
-    case SchedulerKind::improved: return schedule_improved(problem, jobs, ws, out);
-    case SchedulerKind::exact: return schedule_exact(problem, jobs, ws, out);
+    case SchedulerKind::greedy:
+      return schedule_greedy(problem, jobs, ws, out);
+    case SchedulerKind::improved:
+      return schedule_improved(problem, jobs, ws, out);
+    case SchedulerKind::exact:
+      return schedule_exact(problem, jobs, ws, out);
   }
   throw std::invalid_argument("scheduler kind: unknown value " + std::to_string(static_cast<int>(kind)));
 }

@@ -28,8 +28,8 @@ struct JobSet {
 
 struct ScheduleProblem {
   int devices{0};
-  std::vector<double> speeds;          // empty: all 1; cost of job j on device d = cost_j / speed_d
-  std::optional<double> upload_cost;   // allowed: a job no device holds may go anywhere for cost/speed + C
+  std::vector<double> speeds;         // empty: all 1; cost of job j on device d = cost_j / speed_d
+  std::optional<double> upload_cost;  // allowed: a job no device holds may go anywhere for cost/speed + C
 };
 
 struct Schedule {
@@ -37,7 +37,7 @@ struct Schedule {
   std::vector<double> load;             // per device
   double makespan{0};
   double lower_bound{0};
-  std::int32_t uploads{0};              // jobs placed on a non-holder through upload_cost
+  std::int32_t uploads{0};  // jobs placed on a non-holder through upload_cost
 };
 
 enum class SchedulerKind { greedy, improved, exact };
@@ -49,21 +49,21 @@ std::string_view to_string(SchedulerKind k);
 // nothing once the buffers have grown. Their contents mean nothing between calls; a workspace carries no state from
 // one call to the next (results never depend on what it was used for before). One per thread.
 struct ScheduleWorkspace {
-  std::vector<double> speed;                                   // per device
-  std::vector<std::int32_t> stamp;                             // per device: duplicate-holder check
-  std::vector<std::pair<double, std::int32_t>> sorted;         // (cost, job), the greedy order
-  std::vector<std::pair<std::uint64_t, double>> mask_work;     // subset bound: holder set → work
-  std::vector<std::vector<std::int32_t>> jobs_on;              // local search: jobs per device
-  std::vector<std::int32_t> position;                          // local search: a job's place in jobs_on
-  std::vector<double> scratch_load;                            // per device
-  std::vector<std::int32_t> scratch_device;                    // per job
-  std::vector<std::int32_t> device_class;                      // exact: interchangeable devices share a class
-  std::vector<std::uint64_t> signature;                        // exact: which jobs each device holds
-  std::vector<std::pair<double, std::int32_t>> candidates;     // exact: per depth, (new load, device) to try
-  std::vector<std::uint64_t> sets;                             // exact: device sets of the node bound
-  std::vector<double> set_speed;                               // exact: total speed per set
-  std::vector<double> confined;                                // exact: per depth and set, unplaced work inside it
-  std::vector<double> set_load;                                // exact: per depth and set, Σ load × speed
+  std::vector<double> speed;                                // per device
+  std::vector<std::int32_t> stamp;                          // per device: duplicate-holder check
+  std::vector<std::pair<double, std::int32_t>> sorted;      // (cost, job), the greedy order
+  std::vector<std::pair<std::uint64_t, double>> mask_work;  // subset bound: holder set → work
+  std::vector<std::vector<std::int32_t>> jobs_on;           // local search: jobs per device
+  std::vector<std::int32_t> position;                       // local search: a job's place in jobs_on
+  std::vector<double> scratch_load;                         // per device
+  std::vector<std::int32_t> scratch_device;                 // per job
+  std::vector<std::int32_t> device_class;                   // exact: interchangeable devices share a class
+  std::vector<std::uint64_t> signature;                     // exact: which jobs each device holds
+  std::vector<std::pair<double, std::int32_t>> candidates;  // exact: per depth, (new load, device) to try
+  std::vector<std::uint64_t> sets;                          // exact: device sets of the node bound
+  std::vector<double> set_speed;                            // exact: total speed per set
+  std::vector<double> confined;                             // exact: per depth and set, unplaced work inside it
+  std::vector<double> set_load;                             // exact: per depth and set, Σ load × speed
 };
 
 // Throws std::invalid_argument for: devices < 1; a speeds list whose length is not the device count, or a speed

@@ -62,7 +62,8 @@ BENCHMARK(BM_ScheduleGreedyFresh)->Args({27, 8})->Unit(benchmark::kMicrosecond);
 // Cycles through 64 instances: local search time depends on the instance.
 void BM_ScheduleImproved(benchmark::State& state) {
   std::vector<Instance> instances;
-  for (std::uint64_t s = 0; s < 64; ++s) instances.push_back(random_instance(100 + s, state.range(0), state.range(1), 3, 1.5));
+  for (std::uint64_t s = 0; s < 64; ++s)
+    instances.push_back(random_instance(100 + s, state.range(0), state.range(1), 3, 1.5));
   ScheduleWorkspace ws;
   Schedule out;
   std::size_t i = 0;
@@ -82,7 +83,8 @@ void BM_SchedulerQuality(benchmark::State& state) {
   const int count = 100;
   std::vector<Instance> instances;
   for (int s = 0; s < count; ++s) {
-    instances.push_back(random_instance(1000 + static_cast<std::uint64_t>(s), state.range(0), state.range(1), 3, alpha));
+    instances.push_back(
+        random_instance(1000 + static_cast<std::uint64_t>(s), state.range(0), state.range(1), 3, alpha));
   }
   double gain = 0, gain_max = 0, improved_count = 0, greedy_excess = 0, improved_excess = 0, lb_gap = 0;
   for (auto _ : state) {

@@ -107,7 +107,7 @@ TEST(SplitAxis, FurtherTiesGoToTheLowestAxis) {
 
 TEST(SplitThreshold, IsEquationTwo) {
   EXPECT_DOUBLE_EQ(split_threshold(80, 8, 2, 1), 80.0 / (8 * 4));
-  EXPECT_DOUBLE_EQ(split_threshold(80, 8, 2, 5), 5);  // r is the floor
+  EXPECT_DOUBLE_EQ(split_threshold(80, 8, 2, 5), 5);   // r is the floor
   EXPECT_DOUBLE_EQ(split_threshold(80, 8, 0, 1), 10);  // b < 1 counts as 1
   EXPECT_DOUBLE_EQ(split_threshold(0, 8, 3, 0), 0);
 }
@@ -183,7 +183,8 @@ TEST(JobForest, MergeUndoesSplitWhenCostsDrop) {
   const auto merged = forest.update(10.0, {0.2, 0.3, 0.9}, {6, 4});
   EXPECT_EQ(merged.merges, split.splits);
   ASSERT_EQ(forest.job_count(), costs.size());
-  for (std::size_t b = 0; b < costs.size(); ++b) EXPECT_EQ(forest.leaves()[b].box, JobBox{BrickId(static_cast<std::int32_t>(b))});
+  for (std::size_t b = 0; b < costs.size(); ++b)
+    EXPECT_EQ(forest.leaves()[b].box, JobBox{BrickId(static_cast<std::int32_t>(b))});
 }
 
 TEST(JobForest, AllZeroCostsNeverSplit) {
@@ -291,7 +292,8 @@ TEST_P(JobForestOnGrids, LeavesTileTheBrickExactlyAndRespectTheLimits) {
         ASSERT_EQ(overlap(v, job_voxels(grid, leaves[k].box)), 0);
       }
     }
-    for (int b = 0; b < grid.brick_count(); ++b) ASSERT_EQ(covered[static_cast<std::size_t>(b)], grid.voxels(BrickId(b)).voxels());
+    for (int b = 0; b < grid.brick_count(); ++b)
+      ASSERT_EQ(covered[static_cast<std::size_t>(b)], grid.voxels(BrickId(b)).voxels());
     forest.set_estimates(random_costs(forest.job_count(), rng, 1.0));
   }
 }

@@ -103,7 +103,8 @@ RandomCase random_case(std::uint64_t seed, std::size_t n, int devices, double de
     for (int d = 0; d < devices; ++d) {
       if (rng.uniform01() < density) hs.emplace_back(d);
     }
-    if (hs.empty() && !(upload && rng.below(2) == 0)) hs.emplace_back(static_cast<int>(rng.below(static_cast<std::uint64_t>(devices))));
+    if (hs.empty() && !(upload && rng.below(2) == 0))
+      hs.emplace_back(static_cast<int>(rng.below(static_cast<std::uint64_t>(devices))));
     shuffle(std::span<DeviceId>(hs), rng);  // holder order must not matter
     rc.jobs.add(c, hs, BrickId(static_cast<std::int32_t>(j)));
   }
@@ -215,7 +216,8 @@ TEST(Validate, RejectsEachMalformedInputNamingTheValue) {
   }
   JobSet out_of_range;
   out_of_range.add(1, ids({0, 2}), BrickId(6));
-  EXPECT_NE(validation_error({2, {}, {}}, out_of_range).find("job 0 (brick 6): holder 2 out of range"), std::string::npos);
+  EXPECT_NE(validation_error({2, {}, {}}, out_of_range).find("job 0 (brick 6): holder 2 out of range"),
+            std::string::npos);
   JobSet negative;
   negative.add(1, ids({-1}));
   EXPECT_NE(validation_error({2, {}, {}}, negative).find("holder -1"), std::string::npos);
@@ -351,7 +353,8 @@ TEST(Schedule, AReusedWorkspaceGivesTheAnswersOfAFreshOne) {
   ScheduleWorkspace ws;
   Schedule out;
   for (std::uint64_t seed = 0; seed < 12; ++seed) {
-    const RandomCase rc = random_case(seed, 6 + seed, static_cast<int>(1 + seed % 5), 0.5, seed % 2 == 0, seed % 3 == 0);
+    const RandomCase rc =
+        random_case(seed, 6 + seed, static_cast<int>(1 + seed % 5), 0.5, seed % 2 == 0, seed % 3 == 0);
     for (const SchedulerKind k : {SchedulerKind::greedy, SchedulerKind::improved, SchedulerKind::exact}) {
       schedule(k, rc.problem, rc.jobs, ws, out);
       const Schedule fresh = schedule(k, rc.problem, rc.jobs);
