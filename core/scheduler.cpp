@@ -20,7 +20,8 @@ constexpr std::size_t max_subset_sets = 256;
 
 std::string job_name(const JobSet& jobs, std::size_t j) {
   std::string name = "job " + std::to_string(j);
-  if (j < jobs.brick.size() && jobs.brick[j].value() >= 0) name += " (brick " + std::to_string(jobs.brick[j].value()) + ")";
+  if (j < jobs.brick.size() && jobs.brick[j].value() >= 0)
+    name += " (brick " + std::to_string(jobs.brick[j].value()) + ")";
   return name;
 }
 
@@ -63,7 +64,8 @@ void validate_into(const ScheduleProblem& problem, const JobSet& jobs, ScheduleW
   }
   ws.stamp.assign(d_count, -1);
   for (std::size_t j = 0; j < n; ++j) {
-    if (jobs.offset[j + 1] < jobs.offset[j]) throw std::invalid_argument("jobs: offsets decrease at " + job_name(jobs, j));
+    if (jobs.offset[j + 1] < jobs.offset[j])
+      throw std::invalid_argument("jobs: offsets decrease at " + job_name(jobs, j));
     const double c = jobs.cost[j];
     if (!std::isfinite(c) || c < 0) {
       throw std::invalid_argument(job_name(jobs, j) + ": cost: expected finite >= 0, got " + number(c));
@@ -96,11 +98,6 @@ struct Instance {
   [[nodiscard]] double time(std::size_t j, std::size_t d) const {
     const double t = jobs.cost[j] / speed[d];
     return is_upload(j) ? t + upload : t;
-  }
-  [[nodiscard]] bool can_run(std::size_t j, DeviceId d) const {
-    if (is_upload(j)) return true;
-    const std::span<const DeviceId> hs = jobs.holders_of(j);
-    return std::find(hs.begin(), hs.end(), d) != hs.end();
   }
 };
 
@@ -173,7 +170,8 @@ double lower_bound_core(const Instance& in, ScheduleWorkspace& ws) {
   for (std::size_t s = 0; s < sets; ++s) {
     const std::uint64_t set = ws.mask_work[s].first;
     double speed = 0;
-    for (std::uint64_t bits = set; bits != 0; bits &= bits - 1) speed += ws.speed[static_cast<std::size_t>(std::countr_zero(bits))];
+    for (std::uint64_t bits = set; bits != 0; bits &= bits - 1)
+      speed += ws.speed[static_cast<std::size_t>(std::countr_zero(bits))];
     double inside = 0;
     for (std::size_t t = 0; t < sets; ++t) {
       if ((ws.mask_work[t].first & ~set) == 0) inside += ws.mask_work[t].second;
@@ -190,8 +188,9 @@ void greedy_core(const Instance& in, ScheduleWorkspace& ws, Schedule& out) {
   ws.sorted.resize(n);
   for (std::size_t j = 0; j < n; ++j) ws.sorted[j] = {in.jobs.cost[j], static_cast<std::int32_t>(j)};
   // Cost descending, ties by job index: a total order, so the result is what a stable sort gives.
-  std::sort(ws.sorted.begin(), ws.sorted.end(),
-            [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+  std::sort(ws.sorted.begin(), ws.sorted.end(), [](const auto& a, const auto& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+  });
   out.device_of_job.assign(n, DeviceId(0));
   out.load.assign(d_count, 0.0);
   out.uploads = 0;
@@ -253,48 +252,74 @@ void improve_core(const Instance& in, ScheduleWorkspace& ws, Schedule& out, std:
     device_of[static_cast<std::size_t>(job)] = static_cast<std::int32_t>(d);
   };
 
+  // A step moves job j from m to e and, optionally (k >= 0), a job k from e on to f (f == m: a swap); load_* are the
+  // loads of the devices it touches after it.
+  struct Step {
+    std::int32_t j{-1}, k{-1};
+    std::size_t e{0}, f{0};
+    double load_m{0}, load_e{0}, load_f{0};
+  };
+  const auto options = [&](std::size_t job) {
+    const std::span<const DeviceId> hs = in.jobs.holders_of(job);
+    return hs.empty() ? d_count : hs.size();
+  };
+  const auto option = [&](std::size_t job, std::size_t o) {
+    const std::span<const DeviceId> hs = in.jobs.holders_of(job);
+    return hs.empty() ? o : hs[o].index();
+  };
   bool changed = false;
   for (std::size_t step = 0; step < max_steps; ++step) {
     const auto m = static_cast<std::size_t>(std::max_element(load.begin(), load.end()) - load.begin());
     const double lm = load[m];
     double best_peak = lm - lm * relative_margin;
-    std::int32_t best_j = -1, best_k = -1;  // best_k < 0: a move
-    std::size_t best_e = 0;
+    Step best;
+    // Plain moves first: they are cheap, and the peak they reach prunes most chains below.
     for (const std::int32_t job : ws.jobs_on[m]) {
       const auto j = static_cast<std::size_t>(job);
       const double tjm = in.time(j, m);
-      if (tjm <= 0) continue;  // a free job cannot lower m's load, moved or swapped
-      const std::span<const DeviceId> hs = in.jobs.holders_of(j);
-      const std::size_t options = hs.empty() ? d_count : hs.size();
-      for (std::size_t o = 0; o < options; ++o) {
-        const std::size_t e = hs.empty() ? o : hs[o].index();
+      for (std::size_t o = 0; o < options(j); ++o) {
+        const std::size_t e = option(j, o);
         if (e == m) continue;
         const double tje = in.time(j, e);
-        const double move_peak = std::max(lm - tjm, load[e] + tje);
-        if (move_peak < best_peak) best_peak = move_peak, best_j = job, best_k = -1, best_e = e;
+        const double peak = std::max(lm - tjm, load[e] + tje);
+        if (peak < best_peak) best_peak = peak, best = {job, -1, e, 0, lm - tjm, load[e] + tje, 0};
+      }
+    }
+    for (const std::int32_t job : ws.jobs_on[m]) {
+      const auto j = static_cast<std::size_t>(job);
+      const double tjm = in.time(j, m);
+      if (lm - tjm >= best_peak) continue;  // every step moving j leaves m at lm - tjm or more
+      for (std::size_t o = 0; o < options(j); ++o) {
+        const std::size_t e = option(j, o);
+        if (e == m) continue;
+        const double tje = in.time(j, e);
         for (const std::int32_t other : ws.jobs_on[e]) {
           const auto k = static_cast<std::size_t>(other);
-          if (!in.can_run(k, DeviceId(static_cast<std::int32_t>(m)))) continue;
-          const double swap_peak = std::max(lm - tjm + in.time(k, m), load[e] - in.time(k, e) + tje);
-          if (swap_peak < best_peak) best_peak = swap_peak, best_j = job, best_k = other, best_e = e;
+          const double le2 = load[e] - in.time(k, e) + tje;
+          if (le2 >= best_peak) continue;  // e's new load, wherever k goes
+          for (std::size_t q = 0; q < options(k); ++q) {
+            const std::size_t f = option(k, q);
+            if (f == e) continue;
+            const double tkf = in.time(k, f);
+            const double lm2 = f == m ? lm - tjm + tkf : lm - tjm;
+            const double lf2 = f == m ? lm2 : load[f] + tkf;
+            const double chain_peak = std::max({lm2, le2, lf2});
+            if (chain_peak < best_peak) best_peak = chain_peak, best = {job, other, e, f, lm2, le2, lf2};
+          }
         }
       }
     }
-    if (best_j < 0) break;
+    if (best.j < 0) break;
     changed = true;
-    const auto j = static_cast<std::size_t>(best_j);
-    if (best_k < 0) {
-      load[m] = lm - in.time(j, m);
-      load[best_e] = load[best_e] + in.time(j, best_e);
-    } else {
-      const auto k = static_cast<std::size_t>(best_k);
-      load[m] = lm - in.time(j, m) + in.time(k, m);
-      load[best_e] = load[best_e] - in.time(k, best_e) + in.time(j, best_e);
-      remove(best_k);
-      place(best_k, m);
+    load[m] = best.load_m;
+    load[best.e] = best.load_e;
+    if (best.k >= 0) {
+      load[best.f] = best.load_f;  // for a swap (f == m) this is load_m again
+      remove(best.k);
+      place(best.k, best.f);
     }
-    remove(best_j);
-    place(best_j, best_e);
+    remove(best.j);
+    place(best.j, best.e);
   }
   if (!changed) return;
   // The steps tracked loads incrementally; judge the result by its canonical loads and keep greedy's schedule unless
@@ -310,6 +335,10 @@ void improve_core(const Instance& in, ScheduleWorkspace& ws, Schedule& out, std:
 
 // Depth-first branch and bound over the jobs in greedy order; ws.scratch_load holds the loads of the partial
 // assignment (summed in greedy order, hence canonical at the leaves).
+//
+// Node bound: jobs whose holders all lie in a device set S can only run on S, so any completion has makespan
+// T ≥ (Σ_{d∈S} load_d · speed_d + unplaced work confined to S) / Σ_{d∈S} speed_d. S ranges over the distinct holder
+// sets (as masks, when the subset bound of schedule_lower_bound() does) and the set of all devices.
 class ExactSearch {
  public:
   ExactSearch(const Instance& in, ScheduleWorkspace& ws, Schedule& out) : in_(in), ws_(ws), out_(out) {}
@@ -318,18 +347,14 @@ class ExactSearch {
     const std::size_t n = in_.jobs.size();
     const auto d_count = static_cast<std::size_t>(in_.devices);
     if (n == 0 || out_.makespan <= out_.lower_bound * (1 + relative_margin)) return;
-    min_speed_ = *std::min_element(ws_.speed.begin(), ws_.speed.end());
-    total_speed_ = 0;
-    for (const double s : ws_.speed) total_speed_ += s;
-    ws_.suffix_work.assign(n + 1, 0.0);
-    for (std::size_t k = n; k-- > 0;) ws_.suffix_work[k] = ws_.suffix_work[k + 1] + work(k, min_speed_);
+    build_sets();
     classify_devices();
     ws_.candidates.resize(n * d_count);
     ws_.scratch_device.assign(n, 0);  // by depth: the device of the job at that depth
     ws_.scratch_load.assign(d_count, 0.0);
+    ws_.set_load.assign((n + 1) * ws_.sets.size(), 0.0);
     best_ = out_.makespan;
-    best_assignment_.clear();
-    search(0, 0.0);
+    search(0);
     if (!found_) return;
     for (std::size_t k = 0; k < n; ++k) {
       out_.device_of_job[static_cast<std::size_t>(ws_.sorted[k].second)] = DeviceId(best_assignment_[k]);
@@ -341,10 +366,58 @@ class ExactSearch {
   }
 
  private:
-  // The least the job at depth k adds to Σ load × speed (its cost; plus C × speed for an upload).
+  // The least the job at depth k adds to Σ load × speed on a device of this speed (its cost; plus C × speed for an
+  // upload).
   [[nodiscard]] double work(std::size_t k, double speed) const {
     const auto j = static_cast<std::size_t>(ws_.sorted[k].second);
     return in_.is_upload(j) ? in_.jobs.cost[j] + in_.upload * speed : in_.jobs.cost[j];
+  }
+
+  [[nodiscard]] std::uint64_t mask_of(std::size_t j) const {
+    std::uint64_t mask = 0;
+    for (const DeviceId h : in_.jobs.holders_of(j)) mask |= std::uint64_t{1} << h.value();
+    return mask;
+  }
+
+  [[nodiscard]] bool contains(std::size_t set, std::size_t d) const {
+    return !use_masks_ || ((ws_.sets[set] >> d) & 1U) != 0;
+  }
+
+  void build_sets() {
+    const std::size_t n = in_.jobs.size();
+    const auto d_count = static_cast<std::size_t>(in_.devices);
+    use_masks_ = in_.devices <= max_subset_devices;
+    const std::uint64_t all = d_count >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << d_count) - 1;
+    ws_.sets.clear();
+    if (use_masks_) {
+      for (std::size_t j = 0; j < n; ++j) {
+        if (!in_.is_upload(j)) ws_.sets.push_back(mask_of(j));
+      }
+      std::sort(ws_.sets.begin(), ws_.sets.end());
+      ws_.sets.erase(std::unique(ws_.sets.begin(), ws_.sets.end()), ws_.sets.end());
+      if (ws_.sets.size() > max_subset_sets) ws_.sets.clear();
+      if (ws_.sets.empty() || ws_.sets.back() != all) ws_.sets.push_back(all);  // the largest mask sorts last
+    } else {
+      ws_.sets.push_back(all);  // stands for every device: contains() is always true
+    }
+    const std::size_t m = ws_.sets.size();
+    ws_.set_speed.assign(m, 0.0);
+    for (std::size_t s = 0; s < m; ++s) {
+      for (std::size_t d = 0; d < d_count; ++d) {
+        if (contains(s, d)) ws_.set_speed[s] += ws_.speed[d];
+      }
+    }
+    const double min_speed = *std::min_element(ws_.speed.begin(), ws_.speed.end());
+    ws_.confined.assign((n + 1) * m, 0.0);
+    for (std::size_t k = n; k-- > 0;) {
+      const auto j = static_cast<std::size_t>(ws_.sorted[k].second);
+      const std::uint64_t mask = in_.is_upload(j) ? all : mask_of(j);
+      const double w = work(k, min_speed);
+      for (std::size_t s = 0; s < m; ++s) {
+        const bool confined = !use_masks_ || (mask & ~ws_.sets[s]) == 0;
+        ws_.confined[k * m + s] = ws_.confined[(k + 1) * m + s] + (confined ? w : 0.0);
+      }
+    }
   }
 
   // Devices with the same speed that hold the same jobs are interchangeable: with equal loads, trying one of them
@@ -355,7 +428,8 @@ class ExactSearch {
     const std::size_t words = (n + 63) / 64;
     ws_.signature.assign(d_count * words, 0);
     for (std::size_t j = 0; j < n; ++j) {
-      for (const DeviceId h : in_.jobs.holders_of(j)) ws_.signature[h.index() * words + j / 64] |= std::uint64_t{1} << (j % 64);
+      for (const DeviceId h : in_.jobs.holders_of(j))
+        ws_.signature[h.index() * words + j / 64] |= std::uint64_t{1} << (j % 64);
     }
     ws_.device_class.assign(d_count, -1);
     for (std::size_t d = 0; d < d_count; ++d) {
@@ -374,7 +448,7 @@ class ExactSearch {
 
   [[nodiscard]] double threshold() const { return best_ - best_ * relative_margin; }
 
-  void search(std::size_t k, double placed_work) {
+  void search(std::size_t k) {
     const std::size_t n = in_.jobs.size();
     std::vector<double>& load = ws_.scratch_load;
     if (k == n) {
@@ -396,6 +470,10 @@ class ExactSearch {
       if (l < threshold()) cand[count++] = {l, static_cast<std::int32_t>(d)};
     }
     std::sort(cand, cand + count);  // least loaded first: good schedules early, so the bound bites
+    const std::size_t m = ws_.sets.size();
+    const double* const here = ws_.set_load.data() + k * m;
+    double* const next = ws_.set_load.data() + (k + 1) * m;
+    const double* const unplaced = ws_.confined.data() + (k + 1) * m;
     for (std::size_t i = 0; i < count; ++i) {
       const auto [l, dev] = cand[i];
       const auto d = static_cast<std::size_t>(dev);
@@ -406,12 +484,17 @@ class ExactSearch {
         symmetric = ws_.device_class[e] == ws_.device_class[d] && load[e] == load[d];
       }
       if (symmetric) continue;
-      const double w = placed_work + work(k, ws_.speed[d]);
-      if ((w + ws_.suffix_work[k + 1]) / total_speed_ >= threshold()) continue;
+      const double w = work(k, ws_.speed[d]);
+      double bound = 0;
+      for (std::size_t s = 0; s < m; ++s) {
+        next[s] = contains(s, d) ? here[s] + w : here[s];
+        bound = std::max(bound, (next[s] + unplaced[s]) / ws_.set_speed[s]);
+      }
+      if (bound >= threshold()) continue;
       const double old = load[d];
       load[d] = l;
       ws_.scratch_device[k] = dev;
-      search(k + 1, w);
+      search(k + 1);
       load[d] = old;
       if (done_) return;
     }
@@ -420,7 +503,7 @@ class ExactSearch {
   const Instance& in_;
   ScheduleWorkspace& ws_;
   Schedule& out_;
-  double min_speed_{1}, total_speed_{1};
+  bool use_masks_{false};
   double best_{0};
   std::vector<std::int32_t> best_assignment_;  // by depth
   bool found_{false}, done_{false};
@@ -451,9 +534,12 @@ SchedulerKind parse_scheduler_kind(std::string_view name) {
 
 std::string_view to_string(SchedulerKind k) {
   switch (k) {
-    case SchedulerKind::greedy: return "greedy";
-    case SchedulerKind::improved: return "improved";
-    case SchedulerKind::exact: return "exact";
+    case SchedulerKind::greedy:
+      return "greedy";
+    case SchedulerKind::improved:
+      return "improved";
+    case SchedulerKind::exact:
+      return "exact";
   }
   throw std::invalid_argument("scheduler kind: unknown value " + std::to_string(static_cast<int>(k)));
 }
@@ -520,9 +606,12 @@ Schedule schedule_exact(const ScheduleProblem& problem, const JobSet& jobs, std:
 void schedule(SchedulerKind kind, const ScheduleProblem& problem, const JobSet& jobs, ScheduleWorkspace& ws,
               Schedule& out) {
   switch (kind) {
-    case SchedulerKind::greedy: return schedule_greedy(problem, jobs, ws, out);
-    case SchedulerKind::improved: return schedule_improved(problem, jobs, ws, out);
-    case SchedulerKind::exact: return schedule_exact(problem, jobs, ws, out);
+    case SchedulerKind::greedy:
+      return schedule_greedy(problem, jobs, ws, out);
+    case SchedulerKind::improved:
+      return schedule_improved(problem, jobs, ws, out);
+    case SchedulerKind::exact:
+      return schedule_exact(problem, jobs, ws, out);
   }
   throw std::invalid_argument("scheduler kind: unknown value " + std::to_string(static_cast<int>(kind)));
 }
