@@ -3,12 +3,14 @@
 
 #include <csignal>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/config.hpp"
+#include "experiments/mpi_points.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/results.hpp"
 #include "experiments/runner.hpp"
@@ -54,8 +56,8 @@ std::string params_line(const Json& params) {
 void print_summary_table(const RunRecord& record, std::ostream& out) {
   std::vector<std::string> headers{"#"};
   for (const auto& axis : record.experiment.sweep) headers.push_back(axis.key);
-  for (const char* h : {"max render ms", "min render ms", "frame ms", "redundancy", "jobs/frame", "frames", "events",
-                        "wall s"}) {
+  for (const char* h :
+       {"max render ms", "min render ms", "frame ms", "redundancy", "jobs/frame", "frames", "events", "wall s"}) {
     headers.emplace_back(h);
   }
   TextTable table(headers);
@@ -81,6 +83,8 @@ void print_summary_table(const RunRecord& record, std::ostream& out) {
 
 int cmd_run(int argc, char** argv) {
   po::options_description options("options");
+  // One option per line reads better than what the formatter makes of the chain.
+  // clang-format off
   options.add_options()
       ("file", po::value<std::string>()->required(), "the experiment file (JSON; keys in experiments/README.md)")
       ("set", po::value<std::vector<std::string>>()->composing(),
@@ -90,10 +94,12 @@ int cmd_run(int argc, char** argv) {
       ("force", "let --out overwrite an earlier result")
       ("threads", po::value<std::int64_t>()->default_value(2), "points run on up to this many threads")
       ("json", "print the summary as one JSON document on stdout");
+  // clang-format on
   po::positional_options_description positional;
   positional.add("file", 1);
-  const CommandSpec spec{"run", "FILE [--set KEY=VALUE[,VALUE...]]... [--frames N] [--out DIR] [--force] "
-                                "[--threads N] [--json]",
+  const CommandSpec spec{"run",
+                         "FILE [--set KEY=VALUE[,VALUE...]]... [--frames N] [--out DIR] [--force] "
+                         "[--threads N] [--json]",
                          "Runs every point of the experiment's sweep (keys cross) through the simulator and prints a "
                          "table on stderr, or the summary on stdout with --json."};
   po::variables_map vm;
@@ -116,8 +122,14 @@ int cmd_run(int argc, char** argv) {
   std::vector<std::string> command_line{"brickyard"};
   for (int i = 0; i < argc; ++i) command_line.emplace_back(argv[i]);
 
+  // Under mpirun every rank reads and checks the same input above; rank 0 alone draws, writes and prints.
+  std::optional<MpiSession> mpi;
+  if (launched_as_mpi_rank()) mpi.emplace();
+  const bool root = !mpi || mpi->rank() == 0;
+  const int ranks = mpi ? mpi->size() : 1;
+
   const bool tty = isatty(STDERR_FILENO) != 0;
-  ProgressBar bar(tty);
+  ProgressBar bar(tty && root);
   SigintGuard sigint;
   RunnerOptions run;
   run.threads = threads;
@@ -128,14 +140,16 @@ int cmd_run(int argc, char** argv) {
   run.on_point_done = [&](std::size_t i, const RunResult& r) {
     ++finished;
     if (tty) return;
-    std::cerr << "point " << i << " done (" << finished << "/" << points.size() << "): " << params_line(points[i].params)
-              << ": max render " << fixed(r.metrics.mean_max_render_ms, 2) << " ms, frame "
-              << fixed(r.metrics.mean_frame_ms, 2) << " ms, " << fixed(r.metrics.sim_wall_s, 3) << " s" << std::endl;
+    std::cerr << "point " << i << " done (" << finished << "/" << points.size()
+              << "): " << params_line(points[i].params) << ": max render " << fixed(r.metrics.mean_max_render_ms, 2)
+              << " ms, frame " << fixed(r.metrics.mean_frame_ms, 2) << " ms, " << fixed(r.metrics.sim_wall_s, 3) << " s"
+              << std::endl;
   };
-  const std::vector<PointResult> results = run_points(points, run);
+  const std::vector<PointResult> results = mpi ? run_points_mpi(points, run, *mpi) : run_points(points, run);
   bar.finish();
+  if (!root) return sigint.interrupted() ? 130 : 0;
 
-  RunRecord record{experiment, points, results, command_line, threads, 1, sigint.interrupted()};
+  RunRecord record{experiment, points, results, command_line, threads, ranks, sigint.interrupted()};
   const Json summary = summary_json(record);
   if (!out_dir.empty()) write_results(out_dir, record, summary);
   if (json) {
@@ -150,7 +164,9 @@ int cmd_run(int argc, char** argv) {
     if (!out_dir.empty()) std::cerr << "results in " << out_dir << "/ (summary.json, frames.csv, config.json)\n";
   }
   if (record.interrupted) {
-    std::cerr << "interrupted: " << finished << " of " << points.size() << " points finished and kept" << std::endl;
+    std::size_t kept = 0;
+    for (const auto& r : results) kept += r.finished ? 1 : 0;
+    std::cerr << "interrupted: " << kept << " of " << points.size() << " points finished and kept" << std::endl;
     return 130;
   }
   return 0;
