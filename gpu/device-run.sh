@@ -47,7 +47,10 @@ CMAKE
 fi
 cmake -S . -B build-gpu -DCMAKE_CUDA_ARCHITECTURES=90 -DBRICKYARD_BENCH=OFF -DCMAKE_BUILD_TYPE=Release "${extra[@]}" \
   > "$out/cmake.txt" 2>&1 || { tail -30 "$out/cmake.txt"; exit 1; }
-cmake --build build-gpu -j16 > "$out/build.txt" 2>&1 || { grep -E "error|Error" "$out/build.txt" | head -30; }
+# Only what this script runs: the other suites are CI's.
+cmake --build build-gpu -j16 --target brickyard_gpu_tests brickyard_gpu_speed brickyard_experiments > "$out/build.txt" 2>&1 \
+  || { grep -E "error|Error" "$out/build.txt" | head -30; }
+cmake --build build-gpu -j16 --target brickyard >> "$out/build.txt" 2>&1 || echo "brickyard did not link (see build.txt)"
 echo "build: $(( $(date +%s) - t0 )) s"
 
 ./build-gpu/tests/brickyard_gpu_tests > "$out/gpu_tests.txt" 2>&1; echo "gpu tests rc=$?"
@@ -75,7 +78,6 @@ int main(int argc, char** argv) {
   return 2;
 }
 CPP
-  cmake --build build-gpu -j16 --target brickyard_experiments brickyard_gpu brickyard_core > /dev/null 2>&1
   nvcc -std=c++20 -O2 -I. build-gpu/gpu_driver.cpp build-gpu/experiments/libbrickyard_experiments.a \
     build-gpu/gpu/libbrickyard_gpu.a build-gpu/core/libbrickyard_core.a -lboost_program_options \
     -o build-gpu/brickyard || { echo "no brickyard executable: no traces"; exit 1; }
