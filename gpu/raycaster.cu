@@ -20,6 +20,7 @@ constexpr int kBlockX = 8;
 constexpr int kBlockY = 16;
 constexpr int kBlockThreads = kBlockX * kBlockY;
 constexpr long long kHoldMaxNs = 20'000'000;
+constexpr std::size_t kReleaseAfterJobs = 256;
 
 enum Mode { kRender = 0, kFetch = 1, kCount = 2 };
 
@@ -407,6 +408,10 @@ void Raycaster::time_jobs(const Camera& cam, std::span<const JobSpec> jobs, std:
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     m.launch_mode(mode, params[i]);
     BRICKYARD_CUDA(cudaEventRecord(m.events[i + 1].get(), m.stream.get()));
+    // Release the GPU once a good lead is queued: the host then stays ahead (a launch and an event cost it a few
+    // microseconds, less than a job), and the stream's queue, which holds about a thousand entries, never fills
+    // while the GPU is held.
+    if (i + 1 == kReleaseAfterJobs) *m.flag.host() = 1;
   }
   *m.flag.host() = 1;
   BRICKYARD_CUDA(cudaEventSynchronize(m.events[jobs.size()].get()));
