@@ -10,9 +10,10 @@ set -uo pipefail
 frames="${1:-5000}"
 limit352="${2:-150}"
 limit256="${3:-200}"
-out="${OUT:-/tmp/brickyard-out}"
+top="${OUT:-/tmp/brickyard-out}"
+out="$top/aux"  # logs, packed into logs.tgz at the end (at most 8 files come back)
 mkdir -p "$out"
-log="$out/log.txt"
+log="$top/log.txt"
 exec > >(tee -a "$log") 2>&1
 echo "== $(date -u +%FT%TZ) $(hostname) frames=$frames"
 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv,noheader || true
@@ -54,10 +55,10 @@ cmake --build build-gpu -j16 --target brickyard >> "$out/build.txt" 2>&1 || echo
 echo "build: $(( $(date +%s) - t0 )) s"
 
 ./build-gpu/tests/brickyard_gpu_tests > "$out/gpu_tests.txt" 2>&1; echo "gpu tests rc=$?"
-grep -E "^\[  (PASSED|FAILED|SKIPPED) |GPU vs CPU|Failure" "$out/gpu_tests.txt" | head -20
+grep -E "^\[  (PASSED|FAILED|SKIPPED) |GPU vs CPU|composited frame|Failure" "$out/gpu_tests.txt" | head -20
 
-./build-gpu/brickyard_gpu_speed > "$out/speed.json" 2> "$out/speed.txt"; cat "$out/speed.txt"
-unroll=$(python3 -c "import json;print(json.load(open('$out/speed.json'))['best_unroll'])" 2>/dev/null || echo 4)
+./build-gpu/brickyard_gpu_speed > "$top/speed.json" 2> "$out/speed.txt"; cat "$out/speed.txt"
+unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['best_unroll'])" 2>/dev/null || echo 4)
 
 if [ ! -x ./build-gpu/brickyard ]; then
   # The full executable needs every branch's code; the GPU commands alone link from the libraries.
@@ -86,14 +87,15 @@ for bs in 352 256; do
   t1=$(date +%s)
   limit=$limit352; [ "$bs" = 256 ] && limit=$limit256
   ./build-gpu/brickyard trace --volume 1024 --voxel-type uint16 --source shells --brick-size "$bs" --image 1024 \
-    --frames "$frames" --max-depth 3 --unroll "$unroll" --time-limit "$limit" --out "$out/trace-$bs.bytrace" --force \
+    --frames "$frames" --max-depth 3 --unroll "$unroll" --time-limit "$limit" --out "$top/trace-$bs.bytrace" --force \
     --backend gpu 2> "$out/trace-$bs.txt"
   tail -2 "$out/trace-$bs.txt"
   echo "trace $bs: $(( $(date +%s) - t1 )) s"
 done
-./build-gpu/brickyard render-frame --brick-size 352 --frame 0 --unroll "$unroll" --out "$out/frame0.png" 2>&1 | tail -1
+./build-gpu/brickyard render-frame --brick-size 352 --frame 0 --unroll "$unroll" --out "$top/frame0.png" 2>&1 | tail -1
 # The files that come back: at most 16 MB each, so a large trace travels in parts (cat them together here).
-for f in "$out"/trace-*.bytrace; do
+for f in "$top"/trace-*.bytrace; do
   if [ "$(stat -c %s "$f")" -gt 15000000 ]; then split -b 15000000 -d "$f" "$f.part"; rm "$f"; fi
 done
-echo "== done in $(( $(date +%s) - t0 )) s"; ls -la "$out"
+echo "== done in $(( $(date +%s) - t0 )) s"; ls -la "$top"
+tar -czf "$top/logs.tgz" -C "$top" aux && rm -rf "$out"

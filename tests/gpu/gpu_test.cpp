@@ -65,6 +65,7 @@ TEST(Gpu, ImagesMatchTheCpuReferenceWithinTheBoundOfEightBitTextureWeights) {
   rc.set_settings(settings());
   const CpuRaycaster cpu(volume(), grid);
   double worst_ratio = 0, worst_error = 0, seen = 0;
+  std::int64_t violations = 0, values = 0;
   for (const CameraPose& pose : poses()) {
     const Camera cam = make_camera(pose, 45.0, 48, 40);
     const std::vector<JobSpec> jobs = brick_jobs(grid);
@@ -78,7 +79,8 @@ TEST(Gpu, ImagesMatchTheCpuReferenceWithinTheBoundOfEightBitTextureWeights) {
         const Pixel& c = want.pixels[i];
         for (const double e : {std::abs(double{g.r} - c.r), std::abs(double{g.g} - c.g), std::abs(double{g.b} - c.b),
                                std::abs(double{g.a} - c.a)}) {
-          ASSERT_LE(e, bound[i]) << "job " << j << " pixel " << i;
+          violations += e > bound[i] ? 1 : 0;
+          ++values;
           worst_error = std::max(worst_error, e);
           worst_ratio = std::max(worst_ratio, e / bound[i]);
         }
@@ -89,7 +91,9 @@ TEST(Gpu, ImagesMatchTheCpuReferenceWithinTheBoundOfEightBitTextureWeights) {
   EXPECT_GT(seen, 50.0);
   RecordProperty("worst_abs_error", std::to_string(worst_error));
   RecordProperty("worst_error_over_bound", std::to_string(worst_ratio));
-  std::printf("GPU vs CPU: worst absolute error %.3g, worst error / bound %.3f\n", worst_error, worst_ratio);
+  std::printf("GPU vs CPU: worst absolute error %.3g, worst error / bound %.3f, %lld of %lld values over the bound\n",
+              worst_error, worst_ratio, static_cast<long long>(violations), static_cast<long long>(values));
+  EXPECT_EQ(violations, 0);
 }
 
 TEST(Gpu, TheCompositedFrameMatchesTheCpuFrame) {
@@ -107,6 +111,7 @@ TEST(Gpu, TheCompositedFrameMatchesTheCpuFrame) {
     mass += c.pixels[i].a;
   }
   EXPECT_GT(mass, 50.0);
+  std::printf("composited frame: worst opacity difference GPU vs CPU %.3g\n", err);
   EXPECT_LT(err, 0.02);  // per-job bounds summed over the bricks a ray crosses stay far below this
 }
 
