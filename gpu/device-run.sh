@@ -19,6 +19,13 @@ echo "== $(date -u +%FT%TZ) $(hostname) frames=$frames"
 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv,noheader || true
 nvcc --version | tail -1
 t0=$(date +%s)
+tests=./build-gpu/tests/brickyard_gpu_tests speed=./build-gpu/brickyard_gpu_speed by=./build-gpu/brickyard
+if [ -x .prebuilt/brickyard ]; then
+  # Binaries built on a development machine with nvcc for sm_90 and linked statically (CUDA runtime, libstdc++,
+  # Boost.Program_options): no build here.
+  tests=.prebuilt/brickyard_gpu_tests speed=.prebuilt/brickyard_gpu_speed by=.prebuilt/brickyard
+  echo "using the carried prebuilt binaries"
+else
 extra=()
 # The GPU image has Boost's headers but not the compiled Boost.Program_options. When the caller carried its sources
 # (.boost-po-src, from Debian's boost source package), build it and point CMake at a small package config for it.
@@ -53,14 +60,15 @@ cmake --build build-gpu -j16 --target brickyard_gpu_tests brickyard_gpu_speed br
   || { grep -E "error|Error" "$out/build.txt" | head -30; }
 cmake --build build-gpu -j16 --target brickyard >> "$out/build.txt" 2>&1 || echo "brickyard did not link (see build.txt)"
 echo "build: $(( $(date +%s) - t0 )) s"
+fi
 
-./build-gpu/tests/brickyard_gpu_tests > "$out/gpu_tests.txt" 2>&1; echo "gpu tests rc=$?"
+"$tests" > "$out/gpu_tests.txt" 2>&1; echo "gpu tests rc=$?"
 grep -E "^\[  (PASSED|FAILED|SKIPPED) |GPU vs CPU|composited frame|Failure" "$out/gpu_tests.txt" | head -20
 
-./build-gpu/brickyard_gpu_speed > "$top/speed.json" 2> "$out/speed.txt"; cat "$out/speed.txt"
+"$speed" > "$top/speed.json" 2> "$out/speed.txt"; cat "$out/speed.txt"
 unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['best_unroll'])" 2>/dev/null || echo 4)
 
-if [ ! -x ./build-gpu/brickyard ]; then
+if [ ! -x "$by" ]; then
   # The full executable needs every branch's code; the GPU commands alone link from the libraries.
   echo "brickyard did not link: building a driver for trace/render-frame/calibrate only"
   cat > build-gpu/gpu_driver.cpp <<'CPP'
@@ -86,13 +94,13 @@ fi
 for bs in 352 256; do
   t1=$(date +%s)
   limit=$limit352; [ "$bs" = 256 ] && limit=$limit256
-  ./build-gpu/brickyard trace --volume 1024 --voxel-type uint16 --source shells --brick-size "$bs" --image 1024 \
+  "$by" trace --volume 1024 --voxel-type uint16 --source shells --brick-size "$bs" --image 1024 \
     --frames "$frames" --max-depth 3 --unroll "$unroll" --time-limit "$limit" --out "$top/trace-$bs.bytrace" --force \
     --backend gpu 2> "$out/trace-$bs.txt"
   tail -2 "$out/trace-$bs.txt"
   echo "trace $bs: $(( $(date +%s) - t1 )) s"
 done
-./build-gpu/brickyard render-frame --brick-size 352 --frame 0 --unroll "$unroll" --out "$top/frame0.png" 2>&1 | tail -1
+"$by" render-frame --brick-size 352 --frame 0 --unroll "$unroll" --out "$top/frame0.png" 2>&1 | tail -1
 # The files that come back: at most 16 MB each, so a large trace travels in parts (cat them together here).
 for f in "$top"/trace-*.bytrace; do
   if [ "$(stat -c %s "$f")" -gt 15000000 ]; then split -b 15000000 -d "$f" "$f.part"; rm "$f"; fi
