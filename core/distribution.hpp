@@ -54,7 +54,7 @@ struct OptimizeOptions {
   // probe, entries of A rewritten by the swaps (2 × bricks per swap). Checked before each pair search, so the
   // result stays deterministic, unlike a time limit. A 64-device, 4096-brick scene converges within about 3.3e8;
   // the default binds only at about a thousand devices and tens of thousands of bricks, which then stop after a
-  // few seconds of swaps (1024 devices × 32768 bricks: about 16k swaps per 2^30) with a valid, partly optimised
+  // few seconds of swaps (1024 devices × 32768 bricks: about 15k swaps per 2^30) with a valid, partly optimised
   // distribution and OptimizeStats::converged == false.
   std::int64_t max_work{std::int64_t{1} << 31};
 };
@@ -83,7 +83,8 @@ OptimizeStats optimize_distribution(const BrickGrid& grid, Distribution& dist, O
 // × largest term)), so no sum can overflow and one term is rounded by at most 2^-(f+1) (below 1e-13 for devices
 // of up to 10^4 bricks on a 32³ grid). Sums are then exact: the bookkeeping never drifts from a full
 // recomputation, a swap's gain is exact, and Listing 2 terminates for certain. The table takes 8 × devices × bricks
-// bytes (256 MiB for 1024 devices × 32768 bricks).
+// bytes (256 MiB for 1024 devices × 32768 bricks) and costs O(bricks held × bricks) to build (about 2 s there);
+// the terms come from a kernel over all grid offsets, about two table rows in size.
 class QualityTracker {
  public:
   struct Swap {
@@ -111,9 +112,10 @@ class QualityTracker {
   void swap(DeviceId d0, BrickId b0, DeviceId d1, BrickId b1);
 
   // The most beneficial valid swap between d0 and d1 for the objective, if its gain exceeds
-  // rel_tolerance × (q(d0) + q(d1)); ties go to the smallest (b0, b1). Exact branch and bound over candidates
-  // sorted by their brick-only part of the gain; adds the steps it spent to `work`. Uses the tracker's scratch
-  // space, hence not const.
+  // rel_tolerance × (q(d0) + q(d1)); ties go to the smallest (b0, b1). Exact branch and bound: the gain is
+  // key(b0) + key(b1) - 2·s(b0, b1) (spread), so candidates go by descending key and, when spreading, only b1 within
+  // the distance the keys leave room for are looked at (a ball probed through per-grid-row bit masks). Adds the
+  // steps it spent to `work`. Uses the tracker's scratch space, hence not const.
   std::optional<Swap> best_swap(DeviceId d0, DeviceId d1, Objective objective, double rel_tolerance,
                                 std::int64_t& work);
 

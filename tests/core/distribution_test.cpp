@@ -119,14 +119,24 @@ std::vector<int> capacities(CapacityKind kind, int devices, int bricks, std::uin
   return cap;
 }
 
-// Devices, bricks, capacity kind; each test runs a few seeds.
-class InitialDistribution : public ::testing::TestWithParam<std::tuple<int, int, CapacityKind>> {};
-constexpr std::uint64_t kSeeds = 3;
+// Devices and a capacity kind; each test runs several brick counts and seeds.
+class InitialDistribution : public ::testing::TestWithParam<std::tuple<int, CapacityKind>> {
+ protected:
+  // Calls f(devices, bricks, capacities, seed) for each case.
+  template <class F>
+  void for_each_case(F f) {
+    const auto [devices, kind] = GetParam();
+    for (int bricks : {1, 7, 27, 64}) {
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        SCOPED_TRACE(::testing::Message() << bricks << " bricks, seed " << seed);
+        f(devices, bricks, capacities(kind, devices, bricks, seed), seed);
+      }
+    }
+  }
+};
 
 TEST_P(InitialDistribution, EveryDeviceHoldsAsManyBricksAsItsCapacityAllows) {  // criterion (a)
-  const auto [devices, bricks, kind] = GetParam();
-  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
-    const auto cap = capacities(kind, devices, bricks, seed);
+  for_each_case([](int devices, int bricks, const std::vector<int>& cap, std::uint64_t seed) {
     for (bool redundancy : {true, false}) {
       Rng rng(seed);
       const Distribution dist = initial_distribution(bricks, cap, redundancy, rng);
@@ -145,24 +155,20 @@ TEST_P(InitialDistribution, EveryDeviceHoldsAsManyBricksAsItsCapacityAllows) {  
         EXPECT_LE(max_copies(dist, bricks), 1);
       }
     }
-  }
+  });
 }
 
 TEST_P(InitialDistribution, CopyCountsDifferByAtMostOne) {  // criterion (b)
-  const auto [devices, bricks, kind] = GetParam();
-  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+  for_each_case([](int, int bricks, const std::vector<int>& cap, std::uint64_t seed) {
     Rng rng(seed);
-    const auto copies =
-        copies_per_brick(initial_distribution(bricks, capacities(kind, devices, bricks, seed), true, rng), bricks);
+    const auto copies = copies_per_brick(initial_distribution(bricks, cap, true, rng), bricks);
     const auto [lo, hi] = std::minmax_element(copies.begin(), copies.end());
-    EXPECT_LE(*hi - *lo, 1) << "seed " << seed;
-  }
+    EXPECT_LE(*hi - *lo, 1);
+  });
 }
 
 TEST_P(InitialDistribution, WithoutRedundancyBricksSpreadAsEvenlyAsCapacitiesAllow) {
-  const auto [devices, bricks, kind] = GetParam();
-  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
-    const auto cap = capacities(kind, devices, bricks, seed);
+  for_each_case([](int devices, int bricks, const std::vector<int>& cap, std::uint64_t seed) {
     Rng rng(seed);
     const Distribution dist = initial_distribution(bricks, cap, false, rng);
     // Water filling: a device two or more bricks short of another is full.
@@ -173,11 +179,11 @@ TEST_P(InitialDistribution, WithoutRedundancyBricksSpreadAsEvenlyAsCapacitiesAll
         }
       }
     }
-  }
+  });
 }
 
-INSTANTIATE_TEST_SUITE_P(DevicesBricksCapacities, InitialDistribution,
-                         ::testing::Combine(::testing::Range(1, 17), ::testing::Values(1, 7, 27, 64),
+INSTANTIATE_TEST_SUITE_P(DevicesCapacities, InitialDistribution,
+                         ::testing::Combine(::testing::Range(1, 17),
                                             ::testing::Values(CapacityKind::one, CapacityKind::one_copy,
                                                               CapacityKind::three_copies, CapacityKind::all_bricks,
                                                               CapacityKind::all_but_one, CapacityKind::mixed)));
@@ -385,66 +391,80 @@ TEST(QualityTracker, RejectsAnUnsortedOrOutOfGridDistribution) {
 // ---------------------------------------------------------------------------------------------------------------
 // Listing 2: criterion (d), termination, variants
 
-class Optimization : public ::testing::TestWithParam<std::tuple<int, std::uint64_t>> {};  // devices, seed
+class Optimization : public ::testing::TestWithParam<int> {};  // devices; each test runs two seeds
 
 TEST_P(Optimization, RaisesTheMinimumBrickDistanceOnAverage) {  // criterion (d)
   // Eq. 1 rewards many uniform distances, which keeps bricks apart when a device holds a small share of the grid
   // (here 1/32). At the paper's density (10 of 27) it hardly moves the minimum: see PaperSetup below.
-  const auto [devices, seed] = GetParam();
-  const BrickGrid grid = grid_of(8, 8, 8);
-  Rng rng(seed);
-  Distribution dist = initial_distribution(grid.brick_count(), std::vector<int>(devices, 16), true, rng);
-  const Distribution before = dist;
-  EXPECT_TRUE(optimize_distribution(grid, dist, Objective::spread).converged);
-  double min_before = 0, min_after = 0;
-  for (int d = 0; d < devices; ++d) {
-    min_before += min_distance(grid, before.bricks_of[d]) / devices;
-    min_after += min_distance(grid, dist.bricks_of[d]) / devices;
+  const int devices = GetParam();
+  for (std::uint64_t seed : {1u, 2u}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    const BrickGrid grid = grid_of(8, 8, 8);
+    Rng rng(seed);
+    Distribution dist = initial_distribution(grid.brick_count(), std::vector<int>(devices, 16), true, rng);
+    const Distribution before = dist;
+    EXPECT_TRUE(optimize_distribution(grid, dist, Objective::spread).converged);
+    double min_before = 0, min_after = 0;
+    for (int d = 0; d < devices; ++d) {
+      min_before += min_distance(grid, before.bricks_of[d]) / devices;
+      min_after += min_distance(grid, dist.bricks_of[d]) / devices;
+    }
+    EXPECT_GT(min_after, min_before);
   }
-  EXPECT_GT(min_after, min_before);
 }
 
 TEST_P(Optimization, NeverLowersQualityAndKeepsDeviceSizesAndCopyCounts) {
-  const auto [devices, seed] = GetParam();
-  const BrickGrid grid = grid_of(6, 6, 6);
-  const int cap = std::min(grid.brick_count() / 2, 3 * grid.brick_count() / devices);
-  for (Objective objective : {Objective::spread, Objective::cluster}) {
-    Rng rng(seed);
-    Distribution dist = initial_distribution(grid.brick_count(), std::vector<int>(devices, cap), true, rng);
-    const Distribution before = dist;
-    const auto stats = optimize_distribution(grid, dist, objective);
-    EXPECT_TRUE(stats.converged);
-    EXPECT_GT(stats.swaps, 0);
-    if (objective == Objective::spread) {
-      EXPECT_GT(total_quality(grid, dist), total_quality(grid, before));
-    } else {
-      EXPECT_LT(total_quality(grid, dist), total_quality(grid, before));
+  const int devices = GetParam();
+  for (std::uint64_t seed : {1u, 2u}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    const BrickGrid grid = grid_of(6, 6, 6);
+    const int cap = std::min(grid.brick_count() / 2, 3 * grid.brick_count() / devices);
+    for (Objective objective : {Objective::spread, Objective::cluster}) {
+      Rng rng(seed);
+      Distribution dist = initial_distribution(grid.brick_count(), std::vector<int>(devices, cap), true, rng);
+      const Distribution before = dist;
+      const auto stats = optimize_distribution(grid, dist, objective);
+      EXPECT_TRUE(stats.converged);
+      EXPECT_GT(stats.swaps, 0);
+      if (objective == Objective::spread) {
+        EXPECT_GT(total_quality(grid, dist), total_quality(grid, before));
+      } else {
+        EXPECT_LT(total_quality(grid, dist), total_quality(grid, before));
+      }
+      // Swaps trade bricks: every device keeps its size and every brick its number of copies, so (a) and (b) survive.
+      EXPECT_EQ(sizes(dist), sizes(before));
+      EXPECT_EQ(copies_per_brick(dist, grid.brick_count()), copies_per_brick(before, grid.brick_count()));
+      expect_well_formed(dist, grid.brick_count());
     }
-    // Swaps trade bricks: every device keeps its size and every brick its number of copies, so (a) and (b) survive.
-    EXPECT_EQ(sizes(dist), sizes(before));
-    EXPECT_EQ(copies_per_brick(dist, grid.brick_count()), copies_per_brick(before, grid.brick_count()));
-    expect_well_formed(dist, grid.brick_count());
   }
 }
 
 TEST_P(Optimization, EndsWithNoDevicePairLeftAnImprovingSwap) {
-  const auto [devices, seed] = GetParam();
-  const BrickGrid grid = grid_of(4, 4, 4);
-  Rng rng(seed);
-  Distribution dist = initial_distribution(grid.brick_count(), std::vector<int>(devices, 20), true, rng);
-  const auto stats = optimize_distribution(grid, dist, Objective::spread);
-  ASSERT_TRUE(stats.converged);
-  QualityTracker tracker(grid, dist);
-  std::int64_t work = 0;
-  for (int d0 = 0; d0 < devices; ++d0) {
-    for (int d1 = d0 + 1; d1 < devices; ++d1) {
-      EXPECT_FALSE(tracker.best_swap(DeviceId(d0), DeviceId(d1), Objective::spread, 1e-12, work).has_value());
+  const int devices = GetParam();
+  for (std::uint64_t seed : {1u, 2u}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    const BrickGrid grid = grid_of(4, 4, 4);
+    Rng rng(seed);
+    Distribution dist = initial_distribution(grid.brick_count(), std::vector<int>(devices, 20), true, rng);
+    const auto stats = optimize_distribution(grid, dist, Objective::spread);
+    ASSERT_TRUE(stats.converged);
+    // Every valid swap of every pair, by brute force: none may gain beyond the tolerance.
+    const QualityTracker tracker(grid, dist);
+    for (int p = 0; p < devices; ++p) {
+      for (int q = p + 1; q < devices; ++q) {
+        const DeviceId d0(p), d1(q);
+        for (BrickId b0 : dist.bricks_of[d0.index()]) {
+          for (BrickId b1 : dist.bricks_of[d1.index()]) {
+            if (tracker.holds(d1, b0) || tracker.holds(d0, b1)) continue;
+            EXPECT_LE(tracker.swap_delta(d0, b0, d1, b1), 1e-12 * (tracker.quality(d0) + tracker.quality(d1)));
+          }
+        }
+      }
     }
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(DevicesSeeds, Optimization,
-                         ::testing::Combine(::testing::Range(2, 17), ::testing::Values(1u, 2u)));
+INSTANTIATE_TEST_SUITE_P(Devices, Optimization, ::testing::Range(2, 17));
 
 // Listing 2 must stop on inputs where no swap helps or every swap ties.
 TEST(Optimization, TerminatesOnDegenerateInputs) {
@@ -530,59 +550,67 @@ TEST(Optimization, RejectsBadOptionsAndLeavesTheInputAlone) {
   EXPECT_THROW((void)optimize_distribution(grid, ok, Objective::spread, {.max_work = -1}), std::invalid_argument);
 }
 
-class Variants : public ::testing::TestWithParam<std::tuple<int, std::uint64_t>> {};  // devices, seed
+class Variants : public ::testing::TestWithParam<int> {};  // devices; each test runs two seeds
 
 TEST_P(Variants, ClusterGivesALowerTotalQualityThanStandard) {
-  const auto [devices, seed] = GetParam();
-  const BrickGrid grid = grid_of(5, 5, 5);
-  DistributionParams params{.capacity = std::vector<int>(devices, std::min(62, 3 * 125 / devices)), .seed = seed};
-  const double standard = total_quality(grid, distribute(grid, params));
-  params.variant = DistributionVariant::cluster;
-  EXPECT_LT(total_quality(grid, distribute(grid, params)), standard);
-  params.variant = DistributionVariant::no_redundancy;
-  const double spread_single = total_quality(grid, distribute(grid, params));
-  params.variant = DistributionVariant::cluster_no_redundancy;
-  EXPECT_LT(total_quality(grid, distribute(grid, params)), spread_single);
+  const int devices = GetParam();
+  for (std::uint64_t seed : {1u, 2u}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    const BrickGrid grid = grid_of(5, 5, 5);
+    DistributionParams params{.capacity = std::vector<int>(devices, std::min(62, 3 * 125 / devices)), .seed = seed};
+    const double standard = total_quality(grid, distribute(grid, params));
+    params.variant = DistributionVariant::cluster;
+    EXPECT_LT(total_quality(grid, distribute(grid, params)), standard);
+    params.variant = DistributionVariant::no_redundancy;
+    const double spread_single = total_quality(grid, distribute(grid, params));
+    params.variant = DistributionVariant::cluster_no_redundancy;
+    EXPECT_LT(total_quality(grid, distribute(grid, params)), spread_single);
+  }
 }
 
 TEST_P(Variants, NoRedundancyPutsEveryBrickOnExactlyOneDeviceBeforeAndAfterOptimising) {
-  const auto [devices, seed] = GetParam();
-  const BrickGrid grid = grid_of(5, 5, 5);
-  for (auto variant : {DistributionVariant::no_redundancy, DistributionVariant::cluster_no_redundancy}) {
-    for (bool optimize : {false, true}) {
-      const DistributionParams params{.capacity = std::vector<int>(devices, std::min(62, 3 * 125 / devices)),
-                                      .variant = variant,
-                                      .seed = seed,
-                                      .optimize = optimize};
-      const Distribution dist = distribute(grid, params);
-      EXPECT_EQ(copies_per_brick(dist, 125), std::vector<int>(125, 1)) << to_string(variant) << " " << optimize;
-      EXPECT_DOUBLE_EQ(redundancy_factor(dist, 125), 1.0);
+  const int devices = GetParam();
+  for (std::uint64_t seed : {1u, 2u}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    const BrickGrid grid = grid_of(5, 5, 5);
+    for (auto variant : {DistributionVariant::no_redundancy, DistributionVariant::cluster_no_redundancy}) {
+      for (bool optimize : {false, true}) {
+        const DistributionParams params{.capacity = std::vector<int>(devices, std::min(62, 3 * 125 / devices)),
+                                        .variant = variant,
+                                        .seed = seed,
+                                        .optimize = optimize};
+        const Distribution dist = distribute(grid, params);
+        EXPECT_EQ(copies_per_brick(dist, 125), std::vector<int>(125, 1)) << to_string(variant) << " " << optimize;
+        EXPECT_DOUBLE_EQ(redundancy_factor(dist, 125), 1.0);
+      }
     }
   }
 }
 
 TEST_P(Variants, TheSameSeedGivesTheSameDistributionAndAnotherSeedAnother) {
-  const auto [devices, seed] = GetParam();
-  const BrickGrid grid = grid_of(5, 5, 5);
-  for (auto variant : {DistributionVariant::standard, DistributionVariant::cluster, DistributionVariant::no_redundancy,
-                       DistributionVariant::cluster_no_redundancy}) {
-    DistributionParams params{
-        .capacity = std::vector<int>(devices, std::min(62, 2 * 125 / devices)), .variant = variant, .seed = seed};
-    OptimizeStats first_stats, second_stats;
-    const Distribution first = distribute(grid, params, &first_stats);
-    // Something else in between must not matter: no hidden state.
-    (void)distribute(grid_of(3, 4, 5), {.capacity = {7, 9, 11}, .seed = 99});
-    const Distribution second = distribute(grid, params, &second_stats);
-    EXPECT_EQ(first.bricks_of, second.bricks_of) << to_string(variant);
-    EXPECT_EQ(first_stats.swaps, second_stats.swaps);
-    params.seed = seed + 1000;
-    EXPECT_NE(distribute(grid, params).bricks_of, first.bricks_of) << to_string(variant);
+  const int devices = GetParam();
+  for (std::uint64_t seed : {1u, 2u}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    const BrickGrid grid = grid_of(5, 5, 5);
+    for (auto variant : {DistributionVariant::standard, DistributionVariant::cluster,
+                         DistributionVariant::no_redundancy, DistributionVariant::cluster_no_redundancy}) {
+      DistributionParams params{
+          .capacity = std::vector<int>(devices, std::min(62, 2 * 125 / devices)), .variant = variant, .seed = seed};
+      OptimizeStats first_stats, second_stats;
+      const Distribution first = distribute(grid, params, &first_stats);
+      // Something else in between must not matter: no hidden state.
+      (void)distribute(grid_of(3, 4, 5), {.capacity = {7, 9, 11}, .seed = 99});
+      const Distribution second = distribute(grid, params, &second_stats);
+      EXPECT_EQ(first.bricks_of, second.bricks_of) << to_string(variant);
+      EXPECT_EQ(first_stats.swaps, second_stats.swaps);
+      params.seed = seed + 1000;
+      EXPECT_NE(distribute(grid, params).bricks_of, first.bricks_of) << to_string(variant);
+    }
   }
 }
 
 // From 3 devices on, so that capacities of at most half the bricks still hold every brick once.
-INSTANTIATE_TEST_SUITE_P(DevicesSeeds, Variants,
-                         ::testing::Combine(::testing::Values(3, 4, 5, 8, 16), ::testing::Values(1u, 2u)));
+INSTANTIATE_TEST_SUITE_P(Devices, Variants, ::testing::Values(3, 4, 5, 8, 16));
 
 TEST(Distribute, WithoutOptimisingIsListingOneAlone) {
   const BrickGrid grid = grid_of(4, 4, 4);
