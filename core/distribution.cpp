@@ -499,12 +499,12 @@ std::optional<QualityTracker::Swap> QualityTracker::best_swap(DeviceId d0, Devic
       // half-width shrinking as the row moves away (integer square roots by decrement, no sqrt per row).
       auto probe_row = [&](std::int64_t k, std::int64_t j, std::int64_t w) {
         ++steps;
-        const std::int64_t i_lo = std::max<std::int64_t>(0, c0.x - w);
-        const std::int64_t i_hi = std::min<std::int64_t>(counts_[0] - 1, c0.x + w);
         const std::uint64_t* bits =
             row_bits_.data() + (static_cast<std::size_t>(k) * gy + static_cast<std::size_t>(j)) * words_per_row_;
+        if (words_per_row_ == 1 && bits[0] == 0) return;  // most rows hold no b1 at all
+        const std::int64_t i_lo = std::max<std::int64_t>(0, c0.x - w);
+        const std::int64_t i_hi = std::min<std::int64_t>(counts_[0] - 1, c0.x + w);
         for (std::int64_t word = i_lo / 64; word <= i_hi / 64; ++word) {
-          if (bits[word] == 0) continue;  // most rows hold no b1 at all
           const std::int64_t lo = std::max<std::int64_t>(i_lo - word * 64, 0);
           const std::int64_t hi = std::min<std::int64_t>(i_hi - word * 64, 63);
           std::uint64_t m = bits[word] & (~std::uint64_t{0} << lo) & (~std::uint64_t{0} >> (63 - hi));
