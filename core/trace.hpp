@@ -1,9 +1,23 @@
 #pragma once
 // A trace: for every frame of a camera path and every brick, the render time of every job box the split rule can
 // produce there up to depth K (all tie-breaking orders), keyed by the box's dyadic identity. Written by the GPU
-// (`brickyard trace`), read by the simulator. The on-disk format is documented in data/README.md.
+// (`brickyard trace`), read by the simulator. The on-disk format is documented in data/README.md:
+//
+//   offset  size  field (little endian)
+//   0       8     magic "BRICKYTR"
+//   8       4     u32 version (1)
+//   12      4     u32 cost encoding: 1 = float32 ms, 2 = float16 ms (IEEE binary16)
+//   16      4     u32 frames F            20  4  u32 boxes B            24  4  u32 bricks N
+//   28      4     u32 poses P (0 or F)    32  4  u32 header bytes H     36  4  u32 CRC-32 of bytes [40, end)
+//   40      H     header: UTF-8 lines "key=value" (backslash escapes \\ and \n), see TraceHeader
+//   ...           zero padding to a multiple of 8
+//           16·B  boxes: u32 brick, u8 level[3], u8 0, u16 index[3], u16 0
+//           4·(N+1) brick_offset (u32), then zero padding to a multiple of 8
+//           48·P  poses: f64 eye[3], f64 focus[3] per frame
+//           F·B·s costs, frame-major (s = 4 or 2 bytes)
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -28,6 +42,7 @@ struct TraceHeader {
   std::string command;            // the exact command line
   std::string volume_source;      // e.g. "synthetic:shells seed=1" or a file name
   std::string transfer_function;  // a name or description
+  std::string renderer;           // raycaster settings and timing method (early termination, warm-up, ...)
   // What was rendered.
   Extent3 volume{};
   int voxel_bytes{2};
@@ -46,6 +61,7 @@ struct Trace {
   std::vector<std::int32_t> brick_offset; // boxes of brick b: [brick_offset[b], brick_offset[b + 1])
   std::int32_t frames{0};
   std::vector<float> cost_ms;             // frames × boxes.size(), frame-major
+  std::vector<CameraPose> poses;          // the camera of each frame as measured (empty: not recorded)
 
   [[nodiscard]] float cost(std::int32_t frame, std::size_t box) const {
     return cost_ms[static_cast<std::size_t>(frame) * boxes.size() + box];
@@ -58,8 +74,24 @@ struct Trace {
 // respecting limits.min_edge; the root first, then by depth, then by identity.
 std::vector<JobBox> reachable_boxes(const BrickGrid& grid, BrickId brick, int max_depth, const SplitLimits& limits);
 
-void write_trace(const std::string& path, const Trace& trace);
+// How costs are stored: float32 keeps every value exactly; float16 (relative rounding ≤ 2^-11, largest 65504 ms)
+// halves the size, which the 5000-frame traces of data/ need.
+enum class CostEncoding : std::uint32_t { float32 = 1, float16 = 2 };
+
+// Throws TraceError("PATH: what is wrong") for an inconsistent trace (sizes, box order, a negative or non-finite
+// cost, one float16 cannot hold) or a failed write.
+void write_trace(const std::string& path, const Trace& trace);  // float32
+void write_trace(const std::string& path, const Trace& trace, CostEncoding encoding);
 // Validates magic, version, sizes and checksum; throws TraceError("PATH: what is wrong") otherwise.
 Trace read_trace(const std::string& path);
+
+// The order of boxes within a brick in a trace: depth, then levels (x, y, z), then indices (x, y, z).
+bool trace_box_less(const JobBox& a, const JobBox& b);
+
+// CRC-32 (IEEE 802.3, as zlib and PNG compute it), continued from `crc`.
+std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t crc = 0);
+// IEEE binary16 conversions, round to nearest even.
+std::uint16_t float_to_half(float f);
+float half_to_float(std::uint16_t h);
 
 }  // namespace brickyard

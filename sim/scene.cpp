@@ -102,9 +102,9 @@ void validate_config(const SimConfig& c) {
   }
   require(s.voxel_bytes >= 1, "scene.voxel_bytes", ">= 1", std::to_string(s.voxel_bytes));
   require(s.brick_size >= 1, "scene.brick_size", ">= 1", std::to_string(s.brick_size));
-  require(s.image_width >= 1, "scene.image_width", ">= 1", std::to_string(s.image_width));
-  require(s.image_height >= 1, "scene.image_height", ">= 1", std::to_string(s.image_height));
-  require(std::isfinite(s.fov_y_deg) && s.fov_y_deg > 0 && s.fov_y_deg < 180, "scene.fov_y_deg", "a value in (0, 180)",
+  require(s.image_width >= 1 && s.image_height >= 1, "scene.image", "a width and height >= 1",
+          std::to_string(s.image_width) + "," + std::to_string(s.image_height));
+  require(std::isfinite(s.fov_y_deg) && s.fov_y_deg > 0 && s.fov_y_deg < 180, "scene.fov_deg", "a value in (0, 180)",
           num(s.fov_y_deg));
   require_positive(s.step, "scene.step");
 
@@ -138,18 +138,18 @@ void validate_config(const SimConfig& c) {
 
   const PolicyParams& p = c.policy;
   require_at_least(p.r_ms, 0, "policy.r_ms");
-  require(p.limits.max_depth >= 0 && p.limits.max_depth <= 48, "policy.limits.max_depth", "a value in [0, 48]",
+  require(p.limits.max_depth >= 0 && p.limits.max_depth <= 48, "policy.max_depth", "a value in [0, 48]",
           std::to_string(p.limits.max_depth));
-  require(p.limits.min_edge >= 1, "policy.limits.min_edge", ">= 1", std::to_string(p.limits.min_edge));
+  require(p.limits.min_edge >= 1, "policy.min_edge", ">= 1", std::to_string(p.limits.min_edge));
 
   require(c.camera.frames >= 1, "camera.frames", ">= 1", std::to_string(c.camera.frames));
 
   const CostParams& k = c.costs;
-  require(k.source != CostSourceKind::trace || !k.trace_path.empty(), "costs.trace_path",
+  require(k.source != CostSourceKind::trace || !k.trace_path.empty(), "costs.trace",
           "a trace file for costs.source = trace", "\"\"");
-  require_at_least(k.coefficients.alpha, 0, "costs.coefficients.alpha");
-  require_at_least(k.coefficients.beta, 0, "costs.coefficients.beta");
-  require_at_least(k.coefficients.gamma, 0, "costs.coefficients.gamma");
+  require_at_least(k.coefficients.alpha, 0, "costs.alpha");
+  require_at_least(k.coefficients.beta, 0, "costs.beta");
+  require_at_least(k.coefficients.gamma, 0, "costs.gamma");
   require(k.subsample >= 1, "costs.subsample", ">= 1", std::to_string(k.subsample));
 
   const EffectsParams& e = c.effects;

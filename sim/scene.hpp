@@ -35,8 +35,8 @@ struct SceneParams {
 };
 
 struct NetworkParams {
-  double latency_us{50};        // per message, per link
-  double bandwidth_gbps{1.0};   // per node link, gigabits per second (both directions, full duplex)
+  double latency_us{50};       // per message, per link
+  double bandwidth_gbps{1.0};  // per node link, gigabits per second (both directions, full duplex)
 };
 
 struct ClusterParams {
@@ -58,9 +58,9 @@ enum class CostSourceKind { model, trace };
 
 struct CostParams {
   CostSourceKind source{CostSourceKind::model};
-  std::string trace_path;  // for source == trace
-  CostCoefficients coefficients{};
-  int subsample{8};        // model: trace every subsample-th pixel per axis
+  std::string trace_path;                                                    // for source == trace
+  CostCoefficients coefficients{.alpha = 1e-6, .beta = 1e-5, .gamma = 0.2};  // see "The paper's setup" below
+  int subsample{32};  // model: trace every subsample-th pixel per axis
 };
 
 // Effects a scene may list; `render` is always on. Each carries its own parameters.
@@ -75,11 +75,11 @@ struct TimingBroadcastEffect {
   int bytes_per_job{16};
 };
 struct SchedulerTimeEffect {
-  bool measured{false};      // true: wall time of the real scheduler call (not reproducible); false: the model
-  double ns_per_job{50};     // model: fixed cost per scheduled job
+  bool measured{false};   // true: wall time of the real scheduler call (not reproducible); false: the model
+  double ns_per_job{50};  // model: fixed cost per scheduled job
 };
 struct BrickUploadEffect {
-  double constant_ms{100};   // C: a fixed cost for a brick no device holds, plus its transfer over the network
+  double constant_ms{100};  // C: a fixed cost for a brick no device holds, plus its transfer over the network
 };
 struct EstimateNoiseEffect {
   double relative_sigma{0.05};  // each estimate multiplied by (1 + sigma·N(0,1)), clamped at 0
@@ -97,20 +97,41 @@ struct EffectsParams {
   [[nodiscard]] std::vector<std::string> enabled() const;
 };
 
+// The paper's setup, and what it leaves open. SimConfig{} is the Table 1 point "Standard, 8 devices": a 1024³ 16-bit
+// volume in 352³ bricks (27), 1 GiB devices keeping 128 MiB for images and the runtime (10 bricks each), a 1024²
+// image, 5000 frames of the Sec. 6 camera path, r = 5 ms (Sec. 5.1). The free parameters of the cost model were
+// chosen once, for these reasons, before comparing with Table 1, and are not tuned per finding:
+//   scene.fov_y_deg = 30     a common default view angle of scientific viewers (ParaView's, VTK's camera).
+//   camera.max_distance = 2  diagonals from the centre. The near end of the eye's range touches the volume (the
+//                            path keeps it outside); at the far end the whole volume (bounding sphere of radius
+//                            diag/2) fits the 30° view, which needs 1 / (2 sin 15°) = 1.93 diagonals: the path spans
+//                            close-ups to the whole data set, as an interactive session does.
+//   scene.step = 1 voxel     one sample per voxel along the ray, the usual rate of GPU raycasters of the time.
+//   alpha = 1e-6 ms/sample   1 G samples/s on a GTX 285: consistent with the paper's own numbers, where 8 devices
+//                            × 55.5 ms of rendering (≈ 0.45 s of GPU time) render one frame of a few 100 M samples.
+//   beta = 1e-5 ms/ray       a ray's fixed work (set-up, the slab test against its job box, writing its RGBA
+//                            pixel) is worth about 10 samples.
+//   gamma = 0.2 ms/job       a job's fixed work on a 2009 GPU and driver: kernel launch, sub-image set-up and the
+//                            synchronous read-back; the cost that makes splitting worth something (Sec. 5.1's r).
+//   costs.subsample = 32     measured against subsample 1 on frames 0, 1000, …, 4000 of the path: whole-brick costs
+//                            within 0.2% (median; 95th percentile 0.7%), boxes 4–6 levels deep within 1.1% (95th
+//                            percentile 4.5%); the 12 Table 1 metrics move by at most 0.2% from subsample 8 to 32;
+//                            it keeps the model's precomputation for 5000 frames well under a second.
 struct SimConfig {
   SceneParams scene;
   ClusterParams cluster;
   PolicyParams policy;
-  CameraPathParams camera;  // camera.volume is overwritten with scene.volume
+  CameraPathParams camera{.max_distance = 2.0};  // camera.volume is overwritten with scene.volume
   CostParams costs;
   EffectsParams effects;
-  std::uint64_t seed{1};    // distribution and effect noise; the camera path has its own seed in camera.seed
+  std::uint64_t seed{1};  // distribution and effect noise; the camera path has its own seed in camera.seed
 };
 
-// Throws std::invalid_argument naming the field in dotted form after the struct members ("cluster.speeds: expected 8
-// values, got 3") for a configuration no run can use: sizes < 1, list lengths against the device count, a memory
-// without room for one brick, a non-positive step or bandwidth, an effect parameter out of range. simulate() calls it;
-// checks that need a file (a trace that does not match the scene) happen in simulate().
+// Throws std::invalid_argument naming the field by its experiment-schema key (experiments/README.md: "cluster.speeds:
+// expected 8 values, got 3"; an element as "cluster.speeds[2]") for a configuration no run can use: sizes < 1, list
+// lengths against the device count, a memory without room for one brick, a non-positive step or bandwidth, an effect
+// parameter out of range. simulate() calls it; checks that need a file (a trace that does not match the scene) happen
+// in simulate().
 void validate_config(const SimConfig& config);
 
 struct FrameRecord {
@@ -118,13 +139,13 @@ struct FrameRecord {
   std::vector<double> device_render_ms;  // per device: sum of its jobs' render times
   double max_render_ms{0};
   double min_render_ms{0};
-  double frame_ms{0};                    // end to end: from schedule start to composited image and broadcast done
+  double frame_ms{0};  // end to end: from schedule start to composited image and broadcast done
   std::int32_t jobs{0};
   std::int32_t splits{0};
   std::int32_t merges{0};
   std::int64_t bytes_moved{0};
   std::int64_t events{0};
-  double lower_bound_ms{0};              // the scheduler's lower bound on the makespan from the estimates
+  double lower_bound_ms{0};  // the scheduler's lower bound on the makespan from the estimates
 };
 
 struct RunMetrics {
@@ -135,7 +156,8 @@ struct RunMetrics {
   double jobs_per_frame{0};
   std::int64_t frames{0};
   std::int64_t events{0};
-  double sim_wall_s{0};
+  double sim_wall_s{0};    // wall time of the whole point
+  double setup_wall_s{0};  // of which before the first frame: distribution, costs (model or trace), path
 };
 
 struct RunResult {

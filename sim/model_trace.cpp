@@ -1,0 +1,342 @@
+#include "sim/model_trace.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include "sim/trace_cost_source.hpp"
+
+namespace brickyard {
+
+namespace {
+
+constexpr double infinity = std::numeric_limits<double>::infinity();
+
+// Blocks of s pixels along an image axis of n pixels, as trace_box takes them: block i covers [s·i, min(s·i+s, n))
+// and is represented by the ray through its centre.
+struct Blocks {
+  int s, n;
+  [[nodiscard]] int count() const { return (n + s - 1) / s; }
+  [[nodiscard]] double centre(int i) const { return 0.5 * static_cast<double>(s * i + std::min(s * i + s, n)); }
+  [[nodiscard]] std::int64_t pixels(int i) const { return std::min(s * i + s, n) - s * i; }
+};
+
+}  // namespace
+
+bool same_model(const ModelTraceParams& a, const ModelTraceParams& b) {
+  const auto camera = [](const CameraPathParams& c) {
+    return std::tuple(c.volume.x, c.volume.y, c.volume.z, c.frames, c.seed, c.candidates, c.max_distance, c.max_step);
+  };
+  const auto coeff = [](const CostCoefficients& c) { return std::tuple(c.alpha, c.beta, c.gamma); };
+  return a.volume == b.volume && a.brick_size == b.brick_size && a.voxel_bytes == b.voxel_bytes &&
+         a.image_width == b.image_width && a.image_height == b.image_height && a.fov_y_deg == b.fov_y_deg &&
+         a.step == b.step && camera(a.camera) == camera(b.camera) && coeff(a.coefficients) == coeff(b.coefficients) &&
+         a.subsample == b.subsample && a.limits.max_depth == b.limits.max_depth &&
+         a.limits.min_edge == b.limits.min_edge;
+}
+
+// Per-thread accumulators for one frame, over the cell grid: integer counts (pixels × samples, pixels), so that
+// sums are exact and independent of the order the rays come in.
+struct ModelTraceBuilder::Scratch {
+  std::array<std::int64_t, 3> stride{};  // cell index = x + stride[1]·y + stride[2]·z
+  std::vector<std::int64_t> samples, entries;
+  std::array<std::vector<std::int64_t>, 3> crossings;  // [a][c]: crossings of c's low face on axis a
+  std::vector<std::int64_t> prefix;                    // 5 prefix-sum grids of (cells + 1) per axis
+  std::vector<std::int64_t> box_samples, box_rays;     // per trace box
+};
+
+ModelTraceBuilder::ModelTraceBuilder(const ModelTraceParams& params) : params_(params) {
+  if (!(params.camera.volume == params.volume)) {
+    throw std::invalid_argument("camera.volume: expected the scene's volume");
+  }
+  if (params.subsample < 1) {
+    throw std::invalid_argument("costs.subsample: expected >= 1, got " + std::to_string(params.subsample));
+  }
+  if (!(params.step > 0) || !std::isfinite(params.step)) {
+    throw std::invalid_argument("scene.step: expected > 0, got " + std::to_string(params.step));
+  }
+  const BrickGrid grid(params.volume, params.brick_size);
+  poses_ = camera_path(params.camera);
+  // Validates fov and image size once, with core's message, before any thread starts.
+  (void)make_camera(poses_.front(), params.fov_y_deg, params.image_width, params.image_height);
+
+  TraceHeader& h = trace_.header;
+  h.gpu = "none: analytic cost model";
+  h.volume_source = "analytic cost model (alpha " + std::to_string(params.coefficients.alpha) + " ms/sample, beta " +
+                    std::to_string(params.coefficients.beta) + " ms/ray, gamma " +
+                    std::to_string(params.coefficients.gamma) + " ms/job, subsample " +
+                    std::to_string(params.subsample) + ")";
+  h.volume = params.volume;
+  h.voxel_bytes = params.voxel_bytes;
+  h.brick_size = params.brick_size;
+  h.image_width = params.image_width;
+  h.image_height = params.image_height;
+  h.fov_y_deg = params.fov_y_deg;
+  h.step = params.step;
+  h.camera = params.camera;
+  h.max_depth = params.limits.max_depth;
+  h.limits = params.limits;
+
+  trace_.brick_offset.push_back(0);
+  for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
+    for (const JobBox& box : reachable_boxes(grid, BrickId(b), params.limits.max_depth, params.limits))
+      trace_.boxes.push_back(box);
+    trace_.brick_offset.push_back(static_cast<std::int32_t>(trace_.boxes.size()));
+  }
+  trace_.frames = static_cast<std::int32_t>(poses_.size());
+  trace_.cost_ms.assign(trace_.boxes.size() * poses_.size(), 0.0f);
+
+  std::vector<VoxelBox> voxels;
+  voxels.reserve(trace_.boxes.size());
+  for (const JobBox& box : trace_.boxes) voxels.push_back(job_voxels(grid, box));
+  for (int a = 0; a < 3; ++a) {
+    std::vector<std::int64_t> cuts;
+    for (const VoxelBox& v : voxels) {
+      cuts.push_back(v.lo[a]);
+      cuts.push_back(v.hi[a]);
+    }
+    std::sort(cuts.begin(), cuts.end());
+    cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+    planes_[a].push_back(-infinity);
+    for (const std::int64_t c : cuts) planes_[a].push_back(static_cast<double>(c));
+    planes_[a].push_back(infinity);
+    for (std::int32_t c = 0; c + 1 < static_cast<std::int32_t>(cuts.size()); ++c) {
+      for (std::int64_t v = cuts[static_cast<std::size_t>(c)]; v < cuts[static_cast<std::size_t>(c) + 1]; ++v) {
+        cell_of_[a].push_back(c);
+      }
+    }
+    cells_[a] = static_cast<std::int32_t>(cuts.size()) - 1;
+    for (std::size_t i = 0; i < voxels.size(); ++i) {
+      if (a == 0) plans_.emplace_back();
+      const auto index_of = [&](std::int64_t v) {
+        return static_cast<std::int32_t>(std::lower_bound(cuts.begin(), cuts.end(), v) - cuts.begin());
+      };
+      plans_[i].lo[a] = index_of(voxels[i].lo[a]);
+      plans_[i].hi[a] = index_of(voxels[i].hi[a]);
+    }
+  }
+  const BoxIndex index(trace_);
+  for (std::size_t i = 0; i < plans_.size(); ++i) {
+    for (int a = 0; a < 3 && plans_[i].half0 < 0; ++a) {
+      const std::array<JobBox, 2> halves = split_job(trace_.boxes[i], a);
+      const std::int32_t h0 = index.find(halves[0]), h1 = index.find(halves[1]);
+      if (h0 < 0 || h1 < 0) continue;
+      plans_[i].half0 = h0;
+      plans_[i].half1 = h1;
+      plans_[i].axis = a;
+      plans_[i].mid = plans_[static_cast<std::size_t>(h1)].lo[static_cast<std::size_t>(a)];
+    }
+  }
+}
+
+void ModelTraceBuilder::compute_frames(std::int32_t begin, std::int32_t end) {
+  Scratch s;
+  s.stride = {1, cells_[0], static_cast<std::int64_t>(cells_[0]) * cells_[1]};
+  const auto cells = static_cast<std::size_t>(s.stride[2] * cells_[2]);
+  s.samples.resize(cells);
+  s.entries.resize(cells);
+  for (auto& c : s.crossings) c.resize(cells);
+  s.prefix.resize(5 * static_cast<std::size_t>(cells_[0] + 1) * static_cast<std::size_t>(cells_[1] + 1) *
+                  static_cast<std::size_t>(cells_[2] + 1));
+  s.box_samples.resize(plans_.size());
+  s.box_rays.resize(plans_.size());
+  for (std::int32_t f = begin; f < end; ++f) compute_frame(f, s);
+}
+
+void ModelTraceBuilder::compute_frame(std::int32_t frame, Scratch& s) {
+  const Camera cam = make_camera(poses_[static_cast<std::size_t>(frame)], params_.fov_y_deg, params_.image_width,
+                                 params_.image_height);
+  std::fill(s.samples.begin(), s.samples.end(), 0);
+  std::fill(s.entries.begin(), s.entries.end(), 0);
+  for (auto& c : s.crossings) std::fill(c.begin(), c.end(), 0);
+
+  const Blocks bx{params_.subsample, cam.width};
+  const Blocks by{params_.subsample, cam.height};
+  const double scale = cam.pixel_scale();
+  for (int j = 0; j < by.count(); ++j) {
+    for (int i = 0; i < bx.count(); ++i) {
+      trace_ray(cam.eye, normalize(cam.image_dir(bx.centre(i), by.centre(j), scale)), bx.pixels(i) * by.pixels(j), s);
+    }
+  }
+
+  // Inclusive 3D prefix sums, one grid per counter: P[x][y][z] = sum over cells < (x, y, z).
+  const std::int64_t px = 1, py = cells_[0] + 1, pz = py * (cells_[1] + 1);
+  const auto grid_size = static_cast<std::size_t>(pz * (cells_[2] + 1));
+  const std::array<const std::vector<std::int64_t>*, 5> sources{&s.samples, &s.entries, &s.crossings[0],
+                                                                &s.crossings[1], &s.crossings[2]};
+  for (std::size_t g = 0; g < 5; ++g) {
+    std::int64_t* p = s.prefix.data() + g * grid_size;
+    const std::vector<std::int64_t>& src = *sources[g];
+    std::fill(p, p + grid_size, 0);
+    for (std::int32_t z = 0; z < cells_[2]; ++z) {
+      for (std::int32_t y = 0; y < cells_[1]; ++y) {
+        std::int64_t row = 0;
+        for (std::int32_t x = 0; x < cells_[0]; ++x) {
+          row += src[static_cast<std::size_t>(x + s.stride[1] * y + s.stride[2] * z)];
+          const std::int64_t at = (x + 1) * px + (y + 1) * py + (z + 1) * pz;
+          p[at] = row + p[at - py] + p[at - pz] - p[at - py - pz];
+        }
+      }
+    }
+  }
+  const auto box_sum = [&](std::size_t g, std::array<std::int32_t, 3> lo, std::array<std::int32_t, 3> hi) {
+    const std::int64_t* p = s.prefix.data() + g * grid_size;
+    const auto at = [&](std::int32_t x, std::int32_t y, std::int32_t z) { return p[x * px + y * py + z * pz]; };
+    return at(hi[0], hi[1], hi[2]) - at(lo[0], hi[1], hi[2]) - at(hi[0], lo[1], hi[2]) - at(hi[0], hi[1], lo[2]) +
+           at(lo[0], lo[1], hi[2]) + at(lo[0], hi[1], lo[2]) + at(hi[0], lo[1], lo[2]) - at(lo[0], lo[1], lo[2]);
+  };
+
+  // Halves come after their box in the trace (one level deeper), so going backwards they are always done first.
+  const CostCoefficients& k = params_.coefficients;
+  float* out = trace_.cost_ms.data() + static_cast<std::size_t>(frame) * trace_.boxes.size();
+  for (std::size_t b = plans_.size(); b-- > 0;) {
+    const BoxPlan& r = plans_[b];
+    std::int64_t samples = 0, rays = 0;
+    if (r.half0 >= 0) {
+      const auto h0 = static_cast<std::size_t>(r.half0), h1 = static_cast<std::size_t>(r.half1);
+      std::array<std::int32_t, 3> lo = r.lo, hi = r.hi;
+      lo[static_cast<std::size_t>(r.axis)] = r.mid;
+      hi[static_cast<std::size_t>(r.axis)] = r.mid + 1;
+      samples = s.box_samples[h0] + s.box_samples[h1];
+      rays = s.box_rays[h0] + s.box_rays[h1] - box_sum(static_cast<std::size_t>(2 + r.axis), lo, hi);
+    } else {
+      samples = box_sum(0, r.lo, r.hi);
+      rays = box_sum(1, r.lo, r.hi);
+      for (std::size_t a = 0; a < 3; ++a) {
+        if (r.hi[a] - r.lo[a] < 2) continue;  // no face between two of the box's cells on this axis
+        std::array<std::int32_t, 3> lo = r.lo;
+        lo[a] += 1;
+        rays -= box_sum(2 + a, lo, r.hi);
+      }
+    }
+    s.box_samples[b] = samples;
+    s.box_rays[b] = rays;
+    out[b] = static_cast<float>(job_cost(k, RayStats{static_cast<double>(rays), static_cast<double>(samples)}));
+  }
+}
+
+namespace {
+// ceil for x >= 0, as two conversions: std::ceil is a library call on baseline x86-64.
+inline double ceil_nonnegative(double x) {
+  const auto f = static_cast<double>(static_cast<std::int64_t>(x));
+  return f < x ? f + 1.0 : f;
+}
+}  // namespace
+
+void ModelTraceBuilder::trace_ray(Vec3 eye, Vec3 dir, std::int64_t weight, Scratch& s) const {
+  // The slab test of core/cost_model.cpp, term for term: t = (plane - eye) · (1 / dir), so that every t below is
+  // the very number trace_box computes for the same plane.
+  std::array<double, 3> inv{};
+  std::array<bool, 3> parallel{};
+  double enter = 0.0, exit = infinity;
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t u = static_cast<std::size_t>(a);
+    inv[u] = 1.0 / dir[a];
+    parallel[u] = !std::isfinite(inv[u]);
+    const double lo = planes_[u][1];
+    const double hi = planes_[u][static_cast<std::size_t>(cells_[u]) + 1];
+    if (parallel[u]) {
+      if (!(lo <= eye[a] && eye[a] < hi)) return;
+      continue;
+    }
+    const double t0 = (lo - eye[a]) * inv[u];
+    const double t1 = (hi - eye[a]) * inv[u];
+    enter = std::max(enter, std::min(t0, t1));
+    exit = std::min(exit, std::max(t0, t1));
+  }
+  if (!(enter < exit)) return;
+
+  // The cell the ray is in just after `enter` (planes crossed at exactly `enter` count as crossed), and per axis
+  // the next plane it crosses. plane[a] points into planes_[a]; real plane i is planes_[a][i + 1].
+  std::array<const double*, 3> plane{};
+  std::array<std::int64_t, 3> step{};
+  std::array<double, 3> next{};
+  std::int64_t index = 0;
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t u = static_cast<std::size_t>(a);
+    const double* p = planes_[u].data() + 1;
+    const std::int32_t n = cells_[u];
+    const auto t_of = [&](std::int32_t i) { return (p[i] - eye[a]) * inv[u]; };
+    std::int32_t c = 0;
+    if (parallel[u]) {
+      c = static_cast<std::int32_t>(std::upper_bound(p, p + n + 1, eye[a]) - p) - 1;
+      plane[u] = planes_[u].data();  // never followed: this axis's next crossing is at +inf
+      next[u] = infinity;
+    } else {
+      // A first guess from the entry point's voxel, corrected by comparing the t of the planes around it.
+      const double pos = eye[a] + dir[a] * enter;
+      const auto& guess = cell_of_[u];
+      const double clamped = std::clamp(pos, 0.0, static_cast<double>(guess.size() - 1));
+      c = guess[static_cast<std::size_t>(clamped)];
+      if (dir[a] > 0) {
+        while (c + 1 < n && t_of(c + 1) <= enter) ++c;
+        while (c > 0 && t_of(c) > enter) --c;
+        plane[u] = p + c + 1;
+        step[u] = s.stride[u];
+      } else {
+        while (c > 0 && t_of(c) <= enter) --c;
+        while (c + 1 < n && t_of(c + 1) > enter) ++c;
+        plane[u] = p + c;
+        step[u] = -s.stride[u];
+      }
+      next[u] = (*plane[u] - eye[a]) * inv[u];
+    }
+    index += c * s.stride[u];
+  }
+  const std::ptrdiff_t back[3] = {step[0] > 0 ? 1 : -1, step[1] > 0 ? 1 : -1, step[2] > 0 ? 1 : -1};
+
+  const double inv_step = 1.0 / params_.step;
+  std::int64_t* samples = s.samples.data();
+  std::int64_t* entries = s.entries.data();
+  entries[index] += weight;
+  double k_prev = ceil_nonnegative(enter * inv_step);
+  double n0 = next[0], n1 = next[1], n2 = next[2];
+  for (;;) {
+    // The axis whose plane comes first; ties to the lowest axis (a zero-length cell in between).
+    int a;
+    double t;
+    if (n0 <= n1 && n0 <= n2) {
+      a = 0;
+      t = n0;
+    } else if (n1 <= n2) {
+      a = 1;
+      t = n1;
+    } else {
+      a = 2;
+      t = n2;
+    }
+    if (t >= exit) {
+      samples[index] += weight * static_cast<std::int64_t>(ceil_nonnegative(exit * inv_step) - k_prev);
+      return;
+    }
+    const double k = ceil_nonnegative(t * inv_step);
+    samples[index] += weight * static_cast<std::int64_t>(k - k_prev);
+    k_prev = k;
+    const std::size_t u = static_cast<std::size_t>(a);
+    const std::int64_t from = index;
+    index += step[u];
+    s.crossings[u][static_cast<std::size_t>(std::max(from, index))] +=
+        weight;  // the face is the higher cell's low face
+    entries[index] += weight;
+    plane[u] += back[u];
+    const double t_next = (*plane[u] - eye[a]) * inv[u];
+    if (a == 0) {
+      n0 = t_next;
+    } else if (a == 1) {
+      n1 = t_next;
+    } else {
+      n2 = t_next;
+    }
+  }
+}
+
+Trace model_trace(const ModelTraceParams& params) {
+  ModelTraceBuilder builder(params);
+  builder.compute_frames(0, builder.frames());
+  return builder.trace();
+}
+
+}  // namespace brickyard

@@ -1,0 +1,414 @@
+#include "sim/simulator.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include "core/rng.hpp"
+#include "core/trace.hpp"
+#include "sim/frame_engine.hpp"
+#include "sim/model_trace.hpp"
+#include "sim/trace_cost_source.hpp"
+
+namespace brickyard {
+
+namespace {
+
+// Stream ids of Rng::stream(config.seed, id); the distribution takes config.seed itself.
+constexpr std::uint64_t kNoiseStream = 1;
+// Frames per unit of work when several threads build one model trace together.
+constexpr std::int32_t kChunkFrames = 25;
+// The first frame's estimate of every brick ("the same, arbitrary value", Sec. 5.1).
+constexpr double kInitialEstimateMs = 1.0;
+
+std::string num(double v) {
+  std::string s = std::to_string(v);
+  if (s.find('.') != std::string::npos) {
+    while (!s.empty() && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+  }
+  return s;
+}
+
+}  // namespace
+
+// Costs shared by the points of an experiment. Entries are created under `mutex` and never removed; a model trace is
+// then filled chunk by chunk by every thread that asks for it, and read-only once complete.
+struct CostCache::Impl {
+  struct Model {
+    ModelTraceParams params;
+    std::unique_ptr<ModelTraceBuilder> builder;
+    std::unique_ptr<BoxIndex> index;
+    std::int32_t chunks{0};
+    std::atomic<std::int32_t> next_chunk{0};
+    std::mutex mutex;
+    std::condition_variable finished;
+    std::int32_t done_chunks{0};  // under mutex
+    std::exception_ptr error;     // under mutex
+  };
+  struct Recorded {
+    std::string path;
+    Trace trace;
+    std::unique_ptr<BoxIndex> index;
+    std::vector<CameraPose> poses;
+  };
+
+  std::mutex mutex;
+  std::vector<std::unique_ptr<Model>> models;
+  std::vector<std::unique_ptr<Recorded>> traces;
+
+  // The complete model trace for `params`: builds it (helped by any thread that asks meanwhile) or waits for it.
+  Model& model(const ModelTraceParams& params) {
+    Model* m = nullptr;
+    {
+      const std::lock_guard lock(mutex);
+      for (const auto& e : models) {
+        if (same_model(e->params, params)) m = e.get();
+      }
+      if (m == nullptr) {
+        auto e = std::make_unique<Model>();
+        e->params = params;
+        e->builder = std::make_unique<ModelTraceBuilder>(params);
+        e->index = std::make_unique<BoxIndex>(e->builder->trace());
+        e->chunks = (e->builder->frames() + kChunkFrames - 1) / kChunkFrames;
+        m = e.get();
+        models.push_back(std::move(e));
+      }
+    }
+    for (std::int32_t c = m->next_chunk.fetch_add(1); c < m->chunks; c = m->next_chunk.fetch_add(1)) {
+      std::exception_ptr error;
+      try {
+        m->builder->compute_frames(c * kChunkFrames, std::min(m->builder->frames(), (c + 1) * kChunkFrames));
+      } catch (...) {
+        error = std::current_exception();
+      }
+      const std::lock_guard lock(m->mutex);
+      if (error && !m->error) m->error = error;
+      if (++m->done_chunks == m->chunks) m->finished.notify_all();
+    }
+    std::unique_lock lock(m->mutex);
+    m->finished.wait(lock, [&] { return m->done_chunks == m->chunks; });
+    if (m->error) std::rethrow_exception(m->error);
+    return *m;
+  }
+
+  Recorded& recorded(const std::string& path) {
+    const std::lock_guard lock(mutex);
+    for (const auto& e : traces) {
+      if (e->path == path) return *e;
+    }
+    auto e = std::make_unique<Recorded>();
+    e->path = path;
+    e->trace = read_trace(path);
+    e->index = std::make_unique<BoxIndex>(e->trace);
+    e->poses = camera_path(e->trace.header.camera);
+    traces.push_back(std::move(e));
+    return *traces.back();
+  }
+};
+
+CostCache::CostCache() : impl_(std::make_unique<Impl>()) {}
+CostCache::~CostCache() = default;
+
+namespace {
+
+// A recorded trace must have been captured for this scene and camera path.
+void check_trace_matches(const Trace& trace, const SimConfig& c, const std::string& path) {
+  const TraceHeader& h = trace.header;
+  const auto mismatch = [&](const std::string& field, const std::string& trace_value, const std::string& value) {
+    throw std::invalid_argument(field + ": expected " + trace_value + " as in the trace " + path + ", got " + value);
+  };
+  const auto extent = [](Extent3 e) {
+    return std::to_string(e.x) + "," + std::to_string(e.y) + "," + std::to_string(e.z);
+  };
+  if (!(h.volume == c.scene.volume)) mismatch("scene.volume", extent(h.volume), extent(c.scene.volume));
+  if (h.brick_size != c.scene.brick_size) {
+    mismatch("scene.brick_size", std::to_string(h.brick_size), std::to_string(c.scene.brick_size));
+  }
+  if (h.image_width != c.scene.image_width) {
+    mismatch("scene.image", std::to_string(h.image_width), std::to_string(c.scene.image_width));
+  }
+  if (h.image_height != c.scene.image_height) {
+    mismatch("scene.image", std::to_string(h.image_height), std::to_string(c.scene.image_height));
+  }
+  if (h.fov_y_deg != c.scene.fov_y_deg) mismatch("scene.fov_deg", num(h.fov_y_deg), num(c.scene.fov_y_deg));
+  if (h.step != c.scene.step) mismatch("scene.step", num(h.step), num(c.scene.step));
+  if (h.camera.seed != c.camera.seed) {
+    mismatch("camera.seed", std::to_string(h.camera.seed), std::to_string(c.camera.seed));
+  }
+  if (h.camera.candidates != c.camera.candidates) {
+    mismatch("camera.candidates", std::to_string(h.camera.candidates), std::to_string(c.camera.candidates));
+  }
+  if (h.camera.max_distance != c.camera.max_distance) {
+    mismatch("camera.max_distance", num(h.camera.max_distance), num(c.camera.max_distance));
+  }
+  if (h.camera.max_step != c.camera.max_step) {
+    mismatch("camera.max_step", num(h.camera.max_step), num(c.camera.max_step));
+  }
+  if (c.camera.frames > trace.frames) {
+    mismatch("camera.frames", "at most " + std::to_string(trace.frames), std::to_string(c.camera.frames));
+  }
+  const BrickGrid grid(c.scene.volume, c.scene.brick_size);
+  if (trace.brick_offset.size() != static_cast<std::size_t>(grid.brick_count()) + 1) {
+    throw std::invalid_argument("costs.trace: " + path + " has boxes for " +
+                                std::to_string(trace.brick_offset.size() - 1) + " bricks, the scene has " +
+                                std::to_string(grid.brick_count()));
+  }
+}
+
+double transfer_ms(std::int64_t bytes, const NetworkParams& n) {
+  return n.latency_us * 1e-3 + static_cast<double>(bytes) * 8.0 / (n.bandwidth_gbps * 1e6);
+}
+
+EngineParams engine_params(const SimConfig& c) {
+  const EffectsParams& e = c.effects;
+  EngineParams p;
+  p.devices = c.cluster.devices;
+  p.latency = SimTime::from_ns(std::llround(c.cluster.network.latency_us * 1e3));
+  p.bytes_per_ns = c.cluster.network.bandwidth_gbps / 8.0;
+  if (e.image_transfer) {
+    p.image_transfer = true;
+    p.compositor = e.image_transfer->compositor;
+    p.bytes_per_pixel = e.image_transfer->bytes_per_pixel;
+  }
+  if (e.compositing) {
+    p.compositing = true;
+    p.ns_per_pixel_layer = e.compositing->ns_per_pixel_layer;
+  }
+  if (e.timing_broadcast) {
+    p.timing_broadcast = true;
+    p.bytes_per_job = e.timing_broadcast->bytes_per_job;
+  }
+  if (e.brick_upload) {
+    p.brick_upload = true;
+    p.upload_constant = SimTime::from_ms(e.brick_upload->constant_ms);
+  }
+  return p;
+}
+
+}  // namespace
+
+RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCache* cache) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  SimConfig config = config_in;
+  config.camera.volume = config.scene.volume;
+  validate_config(config);
+  CostCache local_cache;
+  CostCache::Impl& costs = (cache != nullptr ? *cache : local_cache).impl();
+
+  const SceneParams& scene = config.scene;
+  const ClusterParams& cluster = config.cluster;
+  const EffectsParams& effects = config.effects;
+  const int devices = cluster.devices;
+  const auto device_count = static_cast<std::size_t>(devices);
+  const BrickGrid grid(scene.volume, scene.brick_size);
+  const std::int32_t bricks = grid.brick_count();
+
+  // Distribution: capacities from memory, reserve and the largest brick.
+  const std::int64_t brick_bytes = grid.max_device_bytes(scene.voxel_bytes);
+  DistributionParams dp;
+  dp.variant = distribution_of(config.policy.variant);
+  dp.seed = config.seed;
+  for (std::size_t d = 0; d < device_count; ++d) {
+    const std::int64_t memory = cluster.memory_mib.size() == 1 ? cluster.memory_mib[0] : cluster.memory_mib[d];
+    dp.capacity.push_back(bricks_per_device(mib(memory), mib(cluster.reserve_mib), brick_bytes));
+  }
+  RunResult result;
+  result.distribution = distribute(grid, dp);
+  result.effects = effects.enabled();
+  result.metrics.redundancy = redundancy_factor(result.distribution, bricks);
+  const std::vector<std::vector<DeviceId>> holders = holders_of(result.distribution, bricks);
+  const int copies = max_copies(result.distribution, bricks);
+  std::int64_t unheld_bytes = 0;
+  for (std::int32_t b = 0; b < bricks; ++b) {
+    if (!holders[static_cast<std::size_t>(b)].empty()) continue;
+    if (!effects.brick_upload) {
+      throw std::invalid_argument(
+          "cluster.memory_mib: brick " + std::to_string(b) + " is held by no device (the devices hold " +
+          std::to_string(static_cast<std::int64_t>(result.metrics.redundancy * bricks + 0.5)) + " bricks in all, for " +
+          std::to_string(bricks) + "); give the devices more memory or list the brick_upload effect");
+    }
+    unheld_bytes = std::max(unheld_bytes, grid.device_bytes(BrickId(b), scene.voxel_bytes));
+  }
+
+  // Costs: the model's trace (shared through the cache) or a recorded one.
+  SplitLimits limits = config.policy.limits;
+  const Trace* trace = nullptr;
+  const BoxIndex* index = nullptr;
+  const std::vector<CameraPose>* poses = nullptr;
+  std::string source_name;
+  if (config.costs.source == CostSourceKind::model) {
+    ModelTraceParams mp;
+    mp.volume = scene.volume;
+    mp.brick_size = scene.brick_size;
+    mp.voxel_bytes = scene.voxel_bytes;
+    mp.image_width = scene.image_width;
+    mp.image_height = scene.image_height;
+    mp.fov_y_deg = scene.fov_y_deg;
+    mp.step = scene.step;
+    mp.camera = config.camera;
+    mp.coefficients = config.costs.coefficients;
+    mp.subsample = config.costs.subsample;
+    mp.limits = limits;
+    CostCache::Impl::Model& m = costs.model(mp);
+    trace = &m.builder->trace();
+    index = m.index.get();
+    poses = &m.builder->poses();
+    source_name = "model";
+  } else {
+    CostCache::Impl::Recorded& r = costs.recorded(config.costs.trace_path);
+    check_trace_matches(r.trace, config, config.costs.trace_path);
+    trace = &r.trace;
+    index = r.index.get();
+    poses = &r.poses;
+    source_name = "trace " + config.costs.trace_path;
+    limits.max_depth = std::min(limits.max_depth, r.trace.header.max_depth);
+  }
+  TraceCostSource source(*trace, *index, source_name);
+
+  // Effects.
+  FrameEngine engine(engine_params(config));
+  const bool speeds_on = effects.device_speeds && !cluster.speeds.empty();
+  ScheduleProblem problem;
+  problem.devices = devices;
+  if (speeds_on) problem.speeds = cluster.speeds;
+  if (effects.brick_upload)
+    problem.upload_cost = effects.brick_upload->constant_ms + transfer_ms(unheld_bytes, cluster.network);
+  Rng noise = Rng::stream(config.seed, kNoiseStream);
+  const bool footprints = effects.image_transfer || effects.compositing;
+  result.reproducible = !(effects.scheduler_time && effects.scheduler_time->measured);
+
+  JobForest forest(grid, kInitialEstimateMs);
+  const bool split = splits_jobs(config.policy.variant);
+  JobSet set;
+  ScheduleWorkspace workspace;
+  Schedule sched;
+  std::vector<double> cost, estimate;
+  std::vector<std::int32_t> order, device_fill, upload_brick;  // upload_brick[u]: the brick of plan.uploads[u]
+  FramePlan plan;
+  plan.device_offset.resize(device_count + 1);
+
+  result.metrics.setup_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  std::int64_t sum_max_ns = 0, sum_min_ns = 0, sum_frame_ns = 0, sum_jobs = 0;
+  const std::int32_t frames = config.camera.frames;
+  std::int32_t done = 0;
+  for (std::int32_t f = 0; f < frames; ++f) {
+    const Camera camera =
+        make_camera((*poses)[static_cast<std::size_t>(f)], scene.fov_y_deg, scene.image_width, scene.image_height);
+    source.begin_frame(FrameIndex(f), camera);
+    JobForest::UpdateStats stats{};
+    if (split) {
+      const double a = split_threshold(forest.total_estimate(), devices, copies, config.policy.r_ms);
+      stats = forest.update(a, camera.forward, limits);
+    }
+    const std::span<const Job> jobs = forest.leaves();
+    const std::size_t n = jobs.size();
+
+    set.clear();
+    for (const Job& j : jobs) set.add(j.estimate, holders[j.box.brick.index()], j.box.brick);
+    const auto sched_start = std::chrono::steady_clock::now();
+    schedule(config.policy.scheduler, problem, set, workspace, sched);
+    const auto sched_wall = std::chrono::steady_clock::now() - sched_start;
+
+    // True costs, and the order each device renders its jobs in: resident bricks first (a missing brick uploads
+    // meanwhile), then by estimate descending as the scheduler placed them, ties by job order.
+    cost.resize(n);
+    for (std::size_t j = 0; j < n; ++j) cost[j] = source.job_cost_ms(jobs[j].box);
+    order.resize(n);
+    for (std::size_t j = 0; j < n; ++j) order[j] = static_cast<std::int32_t>(j);
+    const auto unheld = [&](std::int32_t j) {
+      return holders[jobs[static_cast<std::size_t>(j)].box.brick.index()].empty();
+    };
+    std::stable_sort(order.begin(), order.end(), [&](std::int32_t x, std::int32_t y) {
+      if (unheld(x) != unheld(y)) return !unheld(x);
+      return jobs[static_cast<std::size_t>(x)].estimate > jobs[static_cast<std::size_t>(y)].estimate;
+    });
+    std::fill(plan.device_offset.begin(), plan.device_offset.end(), 0);
+    for (std::size_t j = 0; j < n; ++j) ++plan.device_offset[sched.device_of_job[j].index() + 1];
+    for (std::size_t d = 0; d < device_count; ++d) plan.device_offset[d + 1] += plan.device_offset[d];
+    device_fill.assign(plan.device_offset.begin(), plan.device_offset.end() - 1);
+    plan.jobs.resize(n);
+    plan.uploads.clear();
+    for (const std::int32_t j : order) {
+      const auto ju = static_cast<std::size_t>(j);
+      const DeviceId d = sched.device_of_job[ju];
+      const double speed = speeds_on ? cluster.speeds[d.index()] : 1.0;
+      FrameJob& fj = plan.jobs[static_cast<std::size_t>(device_fill[d.index()]++)];
+      fj.render = SimTime::from_ms(cost[ju] / speed);
+      fj.pixels = footprints ? screen_footprint(camera, to_world(job_voxels(grid, jobs[ju].box))).pixels() : 0;
+      fj.upload = -1;
+      if (unheld(j)) {
+        const BrickId b = jobs[ju].box.brick;
+        for (std::size_t u = 0; u < plan.uploads.size() && fj.upload < 0; ++u) {
+          if (plan.uploads[u].device == d.value() && upload_brick[u] == b.value())
+            fj.upload = static_cast<std::int32_t>(u);
+        }
+        if (fj.upload < 0) {
+          fj.upload = static_cast<std::int32_t>(plan.uploads.size());
+          plan.uploads.push_back(FrameUpload{d.value(), grid.device_bytes(b, scene.voxel_bytes)});
+          upload_brick.resize(plan.uploads.size());
+          upload_brick.back() = b.value();
+        }
+      }
+    }
+    plan.start = SimTime::zero();
+    if (effects.scheduler_time) {
+      plan.start = effects.scheduler_time->measured
+                       ? SimTime::from_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(sched_wall).count())
+                       : SimTime::from_ns(std::llround(effects.scheduler_time->ns_per_job * static_cast<double>(n)));
+    }
+    const FrameOutcome& out = engine.run(plan);
+
+    const auto [lo, hi] = std::minmax_element(out.busy.begin(), out.busy.end());
+    sum_max_ns += hi->ns();
+    sum_min_ns += lo->ns();
+    sum_frame_ns += out.end.ns();
+    sum_jobs += static_cast<std::int64_t>(n);
+    result.metrics.events += out.events;
+    if (options.keep_frames) {
+      FrameRecord r;
+      r.frame = f;
+      r.device_render_ms.reserve(device_count);
+      for (const SimTime t : out.busy) r.device_render_ms.push_back(t.ms());
+      r.max_render_ms = hi->ms();
+      r.min_render_ms = lo->ms();
+      r.frame_ms = out.end.ms();
+      r.jobs = static_cast<std::int32_t>(n);
+      r.splits = stats.splits;
+      r.merges = stats.merges;
+      r.bytes_moved = out.bytes_moved;
+      r.events = out.events;
+      r.lower_bound_ms = sched.lower_bound;
+      result.frames.push_back(std::move(r));
+    }
+
+    // This frame's costs are the next frame's estimates, as measured (with noise when the scene asks for it).
+    estimate.assign(cost.begin(), cost.end());
+    if (effects.estimate_noise) {
+      const double sigma = effects.estimate_noise->relative_sigma;
+      for (double& e : estimate) e *= std::max(0.0, 1.0 + sigma * noise.normal());
+    }
+    forest.set_estimates(estimate);
+    ++done;
+    if (options.progress && !options.progress(done, frames)) break;
+  }
+
+  RunMetrics& m = result.metrics;
+  m.frames = done;
+  if (done > 0) {
+    const double frames_done = static_cast<double>(done);
+    m.mean_max_render_ms = static_cast<double>(sum_max_ns) * 1e-6 / frames_done;
+    m.mean_min_render_ms = static_cast<double>(sum_min_ns) * 1e-6 / frames_done;
+    m.mean_frame_ms = static_cast<double>(sum_frame_ns) * 1e-6 / frames_done;
+    m.jobs_per_frame = static_cast<double>(sum_jobs) / frames_done;
+  }
+  m.sim_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace brickyard

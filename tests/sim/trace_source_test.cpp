@@ -1,0 +1,169 @@
+// Replaying hand-built traces: two bricks of 64³ in 128×64×64, whose per-frame costs we write ourselves.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "core/trace.hpp"
+#include "sim/simulator.hpp"
+#include "sim/trace_cost_source.hpp"
+
+namespace brickyard {
+namespace {
+
+SimConfig two_brick_config() {
+  SimConfig c;
+  c.scene.volume = {128, 64, 64};
+  c.scene.brick_size = 64;
+  c.scene.image_width = 16;
+  c.scene.image_height = 16;
+  c.camera.frames = 3;
+  c.cluster.devices = 2;
+  c.cluster.memory_mib = {2};  // three bricks of 66³ × 2 bytes: each device holds both
+  c.cluster.reserve_mib = 0;
+  c.costs.source = CostSourceKind::trace;
+  return c;
+}
+
+// costs[f][b]: brick b's whole-brick cost in frame f.
+Trace two_brick_trace(const SimConfig& c, const std::vector<std::vector<float>>& costs, int max_depth = 0) {
+  Trace t;
+  TraceHeader& h = t.header;
+  h.gpu = "hand-built";
+  h.volume = c.scene.volume;
+  h.voxel_bytes = c.scene.voxel_bytes;
+  h.brick_size = c.scene.brick_size;
+  h.image_width = c.scene.image_width;
+  h.image_height = c.scene.image_height;
+  h.fov_y_deg = c.scene.fov_y_deg;
+  h.step = c.scene.step;
+  h.camera = c.camera;
+  h.camera.volume = c.scene.volume;
+  h.camera.frames = static_cast<int>(costs.size());
+  h.max_depth = max_depth;
+  h.limits = c.policy.limits;
+  t.boxes = {JobBox{BrickId(0), {0, 0, 0}, {0, 0, 0}}, JobBox{BrickId(1), {0, 0, 0}, {0, 0, 0}}};
+  t.brick_offset = {0, 1, 2};
+  t.frames = static_cast<std::int32_t>(costs.size());
+  for (const auto& frame : costs) t.cost_ms.insert(t.cost_ms.end(), frame.begin(), frame.end());
+  return t;
+}
+
+std::string write(const Trace& t, const std::string& name) {
+  const std::string path = testing::TempDir() + "brickyard_sim_" + name + ".trace";
+  write_trace(path, t);
+  return path;
+}
+
+TEST(TraceSource, OneDeviceRendersTheCostsWrittenIntoTheTrace) {
+  SimConfig c = two_brick_config();
+  c.cluster.devices = 1;
+  c.costs.trace_path = write(two_brick_trace(c, {{1, 2}, {3, 4}, {5, 6}}), "one_device");
+  const RunResult r = simulate(c);
+  ASSERT_EQ(r.frames.size(), 3u);
+  EXPECT_EQ(r.frames[0].device_render_ms[0], 3.0);
+  EXPECT_EQ(r.frames[1].device_render_ms[0], 7.0);
+  EXPECT_EQ(r.frames[2].device_render_ms[0], 11.0);
+  EXPECT_EQ(r.metrics.mean_frame_ms, 7.0);
+}
+
+TEST(TraceSource, EachFrameIsScheduledWithThePreviousFramesCosts) {
+  // Frame 0: equal estimates, brick 0 to device 0, brick 1 to device 1: loads 1 and 2.
+  // Frame 1: estimates 1 and 2: brick 1 first, to device 0 (4 ms); brick 0 to device 1 (3 ms).
+  // Frame 2: estimates 3 and 4: brick 1 to device 0 (6 ms), brick 0 to device 1 (5 ms).
+  SimConfig c = two_brick_config();
+  c.costs.trace_path = write(two_brick_trace(c, {{1, 2}, {3, 4}, {5, 6}}), "previous_frame");
+  const RunResult r = simulate(c);
+  ASSERT_EQ(r.frames.size(), 3u);
+  EXPECT_EQ(r.frames[0].device_render_ms, (std::vector<double>{1, 2}));
+  EXPECT_EQ(r.frames[1].device_render_ms, (std::vector<double>{4, 3}));
+  EXPECT_EQ(r.frames[2].device_render_ms, (std::vector<double>{6, 5}));
+  EXPECT_EQ(r.metrics.mean_max_render_ms, 4.0);
+  EXPECT_EQ(r.metrics.mean_min_render_ms, 3.0);
+}
+
+TEST(TraceSource, ASpeedTwoDeviceRendersItsJobInHalfTheTime) {
+  // Greedy with speeds 1 and 2: brick 0 goes to the fast device (half the load), brick 1 ties and goes to device 0.
+  SimConfig c = two_brick_config();
+  c.effects.device_speeds = true;
+  c.cluster.speeds = {1.0, 2.0};
+  c.costs.trace_path = write(two_brick_trace(c, {{2, 2}, {2, 2}, {2, 2}}), "speeds");
+  const RunResult r = simulate(c);
+  for (const FrameRecord& f : r.frames) EXPECT_EQ(f.device_render_ms, (std::vector<double>{2, 1}));
+}
+
+TEST(TraceSource, AnUploadedBrickCostsTheConstantPlusItsTransfer) {
+  // One device holding one brick of the two. It renders its own brick (1 ms) while the other is uploaded:
+  // C = 5 ms, then 574,992 bytes at 1 Gb/s (4.599936 ms), then 50 µs of latency; then it renders that one (1 ms).
+  SimConfig c = two_brick_config();
+  c.cluster.devices = 1;
+  c.cluster.memory_mib = {1};
+  c.effects.brick_upload = BrickUploadEffect{5.0};
+  c.costs.trace_path = write(two_brick_trace(c, {{1, 1}, {1, 1}, {1, 1}}), "upload");
+  const RunResult r = simulate(c);
+  ASSERT_EQ(r.distribution.bricks_of[0].size(), 1u);
+  for (const FrameRecord& f : r.frames) {
+    EXPECT_DOUBLE_EQ(f.frame_ms, 5.0 + 4.599936 + 0.05 + 1.0);
+    EXPECT_EQ(f.device_render_ms[0], 2.0);
+    EXPECT_EQ(f.bytes_moved, 66 * 66 * 66 * 2);
+  }
+  c.effects.brick_upload.reset();
+  EXPECT_THROW((void)simulate(c), std::invalid_argument);
+}
+
+TEST(TraceSource, AJobBoxTheTraceLacksIsAnErrorNamingTheBox) {
+  SimConfig c = two_brick_config();
+  c.policy.r_ms = 0;  // split as soon as a brick exceeds total / (2 · 2²)
+  c.costs.trace_path = write(two_brick_trace(c, {{1, 2}, {3, 4}, {5, 6}}, 1), "missing_box");
+  try {
+    (void)simulate(c);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no cost for job box brick "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("brick 0, levels ("), std::string::npos) << e.what();
+  }
+}
+
+TEST(TraceSource, ATraceOfAnotherSceneIsRefusedNamingTheField) {
+  SimConfig c = two_brick_config();
+  c.costs.trace_path = write(two_brick_trace(c, {{1, 2}, {3, 4}, {5, 6}}), "mismatch");
+  SimConfig other = c;
+  other.scene.fov_y_deg = 45;
+  EXPECT_THROW((void)simulate(other), std::invalid_argument);
+  try {
+    other = c;
+    other.camera.frames = 4;
+    (void)simulate(other);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("camera.frames:", 0), 0u) << e.what();
+  }
+  try {
+    other = c;
+    other.camera.seed = 9;
+    (void)simulate(other);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("camera.seed:", 0), 0u) << e.what();
+  }
+}
+
+TEST(BoxIndex, FindsEveryBoxOfATraceAndNothingElse) {
+  Trace t;
+  t.boxes = {JobBox{BrickId(0), {0, 0, 0}, {0, 0, 0}}, JobBox{BrickId(0), {1, 0, 0}, {0, 0, 0}},
+             JobBox{BrickId(0), {1, 0, 0}, {1, 0, 0}}, JobBox{BrickId(1), {0, 0, 0}, {0, 0, 0}},
+             JobBox{BrickId(1), {0, 1, 1}, {0, 1, 0}}};
+  t.brick_offset = {0, 3, 5};
+  const BoxIndex index(t);
+  for (std::size_t i = 0; i < t.boxes.size(); ++i) EXPECT_EQ(index.find(t.boxes[i]), static_cast<std::int32_t>(i));
+  EXPECT_EQ(index.find(JobBox{BrickId(1), {0, 1, 1}, {0, 0, 0}}), -1);  // level present, index absent
+  EXPECT_EQ(index.find(JobBox{BrickId(0), {0, 1, 0}, {0, 0, 0}}), -1);  // level absent
+  EXPECT_EQ(index.find(JobBox{BrickId(0), {1, 0, 0}, {2, 0, 0}}), -1);  // index out of its level
+  EXPECT_EQ(index.find(JobBox{BrickId(2), {0, 0, 0}, {0, 0, 0}}), -1);  // brick absent
+  t.boxes[4] = t.boxes[3];
+  EXPECT_THROW(BoxIndex{t}, std::invalid_argument);  // listed twice
+}
+
+}  // namespace
+}  // namespace brickyard
