@@ -34,7 +34,7 @@ const FrameOutcome& FrameEngine::run(const FramePlan& plan) {
                                 " device offsets, got " + std::to_string(plan.device_offset.size()));
   }
   plan_ = &plan;
-  queue_.reset();
+  queue_.reset(network_ ? 2 * params_.devices : params_.devices);  // timers: devices' jobs, then links
   out_.end = plan.start;
   out_.bytes_moved = 0;
   out_.events = 0;
@@ -78,16 +78,15 @@ const FrameOutcome& FrameEngine::run(const FramePlan& plan) {
   }
   while (!queue_.empty()) {
     const Event e = queue_.pop();
-    if (handle(e)) {
-      ++out_.events;
-      out_.end = e.time;
-    }
+    handle(e);
+    ++out_.events;
+    out_.end = e.time;
   }
   plan_ = nullptr;
   return out_;
 }
 
-bool FrameEngine::handle(const Event& e) {
+void FrameEngine::handle(const Event& e) {
   switch (e.kind) {
     case EventKind::job_done: {
       const auto d = static_cast<std::size_t>(e.a);
@@ -99,34 +98,32 @@ bool FrameEngine::handle(const Event& e) {
       }
       ++next_job_[d];
       start_next_job(e.a, e.time);
-      return true;
+      return;
     }
     case EventKind::upload_ready: {
       const FrameUpload& u = plan_->uploads[static_cast<std::size_t>(e.a)];
       send(-1, u.device, u.bytes, MessageKind::upload, e.a, e.time);
-      return true;
+      return;
     }
     case EventKind::link_done: {
       const auto node = static_cast<std::size_t>(e.a);
       Link& link = links_[node];
-      if (static_cast<std::uint32_t>(e.b) != link.generation) return false;
       advance(link, e.time);
-      std::pop_heap(link.active.begin(), link.active.end(), finishes_later);
+      std::pop_heap(link.active.begin(), link.active.end(), FinishesLater{});
       const Transfer done = link.active.back();
       link.active.pop_back();
       // Finish times are rounded up to whole nanoseconds, so the link may be a hair past the tag; never before it.
       link.virtual_bytes = std::max(link.virtual_bytes, done.finish);
       reschedule(e.a, e.time);
       data_sent(done.message, e.time);
-      return true;
+      return;
     }
     case EventKind::arrival:
       arrived(e.a, e.time);
-      return true;
-    case EventKind::composite_done:
-      return true;
+      return;
+    case EventKind::composite_done:  // the frame's image is done: nothing follows
+      return;
   }
-  return false;
 }
 
 void FrameEngine::start_next_job(std::int32_t device, SimTime t) {
@@ -141,7 +138,7 @@ void FrameEngine::start_next_job(std::int32_t device, SimTime t) {
     waiting_[d] = job.upload;
     return;
   }
-  queue_.push(t + job.render, EventKind::job_done, device);
+  queue_.set_timer(device, t + job.render, EventKind::job_done, device);
 }
 
 void FrameEngine::device_finished(std::int32_t device, SimTime t) {
@@ -174,7 +171,7 @@ void FrameEngine::send(std::int32_t src, std::int32_t dst, std::int64_t bytes, M
     if (bytes > 0) {
       join_link(dst, m, t);
     } else {
-      queue_.push(t + params_.latency, EventKind::arrival, m);
+      queue_.push_in_order(t + params_.latency, EventKind::arrival, m);
     }
     return;
   }
@@ -198,7 +195,7 @@ void FrameEngine::transmit_head(std::int32_t node, SimTime t) {
       join_link(msg.dst, m, t);
       return;
     }
-    queue_.push(t + params_.latency, EventKind::arrival, m);  // nothing to send: only the latency
+    queue_.push_in_order(t + params_.latency, EventKind::arrival, m);  // nothing to send: only the latency
     queue_head_[n] = msg.next;
   }
   queue_tail_[n] = -1;
@@ -209,7 +206,7 @@ void FrameEngine::join_link(std::int32_t node, std::int32_t message, SimTime t) 
   advance(link, t);
   const double bytes = static_cast<double>(messages_[static_cast<std::size_t>(message)].bytes);
   link.active.push_back(Transfer{link.virtual_bytes + bytes, message});
-  std::push_heap(link.active.begin(), link.active.end(), finishes_later);
+  std::push_heap(link.active.begin(), link.active.end(), FinishesLater{});
   reschedule(node, t);
 }
 
@@ -222,18 +219,20 @@ void FrameEngine::advance(Link& link, SimTime t) const {
 }
 
 void FrameEngine::reschedule(std::int32_t node, SimTime t) {
-  Link& link = links_[static_cast<std::size_t>(node)];
-  ++link.generation;
-  if (link.active.empty()) return;
+  const Link& link = links_[static_cast<std::size_t>(node)];
+  const std::int32_t timer = params_.devices + node;
+  if (link.active.empty()) {
+    queue_.cancel_timer(timer);
+    return;
+  }
   const double remaining = std::max(0.0, link.active.front().finish - link.virtual_bytes);
   const double ns = std::ceil(remaining * static_cast<double>(link.active.size()) / params_.bytes_per_ns);
-  queue_.push(t + SimTime::from_ns(static_cast<std::int64_t>(ns)), EventKind::link_done, node,
-              static_cast<std::int32_t>(link.generation));
+  queue_.set_timer(timer, t + SimTime::from_ns(static_cast<std::int64_t>(ns)), EventKind::link_done, node);
 }
 
 void FrameEngine::data_sent(std::int32_t message, SimTime t) {
   const Message& msg = messages_[static_cast<std::size_t>(message)];
-  queue_.push(t + params_.latency, EventKind::arrival, message);
+  queue_.push_in_order(t + params_.latency, EventKind::arrival, message);
   if (msg.src >= 0) {
     const auto s = static_cast<std::size_t>(msg.src);
     queue_head_[s] = msg.next;

@@ -88,19 +88,21 @@ class FrameEngine {
   };
   // A node's inbound link under processor sharing. virtual_bytes is what every active transfer has received since
   // the frame started; a transfer joining at V with b bytes is done when virtual_bytes reaches V + b.
+  // Its next finish is the timer slot devices + node, set again whenever a transfer starts or ends.
   struct Link {
     double virtual_bytes{0};
     SimTime last;
-    std::uint32_t generation{0};   // bumped whenever the next finish time changes; older link_done events are stale
     std::vector<Transfer> active;  // min-heap on (finish, message)
   };
 
   // Min-heap order of a link's transfers; equal finish tags end in message order.
-  static bool finishes_later(const Transfer& a, const Transfer& b) {
-    return a.finish != b.finish ? a.finish > b.finish : a.message > b.message;
-  }
+  struct FinishesLater {
+    bool operator()(const Transfer& a, const Transfer& b) const {
+      return a.finish != b.finish ? a.finish > b.finish : a.message > b.message;
+    }
+  };
 
-  bool handle(const Event& e);
+  void handle(const Event& e);
   void start_next_job(std::int32_t device, SimTime t);
   void device_finished(std::int32_t device, SimTime t);
   void maybe_composite(SimTime t);

@@ -63,7 +63,7 @@ ModelTraceBuilder::ModelTraceBuilder(const ModelTraceParams& params) : params_(p
   // Validates fov and image size once, with core's message, before any thread starts.
   (void)make_camera(poses_.front(), params.fov_y_deg, params.image_width, params.image_height);
 
-  TraceHeader& h = trace_.header;
+  TraceHeader& h = shape_.header;
   h.gpu = "none: analytic cost model";
   h.volume_source = "analytic cost model (alpha " + std::to_string(params.coefficients.alpha) + " ms/sample, beta " +
                     std::to_string(params.coefficients.beta) + " ms/ray, gamma " +
@@ -80,18 +80,18 @@ ModelTraceBuilder::ModelTraceBuilder(const ModelTraceParams& params) : params_(p
   h.max_depth = params.limits.max_depth;
   h.limits = params.limits;
 
-  trace_.brick_offset.push_back(0);
+  shape_.brick_offset.push_back(0);
   for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
     for (const JobBox& box : reachable_boxes(grid, BrickId(b), params.limits.max_depth, params.limits))
-      trace_.boxes.push_back(box);
-    trace_.brick_offset.push_back(static_cast<std::int32_t>(trace_.boxes.size()));
+      shape_.boxes.push_back(box);
+    shape_.brick_offset.push_back(static_cast<std::int32_t>(shape_.boxes.size()));
   }
-  trace_.frames = static_cast<std::int32_t>(poses_.size());
-  trace_.cost_ms.assign(trace_.boxes.size() * poses_.size(), 0.0f);
+  shape_.frames = static_cast<std::int32_t>(poses_.size());
+  costs_.reset(new float[shape_.boxes.size() * poses_.size()]);  // default-initialised: no zero-fill
 
   std::vector<VoxelBox> voxels;
-  voxels.reserve(trace_.boxes.size());
-  for (const JobBox& box : trace_.boxes) voxels.push_back(job_voxels(grid, box));
+  voxels.reserve(shape_.boxes.size());
+  for (const JobBox& box : shape_.boxes) voxels.push_back(job_voxels(grid, box));
   for (int a = 0; a < 3; ++a) {
     std::vector<std::int64_t> cuts;
     for (const VoxelBox& v : voxels) {
@@ -118,10 +118,10 @@ ModelTraceBuilder::ModelTraceBuilder(const ModelTraceParams& params) : params_(p
       plans_[i].hi[a] = index_of(voxels[i].hi[a]);
     }
   }
-  const BoxIndex index(trace_);
+  const BoxIndex index(shape_);
   for (std::size_t i = 0; i < plans_.size(); ++i) {
     for (int a = 0; a < 3 && plans_[i].half0 < 0; ++a) {
-      const std::array<JobBox, 2> halves = split_job(trace_.boxes[i], a);
+      const std::array<JobBox, 2> halves = split_job(shape_.boxes[i], a);
       const std::int32_t h0 = index.find(halves[0]), h1 = index.find(halves[1]);
       if (h0 < 0 || h1 < 0) continue;
       plans_[i].half0 = h0;
@@ -191,7 +191,7 @@ void ModelTraceBuilder::compute_frame(std::int32_t frame, Scratch& s) {
 
   // Halves come after their box in the trace (one level deeper), so going backwards they are always done first.
   const CostCoefficients& k = params_.coefficients;
-  float* out = trace_.cost_ms.data() + static_cast<std::size_t>(frame) * trace_.boxes.size();
+  float* out = costs_.get() + static_cast<std::size_t>(frame) * shape_.boxes.size();
   for (std::size_t b = plans_.size(); b-- > 0;) {
     const BoxPlan& r = plans_[b];
     std::int64_t samples = 0, rays = 0;
@@ -331,6 +331,13 @@ void ModelTraceBuilder::trace_ray(Vec3 eye, Vec3 dir, std::int64_t weight, Scrat
       n2 = t_next;
     }
   }
+}
+
+Trace ModelTraceBuilder::trace() const {
+  Trace t = shape_;
+  const CostTable c = costs();
+  t.cost_ms.assign(c.costs, c.costs + static_cast<std::size_t>(c.frames) * c.boxes);
+  return t;
 }
 
 Trace model_trace(const ModelTraceParams& params) {

@@ -11,6 +11,7 @@
 // its cells; its rays are the entries into its cells minus the crossings between two of its cells (a ray meets a
 // box in one interval, so it enters it exactly once). Sums over boxes come from 3D prefix sums of integer counts.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/brick_grid.hpp"
@@ -18,6 +19,7 @@
 #include "core/cost_model.hpp"
 #include "core/job_tree.hpp"
 #include "core/trace.hpp"
+#include "sim/trace_cost_source.hpp"
 
 namespace brickyard {
 
@@ -38,19 +40,23 @@ struct ModelTraceParams {
 bool same_model(const ModelTraceParams& a, const ModelTraceParams& b);
 
 // Builds a model trace frame range by frame range, so that several threads can fill one trace: compute_frames on
-// disjoint ranges may run concurrently. The trace's header, boxes and camera path are set by the constructor.
+// disjoint ranges may run concurrently. The header, boxes and camera path are set by the constructor; the costs live
+// in storage of the builder's own (never zero-filled: every frame is written once, so nothing reads it before).
 class ModelTraceBuilder {
  public:
   // Throws std::invalid_argument for parameters the model cannot use (see validate_config) or a camera path whose
   // volume is not the scene's.
   explicit ModelTraceBuilder(const ModelTraceParams& params);
 
-  [[nodiscard]] std::int32_t frames() const { return trace_.frames; }
+  [[nodiscard]] std::int32_t frames() const { return shape_.frames; }
   [[nodiscard]] const std::vector<CameraPose>& poses() const { return poses_; }
-  // Fills frames [begin, end) of the trace.
+  // Fills frames [begin, end).
   void compute_frames(std::int32_t begin, std::int32_t end);
-  // The trace; complete once every frame was computed.
-  [[nodiscard]] const Trace& trace() const { return trace_; }
+  // Header, boxes and brick offsets (cost_ms stays empty), and the costs; complete once every frame was computed.
+  [[nodiscard]] const Trace& shape() const { return shape_; }
+  [[nodiscard]] CostTable costs() const { return {costs_.get(), shape_.frames, shape_.boxes.size()}; }
+  // A complete Trace (a copy of the costs).
+  [[nodiscard]] Trace trace() const;
 
  private:
   struct Scratch;
@@ -58,7 +64,8 @@ class ModelTraceBuilder {
   void trace_ray(Vec3 eye, Vec3 dir, std::int64_t weight, Scratch& s) const;
 
   ModelTraceParams params_;
-  Trace trace_;
+  Trace shape_;
+  std::unique_ptr<float[]> costs_;
   std::vector<CameraPose> poses_;
   // Per axis: every reachable box's boundaries, ascending, between a -inf and a +inf sentinel (so that a walk
   // never needs a bounds check: the sentinels' t is +inf whichever way the ray goes).

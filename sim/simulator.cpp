@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "core/rng.hpp"
 #include "core/trace.hpp"
@@ -74,7 +76,7 @@ struct CostCache::Impl {
         auto e = std::make_unique<Model>();
         e->params = params;
         e->builder = std::make_unique<ModelTraceBuilder>(params);
-        e->index = std::make_unique<BoxIndex>(e->builder->trace());
+        e->index = std::make_unique<BoxIndex>(e->builder->shape());
         e->chunks = (e->builder->frames() + kChunkFrames - 1) / kChunkFrames;
         m = e.get();
         models.push_back(std::move(e));
@@ -238,7 +240,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
 
   // Costs: the model's trace (shared through the cache) or a recorded one.
   SplitLimits limits = config.policy.limits;
-  const Trace* trace = nullptr;
+  CostTable table;
   const BoxIndex* index = nullptr;
   const std::vector<CameraPose>* poses = nullptr;
   std::string source_name;
@@ -256,20 +258,20 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     mp.subsample = config.costs.subsample;
     mp.limits = limits;
     CostCache::Impl::Model& m = costs.model(mp);
-    trace = &m.builder->trace();
+    table = m.builder->costs();
     index = m.index.get();
     poses = &m.builder->poses();
     source_name = "model";
   } else {
     CostCache::Impl::Recorded& r = costs.recorded(config.costs.trace_path);
     check_trace_matches(r.trace, config, config.costs.trace_path);
-    trace = &r.trace;
+    table = cost_table(r.trace);
     index = r.index.get();
     poses = &r.poses;
     source_name = "trace " + config.costs.trace_path;
     limits.max_depth = std::min(limits.max_depth, r.trace.header.max_depth);
   }
-  TraceCostSource source(*trace, *index, source_name);
+  TraceCostSource source(table, *index, source_name);
 
   // Effects.
   FrameEngine engine(engine_params(config));
@@ -289,7 +291,8 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   ScheduleWorkspace workspace;
   Schedule sched;
   std::vector<double> cost, estimate;
-  std::vector<std::int32_t> order, device_fill, upload_brick;  // upload_brick[u]: the brick of plan.uploads[u]
+  std::vector<std::pair<std::uint64_t, std::int32_t>> order;  // (render order key, job)
+  std::vector<std::int32_t> device_fill, upload_brick;        // upload_brick[u]: the brick of plan.uploads[u]
   FramePlan plan;
   plan.device_offset.resize(device_count + 1);
 
@@ -309,44 +312,51 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     const std::span<const Job> jobs = forest.leaves();
     const std::size_t n = jobs.size();
 
+    // The order the scheduler gets the jobs in and each device renders its own in: by estimate descending (one
+    // integer key per job: the bits of a non-negative double order like the double, so 2^63 - 1 - bits orders it
+    // descending), ties by job; jobs that wait for an upload last (the top bit), so that the upload overlaps the
+    // device's other work. The greedy scheduler sorts by estimate itself; given them sorted, it sorts fast.
+    const auto unheld = [&](std::size_t j) { return holders[jobs[j].box.brick.index()].empty(); };
+    order.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto bits = std::bit_cast<std::uint64_t>(jobs[j].estimate);
+      const std::uint64_t upload_last = unheld(j) ? std::uint64_t{1} << 63 : 0;
+      order[j] = {upload_last | (std::uint64_t{0x7FFF'FFFF'FFFF'FFFF} - bits), static_cast<std::int32_t>(j)};
+    }
+    std::sort(order.begin(), order.end());
+
     set.clear();
-    for (const Job& j : jobs) set.add(j.estimate, holders[j.box.brick.index()], j.box.brick);
+    for (const auto& keyed : order) {
+      const Job& job = jobs[static_cast<std::size_t>(keyed.second)];
+      set.add(job.estimate, holders[job.box.brick.index()], job.box.brick);
+    }
     const auto sched_start = std::chrono::steady_clock::now();
     schedule(config.policy.scheduler, problem, set, workspace, sched);
     const auto sched_wall = std::chrono::steady_clock::now() - sched_start;
 
-    // True costs, and the order each device renders its jobs in: resident bricks first (a missing brick uploads
-    // meanwhile), then by estimate descending as the scheduler placed them, ties by job order.
+    // True costs; device d renders plan.jobs[device_offset[d] ..) in the order above.
     cost.resize(n);
     for (std::size_t j = 0; j < n; ++j) cost[j] = source.job_cost_ms(jobs[j].box);
-    order.resize(n);
-    for (std::size_t j = 0; j < n; ++j) order[j] = static_cast<std::int32_t>(j);
-    const auto unheld = [&](std::int32_t j) {
-      return holders[jobs[static_cast<std::size_t>(j)].box.brick.index()].empty();
-    };
-    std::stable_sort(order.begin(), order.end(), [&](std::int32_t x, std::int32_t y) {
-      if (unheld(x) != unheld(y)) return !unheld(x);
-      return jobs[static_cast<std::size_t>(x)].estimate > jobs[static_cast<std::size_t>(y)].estimate;
-    });
     std::fill(plan.device_offset.begin(), plan.device_offset.end(), 0);
-    for (std::size_t j = 0; j < n; ++j) ++plan.device_offset[sched.device_of_job[j].index() + 1];
+    for (std::size_t k = 0; k < n; ++k) ++plan.device_offset[sched.device_of_job[k].index() + 1];
     for (std::size_t d = 0; d < device_count; ++d) plan.device_offset[d + 1] += plan.device_offset[d];
     device_fill.assign(plan.device_offset.begin(), plan.device_offset.end() - 1);
     plan.jobs.resize(n);
     plan.uploads.clear();
-    for (const std::int32_t j : order) {
-      const auto ju = static_cast<std::size_t>(j);
-      const DeviceId d = sched.device_of_job[ju];
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto j = static_cast<std::size_t>(order[k].second);
+      const DeviceId d = sched.device_of_job[k];
       const double speed = speeds_on ? cluster.speeds[d.index()] : 1.0;
       FrameJob& fj = plan.jobs[static_cast<std::size_t>(device_fill[d.index()]++)];
-      fj.render = SimTime::from_ms(cost[ju] / speed);
-      fj.pixels = footprints ? screen_footprint(camera, to_world(job_voxels(grid, jobs[ju].box))).pixels() : 0;
+      fj.render = SimTime::from_ms(cost[j] / speed);
+      fj.pixels = footprints ? screen_footprint(camera, to_world(job_voxels(grid, jobs[j].box))).pixels() : 0;
       fj.upload = -1;
       if (unheld(j)) {
-        const BrickId b = jobs[ju].box.brick;
+        const BrickId b = jobs[j].box.brick;
         for (std::size_t u = 0; u < plan.uploads.size() && fj.upload < 0; ++u) {
-          if (plan.uploads[u].device == d.value() && upload_brick[u] == b.value())
+          if (plan.uploads[u].device == d.value() && upload_brick[u] == b.value()) {
             fj.upload = static_cast<std::int32_t>(u);
+          }
         }
         if (fj.upload < 0) {
           fj.upload = static_cast<std::int32_t>(plan.uploads.size());

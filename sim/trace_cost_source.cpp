@@ -35,9 +35,9 @@ BoxIndex::BoxIndex(const Trace& trace) {
       }
       if (box.depth() > 30) throw std::invalid_argument("trace: " + describe(box) + " is deeper than 30 levels");
       std::size_t l = first;
-      while (l < levels_.size() && levels_[l].level != box.level) ++l;
+      while (l < levels_.size() && levels_[l].level != level_key(box)) ++l;
       if (l == levels_.size()) {
-        levels_.push_back(LevelSlots{box.level, static_cast<std::int64_t>(slots_.size())});
+        levels_.push_back(LevelSlots{level_key(box), static_cast<std::int64_t>(slots_.size())});
         slots_.resize(slots_.size() + (std::size_t{1} << box.depth()), -1);
       }
       const std::int64_t slot = levels_[l].base + box.index[0] + (std::int64_t{box.index[1]} << box.level[0]) +
@@ -53,9 +53,10 @@ BoxIndex::BoxIndex(const Trace& trace) {
 std::int32_t BoxIndex::find(const JobBox& box) const {
   const std::size_t b = box.brick.index();
   if (box.brick.value() < 0 || b + 1 >= brick_levels_.size()) return -1;
+  const std::uint32_t key = level_key(box);
   for (auto l = static_cast<std::size_t>(brick_levels_[b]); l < static_cast<std::size_t>(brick_levels_[b + 1]); ++l) {
     const LevelSlots& ls = levels_[l];
-    if (ls.level != box.level) continue;
+    if (ls.level != key) continue;
     for (int a = 0; a < 3; ++a) {
       if ((box.index[a] >> box.level[a]) != 0) return -1;
     }
@@ -67,11 +68,11 @@ std::int32_t BoxIndex::find(const JobBox& box) const {
 }
 
 void TraceCostSource::begin_frame(FrameIndex frame, const Camera&) {
-  if (frame.value() < 0 || frame.value() >= trace_->frames) {
+  if (frame.value() < 0 || frame.value() >= table_.frames) {
     throw std::invalid_argument(name_ + ": frame " + std::to_string(frame.value()) + " is beyond the trace's " +
-                                std::to_string(trace_->frames) + " frames");
+                                std::to_string(table_.frames) + " frames");
   }
-  frame_costs_ = trace_->cost_ms.data() + frame.index() * trace_->boxes.size();
+  frame_costs_ = table_.costs + frame.index() * table_.boxes;
 }
 
 double TraceCostSource::job_cost_ms(const JobBox& job) {

@@ -13,6 +13,15 @@
 
 namespace brickyard {
 
+// Per-frame costs of a trace's boxes, frame-major: costs[frame · boxes + box]. A view: a recorded Trace's cost_ms, or
+// the analytic model's own storage (sim/model_trace.hpp).
+struct CostTable {
+  const float* costs{nullptr};
+  std::int32_t frames{0};
+  std::size_t boxes{0};
+};
+inline CostTable cost_table(const Trace& t) { return {t.cost_ms.data(), t.frames, t.boxes.size()}; }
+
 // "brick 5, levels (1,0,0), indices (1,0,0)": how errors name a job box.
 std::string describe(const JobBox& box);
 
@@ -26,9 +35,10 @@ class BoxIndex {
   [[nodiscard]] std::int32_t find(const JobBox& box) const;
 
  private:
+  static std::uint32_t level_key(const JobBox& b) { return b.level[0] | (b.level[1] << 8) | (b.level[2] << 16); }
   struct LevelSlots {
-    std::array<std::uint8_t, 3> level;
-    std::int64_t base;  // slots_[base + ix + (iy << lx) + (iz << (lx + ly))]
+    std::uint32_t level;  // level_key
+    std::int64_t base;    // slots_[base + ix + (iy << lx) + (iz << (lx + ly))]
   };
   std::vector<std::int32_t> brick_levels_;  // brick b's level vectors: levels_[brick_levels_[b] .. [b + 1])
   std::vector<LevelSlots> levels_;
@@ -37,9 +47,9 @@ class BoxIndex {
 
 class TraceCostSource final : public CostSource {
  public:
-  // Keeps references: trace and index must outlive the source. `name` is what name() reports.
-  TraceCostSource(const Trace& trace, const BoxIndex& index, std::string name)
-      : trace_(&trace), index_(&index), name_(std::move(name)) {}
+  // Keeps references: the table's storage and the index must outlive the source. `name` is what name() reports.
+  TraceCostSource(CostTable table, const BoxIndex& index, std::string name)
+      : table_(table), index_(&index), name_(std::move(name)) {}
   // Throws std::invalid_argument for a frame the trace does not have.
   void begin_frame(FrameIndex frame, const Camera& camera) override;
   // Throws std::invalid_argument naming the box when the trace does not have it.
@@ -47,7 +57,7 @@ class TraceCostSource final : public CostSource {
   [[nodiscard]] std::string_view name() const override { return name_; }
 
  private:
-  const Trace* trace_;
+  CostTable table_;
   const BoxIndex* index_;
   std::string name_;
   const float* frame_costs_{nullptr};

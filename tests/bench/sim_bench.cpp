@@ -7,6 +7,8 @@
 #include <thread>
 #include <vector>
 
+#include "core/rng.hpp"
+#include "sim/frame_engine.hpp"
 #include "sim/simulator.hpp"
 
 namespace brickyard {
@@ -90,6 +92,39 @@ void BM_SimEvents(benchmark::State& state) {
   state.counters["events_per_s"] = static_cast<double>(events) / loop_s;
 }
 BENCHMARK(BM_SimEvents)->Arg(20)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+// The engine alone on one frame of the BM_SimEvents scene's size: 64 devices, 4096 jobs of 0.1–2 ms with sub-images
+// of 1–40 thousand pixels, image transfer into device 0, compositing and timing broadcast on.
+void BM_FrameEngine(benchmark::State& state) {
+  const int devices = static_cast<int>(state.range(0));
+  const int jobs = static_cast<int>(state.range(1));
+  EngineParams e;
+  e.devices = devices;
+  e.image_transfer = true;
+  e.bytes_per_pixel = 16;
+  e.compositing = true;
+  e.ns_per_pixel_layer = 0.4;
+  e.timing_broadcast = true;
+  e.bytes_per_job = 16;
+  e.latency = SimTime::from_ns(50'000);
+  e.bytes_per_ns = 100.0 / 8;  // 100 Gb/s: the sub-images of 4096 jobs do not fit through 1 Gb/s in a frame
+  FramePlan plan;
+  Rng rng(1);
+  for (int d = 0; d < devices; ++d) {
+    plan.device_offset.push_back(static_cast<std::int32_t>(plan.jobs.size()));
+    for (int j = d; j < jobs; j += devices) {
+      plan.jobs.push_back(
+          FrameJob{SimTime::from_ms(rng.uniform(0.1, 2.0)), static_cast<std::int64_t>(rng.uniform(1000, 40000)), -1});
+    }
+  }
+  plan.device_offset.push_back(static_cast<std::int32_t>(plan.jobs.size()));
+  FrameEngine engine(e);
+  std::int64_t events = 0;
+  for (auto _ : state) events += engine.run(plan).events;
+  state.counters["events_per_frame"] = static_cast<double>(events) / static_cast<double>(state.iterations());
+  state.counters["events_per_s"] = benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FrameEngine)->Args({64, 4096})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace brickyard

@@ -66,6 +66,63 @@ TEST(EventQueue, AnEventScheduledInThePastIsAnError) {
   EXPECT_NO_THROW(q.push(SimTime::from_ns(100), EventKind::job_done));
 }
 
+TEST(EventQueue, TheThreeLanesTogetherPopByTimeThenInsertionOrder) {
+  // The same events through the heap, the in-order FIFO and the timer slots pop exactly as through the heap alone.
+  EventQueue mixed, plain;
+  mixed.reset(4);
+  Rng rng(7);
+  std::int64_t fifo_time = 0;
+  for (std::int32_t i = 0; i < 3000; ++i) {
+    const auto lane = rng.below(3);
+    std::int64_t t = 0;
+    if (lane == 0) {
+      t = static_cast<std::int64_t>(rng.below(40));
+      mixed.push(SimTime::from_ns(t), EventKind::job_done, i);
+    } else if (lane == 1) {
+      fifo_time += static_cast<std::int64_t>(rng.below(2));  // many equal times
+      t = fifo_time / 75;
+      mixed.push_in_order(SimTime::from_ns(t), EventKind::arrival, i);
+    } else {
+      continue;  // timers below: one pending per slot
+    }
+    plain.push(SimTime::from_ns(t), EventKind::job_done, i);
+  }
+  for (std::int32_t slot = 0; slot < 4; ++slot) {
+    mixed.set_timer(slot, SimTime::from_ns(100 + slot), EventKind::link_done, 9000 + slot);
+    mixed.set_timer(slot, SimTime::from_ns(10 - slot), EventKind::link_done, 8000 + slot);  // replaces the first
+    plain.push(SimTime::from_ns(10 - slot), EventKind::link_done, 8000 + slot);
+  }
+  EXPECT_EQ(mixed.size(), plain.size());
+  while (!plain.empty()) {
+    ASSERT_FALSE(mixed.empty());
+    const Event want = plain.pop();
+    const Event got = mixed.pop();
+    ASSERT_EQ(got.a, want.a);
+    ASSERT_EQ(got.time, want.time);
+  }
+  EXPECT_TRUE(mixed.empty());
+}
+
+TEST(EventQueue, ACancelledTimerNeverPops) {
+  EventQueue q;
+  q.reset(3);
+  q.set_timer(0, SimTime::from_ns(5), EventKind::job_done, 0);
+  q.set_timer(1, SimTime::from_ns(3), EventKind::job_done, 1);
+  q.set_timer(2, SimTime::from_ns(4), EventKind::job_done, 2);
+  q.cancel_timer(1);
+  q.cancel_timer(1);  // nothing pending: no effect
+  EXPECT_EQ(q.pop().a, 2);
+  EXPECT_EQ(q.pop().a, 0);
+  EXPECT_TRUE(q.empty());
+}
+
+TEST(EventQueue, AnInOrderEventBeforeThePreviousOneIsAnError) {
+  EventQueue q;
+  q.push_in_order(SimTime::from_ns(10), EventKind::arrival);
+  EXPECT_THROW(q.push_in_order(SimTime::from_ns(9), EventKind::arrival), std::invalid_argument);
+  EXPECT_NO_THROW(q.push_in_order(SimTime::from_ns(10), EventKind::arrival));
+}
+
 TEST(EventQueue, ResetEmptiesTheQueueAndRewindsTheClock) {
   EventQueue q;
   q.push(SimTime::from_ns(5), EventKind::job_done, 1);

@@ -86,7 +86,7 @@ TEST(FrameEngine, ProcessorSharingRecomputesFinishTimesWhenATransferStartsAndEnd
   FrameEngine engine(with_images(gigabit(3)));
   const FrameOutcome& o = engine.run(plan_of({{}, {{10, kMegabytePixels}}, {{14, kMegabytePixels}}}));
   EXPECT_EQ(o.end.ns(), 26 * kMs);
-  EXPECT_EQ(o.events, 2 + 2 + 2);  // two jobs, two last bytes, two arrivals (a superseded finish is not counted)
+  EXPECT_EQ(o.events, 2 + 2 + 2);  // two jobs, two last bytes, two arrivals
 }
 
 TEST(FrameEngine, SendingOverlapsTheNextJobsRender) {

@@ -67,7 +67,7 @@ TEST(ModelTrace, CostIsAlphaSamplesPlusBetaRaysPlusGamma) {
 TEST(ModelTrace, HoldsEveryReachableBoxOfEveryBrickRootFirst) {
   const ModelTraceParams p = small_params(2, {1, 0, 0});
   const ModelTraceBuilder builder(p);
-  const Trace& t = builder.trace();
+  const Trace& t = builder.shape();
   const BrickGrid grid(p.volume, p.brick_size);
   ASSERT_EQ(t.brick_offset.size(), static_cast<std::size_t>(grid.brick_count()) + 1);
   for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
