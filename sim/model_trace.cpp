@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -9,11 +10,28 @@
 
 #include "sim/trace_cost_source.hpp"
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace brickyard {
 
 namespace {
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+
+// Room for n costs, not zero-filled (every frame is written before it is read), in 2 MiB pages where Linux offers
+// them: the Table 1 trace is about 100 MB, and faulting it in 4 KiB pages took 40% of building it (on the 2-core VM).
+std::unique_ptr<float[], ModelTraceBuilder::Free> allocate_costs(std::size_t n) {
+  const std::size_t bytes = std::max<std::size_t>(1, (n * sizeof(float) + kHugePage - 1) / kHugePage) * kHugePage;
+  void* memory = std::aligned_alloc(kHugePage, bytes);
+  if (memory == nullptr) throw std::bad_alloc();
+#if defined(__linux__)
+  madvise(memory, bytes, MADV_HUGEPAGE);  // a hint: without it the pages are only smaller
+#endif
+  return std::unique_ptr<float[], ModelTraceBuilder::Free>(static_cast<float*>(memory));
+}
 
 // Blocks of s pixels along an image axis of n pixels, as trace_box takes them: block i covers [s·i, min(s·i+s, n))
 // and is represented by the ray through its centre.
@@ -87,7 +105,7 @@ ModelTraceBuilder::ModelTraceBuilder(const ModelTraceParams& params) : params_(p
     shape_.brick_offset.push_back(static_cast<std::int32_t>(shape_.boxes.size()));
   }
   shape_.frames = static_cast<std::int32_t>(poses_.size());
-  costs_.reset(new float[shape_.boxes.size() * poses_.size()]);  // default-initialised: no zero-fill
+  costs_ = allocate_costs(shape_.boxes.size() * poses_.size());
 
   std::vector<VoxelBox> voxels;
   voxels.reserve(shape_.boxes.size());

@@ -11,6 +11,7 @@
 // its cells; its rays are the entries into its cells minus the crossings between two of its cells (a ray meets a
 // box in one interval, so it enters it exactly once). Sums over boxes come from 3D prefix sums of integer counts.
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <vector>
 
@@ -41,9 +42,13 @@ bool same_model(const ModelTraceParams& a, const ModelTraceParams& b);
 
 // Builds a model trace frame range by frame range, so that several threads can fill one trace: compute_frames on
 // disjoint ranges may run concurrently. The header, boxes and camera path are set by the constructor; the costs live
-// in storage of the builder's own (never zero-filled: every frame is written once, so nothing reads it before).
+// in storage of the builder's own.
 class ModelTraceBuilder {
  public:
+  struct Free {
+    void operator()(float* p) const { std::free(p); }
+  };
+
   // Throws std::invalid_argument for parameters the model cannot use (see validate_config) or a camera path whose
   // volume is not the scene's.
   explicit ModelTraceBuilder(const ModelTraceParams& params);
@@ -65,7 +70,7 @@ class ModelTraceBuilder {
 
   ModelTraceParams params_;
   Trace shape_;
-  std::unique_ptr<float[]> costs_;
+  std::unique_ptr<float[], Free> costs_;
   std::vector<CameraPose> poses_;
   // Per axis: every reachable box's boundaries, ascending, between a -inf and a +inf sentinel (so that a walk
   // never needs a bounds check: the sentinels' t is +inf whichever way the ray goes).
