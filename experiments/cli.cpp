@@ -18,6 +18,8 @@ bool parse_command_line(const CommandSpec& spec, po::options_description& option
   try {
     po::command_line_parser parser(argc, argv);
     parser.options(options);
+    // No abbreviated options: --volum must not silently mean --volume in a script.
+    parser.style(po::command_line_style::default_style & ~po::command_line_style::allow_guessing);
     if (positional != nullptr) parser.positional(*positional);
     po::store(parser.run(), vm);
     if (vm.count("help") != 0) {

@@ -15,7 +15,8 @@
 namespace brickyard {
 namespace {
 
-using nlohmann::json;
+// Ordered, so that a sweep written here crosses in the order written.
+using json = nlohmann::ordered_json;
 using testing::CommandResult;
 using testing::lines_of;
 using testing::read_file;
@@ -205,7 +206,7 @@ TEST(Run, SigintKeepsThePointsFinishedSoFarAndExits130) {
   TempDir dir;
   json e = tiny_experiment();
   // Point 0 has 3 frames, point 1 has so many that it is still running when the signal comes.
-  e["sweep"] = {{"camera.frames", {3, 50000}}, {"seed", {1, 2}}};
+  e["sweep"] = {{"seed", {1, 2}}, {"camera.frames", {3, 50000}}};
   const std::string out = (dir.path() / "result").string();
   const std::string file = dir.write("exp.json", e.dump());
   const CommandResult r =
@@ -217,7 +218,7 @@ TEST(Run, SigintKeepsThePointsFinishedSoFarAndExits130) {
   EXPECT_EQ(r.exit_code, 130) << r.err;
   const json summary = json::parse(read_file(out + "/summary.json"));
   EXPECT_EQ(summary["interrupted"], true);
-  ASSERT_EQ(summary["points"].size(), 1u);
+  ASSERT_EQ(summary["points"].size(), 1u) << summary.dump();
   EXPECT_EQ(summary["points"][0]["index"], 0);
   EXPECT_EQ(summary["points"][0]["metrics"]["frames"], 3);
   EXPECT_EQ(lines_of(read_file(out + "/frames.csv")).size(), 1u + 3);
@@ -277,7 +278,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadExperiment{"SpeedsOfTheWrongLength", R"({"cluster": {"speeds": [1, 2, 3]}, "effects": ["device_speeds"]})",
                       "/cluster/speeds: expected no speeds or 2 (one per device), got 3 (at point 0: "
                       "cluster.devices=2)"}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<BadExperiment>& p) { return std::string(p.param.name); });
 
 TEST(Run, AMissingTraceFileNamesTheKeyAndThePathResolvedAgainstTheExperiment) {
   TempDir dir;
