@@ -137,10 +137,12 @@ int cmd_run(int argc, char** argv) {
   run.stop_requested = [&] { return sigint.interrupted(); };
   run.on_progress = [&](std::int64_t done, std::int64_t total) { bar.update(done, total); };
   std::size_t finished = 0;
+  const std::size_t mine = mpi ? points_of_rank(points.size(), mpi->rank(), mpi->size()).size() : points.size();
+  const std::string rank_note = mpi ? " on rank " + std::to_string(mpi->rank()) : "";
   run.on_point_done = [&](std::size_t i, const RunResult& r) {
     ++finished;
     if (tty) return;
-    std::cerr << "point " << i << " done (" << finished << "/" << points.size()
+    std::cerr << "point " << i << " done (" << finished << "/" << mine << rank_note
               << "): " << params_line(points[i].params) << ": max render " << fixed(r.metrics.mean_max_render_ms, 2)
               << " ms, frame " << fixed(r.metrics.mean_frame_ms, 2) << " ms, " << fixed(r.metrics.sim_wall_s, 3) << " s"
               << std::endl;
