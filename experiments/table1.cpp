@@ -85,7 +85,7 @@ Json compare_table1(const std::vector<Point>& points, const std::vector<PointRes
 void print_table1(const Json& comparison, std::ostream& out) {
   const auto& paper = table1_paper();
   TextTable table(
-      {"Table 1 (ms)", "ours 8", "paper 8", "ours 4", "paper 4", "ratio 8", "paper 8", "ratio 4", "paper 4"});
+      {"variant", "ours 8", "paper 8", "ours 4", "paper 4", "ours/Std 8", "paper/Std 8", "ours/Std 4", "paper/Std 4"});
   for (const auto& entry : paper) {
     std::array<double, 2> ms{kNaN, kNaN}, paper_ms{kNaN, kNaN}, ratio{kNaN, kNaN}, paper_ratio{kNaN, kNaN};
     bool any = false;
@@ -102,8 +102,8 @@ void print_table1(const Json& comparison, std::ostream& out) {
     table.add_row({entry.paper_name, fixed(ms[0], 1), fixed(paper_ms[0], 1), fixed(ms[1], 1), fixed(paper_ms[1], 1),
                    fixed(ratio[0], 3), fixed(paper_ratio[0], 3), fixed(ratio[1], 3), fixed(paper_ratio[1], 3)});
   }
-  out << "Mean over the camera path of the per-frame maximum device render time, ours beside the paper's, in ms and\n"
-         "as ratios to Standard at the same device count (8 or 4 devices):\n";
+  out << "Table 1: mean over the camera path of the per-frame maximum device render time at 8 and 4 devices, ours\n"
+         "beside the paper's (GTX 285), in ms and as the ratio to Standard at the same device count:\n";
   table.print(out);
   const double error = number_of(comparison["mean_relative_error_of_ratios"]);
   out << "mean relative error of our ratios against the paper's: "
