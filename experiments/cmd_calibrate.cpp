@@ -24,14 +24,13 @@ Json coefficients_json(const CostCoefficients& c) {
 
 int cmd_calibrate(int argc, char** argv) {
   po::options_description options("options");
-  options.add_options()
-      ("trace", po::value<std::string>()->required(), "the trace to fit")
-      ("frames", po::value<std::int64_t>()->default_value(300), "fit on the first N frames")
-      ("heldout", po::value<std::int64_t>()->default_value(300), "report the error on the next M frames too")
-      ("subsample", po::value<std::int64_t>()->default_value(8),
-       "the model traces one ray per S x S pixels (the simulator's default is 8)")
-      ("out", po::value<std::string>(), "also write the result as JSON to this file")
-      ("json", "print the result as one JSON document on stdout");
+  options.add_options()("trace", po::value<std::string>()->required(), "the trace to fit")(
+      "frames", po::value<std::int64_t>()->default_value(300), "fit on the first N frames")(
+      "heldout", po::value<std::int64_t>()->default_value(300), "report the error on the next M frames too")(
+      "subsample", po::value<std::int64_t>()->default_value(8),
+      "the model traces one ray per S x S pixels (the simulator's default is 8)")(
+      "out", po::value<std::string>(), "also write the result as JSON to this file")(
+      "json", "print the result as one JSON document on stdout");
   const CommandSpec spec{"calibrate", "--trace FILE [--frames N] [--heldout M] [--subsample S] [--out FILE] [--json]",
                          "Fits cost = alpha*samples + beta*rays + gamma (core's analytic model) to every (frame, box) "
                          "pair of the first N frames of a trace by least squares on the relative error, with "
@@ -54,16 +53,24 @@ int cmd_calibrate(int argc, char** argv) {
 
   std::fprintf(stderr, "brickyard calibrate: %s (%s, %d frames x %zu boxes)\n", path.c_str(), trace.header.gpu.c_str(),
                trace.frames, trace.boxes.size());
-  std::fprintf(stderr, "  fit on frames [0, %d), subsample %d: relative LS  alpha %.4e ms/sample  beta %.4e ms/ray  "
-               "gamma %.4e ms/job\n", frames, subsample, c.relative.alpha, c.relative.beta, c.relative.gamma);
-  std::fprintf(stderr, "    per-job relative error: fit median %.1f%% p95 %.1f%%; held-out [%d, %d) median %.1f%% "
-               "p95 %.1f%%\n", 100 * c.fit_error.median, 100 * c.fit_error.p95, frames, frames + heldout,
-               100 * c.heldout_error.median, 100 * c.heldout_error.p95);
-  std::fprintf(stderr, "  absolute LS  alpha %.4e  beta %.4e  gamma %.4e; per-job relative error fit median %.1f%% "
-               "p95 %.1f%%\n", c.absolute.alpha, c.absolute.beta, c.absolute.gamma, 100 * c.absolute_fit_error.median,
+  std::fprintf(stderr,
+               "  fit on frames [0, %d), subsample %d: relative LS  alpha %.4e ms/sample  beta %.4e ms/ray  "
+               "gamma %.4e ms/job\n",
+               frames, subsample, c.relative.alpha, c.relative.beta, c.relative.gamma);
+  std::fprintf(stderr,
+               "    per-job relative error: fit median %.1f%% p95 %.1f%%; held-out [%d, %d) median %.1f%% "
+               "p95 %.1f%%\n",
+               100 * c.fit_error.median, 100 * c.fit_error.p95, frames, frames + heldout, 100 * c.heldout_error.median,
+               100 * c.heldout_error.p95);
+  std::fprintf(stderr,
+               "  absolute LS  alpha %.4e  beta %.4e  gamma %.4e; per-job relative error fit median %.1f%% "
+               "p95 %.1f%%\n",
+               c.absolute.alpha, c.absolute.beta, c.absolute.gamma, 100 * c.absolute_fit_error.median,
                100 * c.absolute_fit_error.p95);
-  std::fprintf(stderr, "  previous frame as the estimate: per job median %.2f%% p95 %.2f%%; frame total median "
-               "%.2f%% p95 %.2f%%\n", 100 * p.per_job.median, 100 * p.per_job.p95, 100 * p.per_frame_total.median,
+  std::fprintf(stderr,
+               "  previous frame as the estimate: per job median %.2f%% p95 %.2f%%; frame total median "
+               "%.2f%% p95 %.2f%%\n",
+               100 * p.per_job.median, 100 * p.per_job.p95, 100 * p.per_frame_total.median,
                100 * p.per_frame_total.p95);
   const Json result{{"trace", path},
                     {"gpu", trace.header.gpu},

@@ -11,7 +11,7 @@ namespace brickyard {
 
 int cmd_camera_path(int argc, char** argv) {
   const CameraPathParams defaults;
-  po::options_description options("options");
+  po::options_description options("options", 120, 60);
   // One option per line reads better than what the formatter makes of the chain.
   // clang-format off
   options.add_options()

@@ -37,7 +37,7 @@ DistributionVariant variant_option(const std::string& name) {
 }  // namespace
 
 int cmd_distribute(int argc, char** argv) {
-  po::options_description options("options");
+  po::options_description options("options", 120, 60);
   // One option per line reads better than what the formatter makes of the chain.
   // clang-format off
   options.add_options()

@@ -82,11 +82,11 @@ void print_summary_table(const RunRecord& record, std::ostream& out) {
 }  // namespace
 
 int cmd_run(int argc, char** argv) {
-  po::options_description options("options");
+  po::options_description options("options", 120, 60);
   // One option per line reads better than what the formatter makes of the chain.
   // clang-format off
   options.add_options()
-      ("file", po::value<std::string>()->required(), "the experiment file (JSON; keys in experiments/README.md)")
+      ("file", po::value<std::string>(), "the experiment file (JSON; keys in experiments/README.md)")
       ("set", po::value<std::vector<std::string>>()->composing(),
        "KEY=VALUE[,VALUE...]: override a key, or sweep it when given several values (repeatable)")
       ("frames", po::value<std::int64_t>(), "shorthand for --set camera.frames=N")
@@ -105,6 +105,7 @@ int cmd_run(int argc, char** argv) {
   po::variables_map vm;
   if (!parse_command_line(spec, options, &positional, argc, argv, vm)) return 0;
 
+  if (vm.count("file") == 0) throw InputError("brickyard run: expected an experiment FILE (see brickyard run --help)");
   Experiment experiment = load_experiment(vm["file"].as<std::string>());
   if (vm.count("set") != 0) {
     for (const auto& text : vm["set"].as<std::vector<std::string>>()) apply_set(experiment, parse_set_option(text));

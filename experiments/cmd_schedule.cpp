@@ -68,7 +68,7 @@ ScheduleInput read_jobs(const Json& doc, const JsonWhere& where, bool upload_all
 }  // namespace
 
 int cmd_schedule(int argc, char** argv) {
-  po::options_description options("options");
+  po::options_description options("options", 120, 60);
   // One option per line reads better than what the formatter makes of the chain.
   // clang-format off
   options.add_options()

@@ -17,15 +17,14 @@ int cmd_trace(int argc, char** argv) {
   po::options_description options("options");
   add_gpu_scene_options(options);
   const SplitLimits limits;
-  options.add_options()
-      ("out", po::value<std::string>()->required(), "the trace file to write")
-      ("force", "overwrite an existing --out")
-      ("max-depth", po::value<std::int64_t>()->default_value(3), "K: time every box reachable within K splits")
-      ("min-edge", po::value<std::int64_t>()->default_value(limits.min_edge),
-       "a box is split only if both halves keep at least this many voxels on the split axis")
-      ("warmup", po::value<std::int64_t>()->default_value(3), "untimed renders of frame 0 before timing")
-      ("encoding", po::value<std::string>()->default_value("float16"), "cost encoding: float16 or float32")
-      ("json", "print a summary as one JSON document on stdout");
+  options.add_options()("out", po::value<std::string>()->required(), "the trace file to write")(
+      "force", "overwrite an existing --out")("max-depth", po::value<std::int64_t>()->default_value(3),
+                                              "K: time every box reachable within K splits")(
+      "min-edge", po::value<std::int64_t>()->default_value(limits.min_edge),
+      "a box is split only if both halves keep at least this many voxels on the split axis")(
+      "warmup", po::value<std::int64_t>()->default_value(3), "untimed renders of frame 0 before timing")(
+      "encoding", po::value<std::string>()->default_value("float16"), "cost encoding: float16 or float32")(
+      "json", "print a summary as one JSON document on stdout");
   const CommandSpec spec{"trace", "--out FILE [--frames N] [--brick-size S] [--max-depth K] [scene options]",
                          "Walks the camera path of Sec. 6 and, in every frame, times every job box the split rule can "
                          "produce within K levels (all tie orders, the whole bricks included) with CUDA events "
@@ -57,8 +56,9 @@ int cmd_trace(int argc, char** argv) {
   std::snprintf(renderer, sizeof renderer,
                 "%s; voxels %s; ert %g; unroll %d; jobs timed round robin over bricks, one CUDA event between "
                 "consecutive jobs, batch held until queued; warm-up %d renders of frame 0",
-                scene.use_gpu ? "cuda raycaster" : "cpu reference", std::string(gpu::to_string(scene.voxel_type)).c_str(),
-                scene.render.ert_opacity, scene.unroll, params.warmup_frames);
+                scene.use_gpu ? "cuda raycaster" : "cpu reference",
+                std::string(gpu::to_string(scene.voxel_type)).c_str(), scene.render.ert_opacity, scene.unroll,
+                params.warmup_frames);
   h.renderer = renderer;
   h.volume = scene.volume;
   h.voxel_bytes = gpu::voxel_bytes(scene.voxel_type);

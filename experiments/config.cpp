@@ -505,7 +505,8 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
 
 std::string params_text(const Json& params) {
   std::vector<std::string> parts;
-  for (const auto& [k, v] : params.items()) parts.push_back(k + "=" + describe(v));
+  for (const auto& [k, v] : params.items())
+    parts.push_back(k + "=" + (v.is_string() ? v.get<std::string>() : describe(v)));
   return join(parts);
 }
 

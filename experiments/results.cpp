@@ -70,6 +70,7 @@ Json summary_json(const RunRecord& record) {
     point["seed"] = p.config.seed;
     point["camera_seed"] = p.config.camera.seed;
     point["r_ms"] = p.config.policy.r_ms;
+    if (!r.reproducible) point["reproducible"] = false;  // a measured wall time entered the results
     points.push_back(std::move(point));
   }
   summary["points"] = std::move(points);
