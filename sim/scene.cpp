@@ -143,6 +143,11 @@ void validate_config(const SimConfig& c) {
   require(p.limits.min_edge >= 1, "policy.min_edge", ">= 1", std::to_string(p.limits.min_edge));
 
   require(c.camera.frames >= 1, "camera.frames", ">= 1", std::to_string(c.camera.frames));
+  require(c.camera.candidates >= 1, "camera.candidates", ">= 1", std::to_string(c.camera.candidates));
+  // The eye must fit outside the volume: farther than half the diagonal from its centre.
+  require(std::isfinite(c.camera.max_distance) && c.camera.max_distance > 0.5, "camera.max_distance", "> 0.5",
+          num(c.camera.max_distance));
+  require_positive(c.camera.max_step, "camera.max_step");
 
   const CostParams& k = c.costs;
   require(k.source != CostSourceKind::trace || !k.trace_path.empty(), "costs.trace",

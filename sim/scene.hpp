@@ -115,8 +115,9 @@ struct EffectsParams {
 //                            synchronous read-back; the cost that makes splitting worth something (Sec. 5.1's r).
 //   costs.subsample = 32     measured against subsample 1 on frames 0, 1000, …, 4000 of the path: whole-brick costs
 //                            within 0.2% (median; 95th percentile 0.7%), boxes 4–6 levels deep within 1.1% (95th
-//                            percentile 4.5%); the 12 Table 1 metrics move by at most 0.2% from subsample 8 to 32;
-//                            it keeps the model's precomputation for 5000 frames well under a second.
+//                            percentile 4.5%); the 12 Table 1 metrics move by at most 0.2% from subsample 8 to 32
+//                            (1000 frames). Precomputing 5000 frames takes 0.5–0.9 s on the 2-core machine, against
+//                            2.7 s at subsample 16 and 7.4 s at 8.
 struct SimConfig {
   SceneParams scene;
   ClusterParams cluster;

@@ -279,8 +279,10 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   ScheduleProblem problem;
   problem.devices = devices;
   if (speeds_on) problem.speeds = cluster.speeds;
-  if (effects.brick_upload)
+  if (effects.brick_upload) {
+    // One constant for every missing brick: C plus the transfer of the largest of them (edge bricks are smaller).
     problem.upload_cost = effects.brick_upload->constant_ms + transfer_ms(unheld_bytes, cluster.network);
+  }
   Rng noise = Rng::stream(config.seed, kNoiseStream);
   const bool footprints = effects.image_transfer || effects.compositing;
   result.reproducible = !(effects.scheduler_time && effects.scheduler_time->measured);
@@ -295,6 +297,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   std::vector<std::int32_t> device_fill, upload_brick;        // upload_brick[u]: the brick of plan.uploads[u]
   FramePlan plan;
   plan.device_offset.resize(device_count + 1);
+  if (options.keep_frames) result.frames.reserve(static_cast<std::size_t>(config.camera.frames));
 
   result.metrics.setup_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::int64_t sum_max_ns = 0, sum_min_ns = 0, sum_frame_ns = 0, sum_jobs = 0;

@@ -404,6 +404,8 @@ INSTANTIATE_TEST_SUITE_P(
                     BadConfig{"policy.r_ms", [](SimConfig& c) { c.policy.r_ms = -1; }},
                     BadConfig{"policy.min_edge", [](SimConfig& c) { c.policy.limits.min_edge = 0; }},
                     BadConfig{"camera.frames", [](SimConfig& c) { c.camera.frames = 0; }},
+                    BadConfig{"camera.max_distance", [](SimConfig& c) { c.camera.max_distance = 0.5; }},
+                    BadConfig{"camera.max_step", [](SimConfig& c) { c.camera.max_step = 0; }},
                     BadConfig{"costs.subsample", [](SimConfig& c) { c.costs.subsample = 0; }},
                     BadConfig{"costs.alpha", [](SimConfig& c) { c.costs.coefficients.alpha = -1; }},
                     BadConfig{"costs.trace", [](SimConfig& c) { c.costs.source = CostSourceKind::trace; }},
