@@ -82,11 +82,11 @@ void print_summary_table(const RunRecord& record, std::ostream& out) {
 }  // namespace
 
 int cmd_run(int argc, char** argv) {
-  po::options_description options("options");
+  po::options_description options("options", 120, 60);
   // One option per line reads better than what the formatter makes of the chain.
   // clang-format off
   options.add_options()
-      ("file", po::value<std::string>()->required(), "the experiment file (JSON; keys in experiments/README.md)")
+      ("file", po::value<std::string>(), "the experiment file (JSON; keys in experiments/README.md)")
       ("set", po::value<std::vector<std::string>>()->composing(),
        "KEY=VALUE[,VALUE...]: override a key, or sweep it when given several values (repeatable)")
       ("frames", po::value<std::int64_t>(), "shorthand for --set camera.frames=N")
@@ -105,6 +105,7 @@ int cmd_run(int argc, char** argv) {
   po::variables_map vm;
   if (!parse_command_line(spec, options, &positional, argc, argv, vm)) return 0;
 
+  if (vm.count("file") == 0) throw InputError("brickyard run: expected an experiment FILE (see brickyard run --help)");
   Experiment experiment = load_experiment(vm["file"].as<std::string>());
   if (vm.count("set") != 0) {
     for (const auto& text : vm["set"].as<std::vector<std::string>>()) apply_set(experiment, parse_set_option(text));
@@ -137,10 +138,12 @@ int cmd_run(int argc, char** argv) {
   run.stop_requested = [&] { return sigint.interrupted(); };
   run.on_progress = [&](std::int64_t done, std::int64_t total) { bar.update(done, total); };
   std::size_t finished = 0;
+  const std::size_t mine = mpi ? points_of_rank(points.size(), mpi->rank(), mpi->size()).size() : points.size();
+  const std::string rank_note = mpi ? " on rank " + std::to_string(mpi->rank()) : "";
   run.on_point_done = [&](std::size_t i, const RunResult& r) {
     ++finished;
     if (tty) return;
-    std::cerr << "point " << i << " done (" << finished << "/" << points.size()
+    std::cerr << "point " << i << " done (" << finished << "/" << mine << rank_note
               << "): " << params_line(points[i].params) << ": max render " << fixed(r.metrics.mean_max_render_ms, 2)
               << " ms, frame " << fixed(r.metrics.mean_frame_ms, 2) << " ms, " << fixed(r.metrics.sim_wall_s, 3) << " s"
               << std::endl;

@@ -60,8 +60,9 @@ int cmd_trace(int argc, char** argv) {
   std::snprintf(renderer, sizeof renderer,
                 "%s; voxels %s; ert %g; unroll %d; jobs timed round robin over bricks, one CUDA event between "
                 "consecutive jobs, batch held until queued; warm-up %d renders of frame 0",
-                scene.use_gpu ? "cuda raycaster" : "cpu reference", std::string(gpu::to_string(scene.voxel_type)).c_str(),
-                scene.render.ert_opacity, scene.unroll, params.warmup_frames);
+                scene.use_gpu ? "cuda raycaster" : "cpu reference",
+                std::string(gpu::to_string(scene.voxel_type)).c_str(), scene.render.ert_opacity, scene.unroll,
+                params.warmup_frames);
   h.renderer = renderer;
   h.volume = scene.volume;
   h.voxel_bytes = gpu::voxel_bytes(scene.voxel_type);
