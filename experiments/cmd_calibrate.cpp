@@ -24,13 +24,16 @@ Json coefficients_json(const CostCoefficients& c) {
 
 int cmd_calibrate(int argc, char** argv) {
   po::options_description options("options");
-  options.add_options()("trace", po::value<std::string>()->required(), "the trace to fit")(
-      "frames", po::value<std::int64_t>()->default_value(300), "fit on the first N frames")(
-      "heldout", po::value<std::int64_t>()->default_value(300), "report the error on the next M frames too")(
-      "subsample", po::value<std::int64_t>()->default_value(8),
-      "the model traces one ray per S x S pixels (the simulator's default is 8)")(
-      "out", po::value<std::string>(), "also write the result as JSON to this file")(
-      "json", "print the result as one JSON document on stdout");
+  // clang-format off
+  options.add_options()
+      ("trace", po::value<std::string>()->required(), "the trace to fit")
+      ("frames", po::value<std::int64_t>()->default_value(300), "fit on the first N frames")
+      ("heldout", po::value<std::int64_t>()->default_value(300), "report the error on the next M frames too")
+      ("subsample", po::value<std::int64_t>()->default_value(8),
+       "the model traces one ray per S x S pixels (the simulator's default is 8)")
+      ("out", po::value<std::string>(), "also write the result as JSON to this file")
+      ("json", "print the result as one JSON document on stdout");
+  // clang-format on
   const CommandSpec spec{"calibrate", "--trace FILE [--frames N] [--heldout M] [--subsample S] [--out FILE] [--json]",
                          "Fits cost = alpha*samples + beta*rays + gamma (core's analytic model) to every (frame, box) "
                          "pair of the first N frames of a trace by least squares on the relative error, with "

@@ -28,12 +28,15 @@ Vec3 parse_point(const std::string& text, const std::string& option) {
 int cmd_render_frame(int argc, char** argv) {
   po::options_description options("options");
   add_gpu_scene_options(options);
-  options.add_options()("out", po::value<std::string>()->required(), "the PNG file to write")(
-      "frame", po::value<std::int64_t>()->default_value(0), "render this frame of the camera path")(
-      "eye", po::value<std::string>(), "x,y,z: the camera position instead of the path's (needs --focus)")(
-      "focus", po::value<std::string>(), "x,y,z: the point looked at")(
-      "background", po::value<std::string>()->default_value("0,0,0"), "r,g,b in [0, 1] behind the volume")(
-      "json", "print a summary as one JSON document on stdout");
+  // clang-format off
+  options.add_options()
+      ("out", po::value<std::string>()->required(), "the PNG file to write")
+      ("frame", po::value<std::int64_t>()->default_value(0), "render this frame of the camera path")
+      ("eye", po::value<std::string>(), "x,y,z: the camera position instead of the path's (needs --focus)")
+      ("focus", po::value<std::string>(), "x,y,z: the point looked at")
+      ("background", po::value<std::string>()->default_value("0,0,0"), "r,g,b in [0, 1] behind the volume")
+      ("json", "print a summary as one JSON document on stdout");
+  // clang-format on
   const CommandSpec spec{"render-frame", "--out FILE.png [--frame N | --eye X,Y,Z --focus X,Y,Z] [scene options]",
                          "Renders every brick as one job, composites the sub-images in visibility order and writes "
                          "a PNG: on the GPU when there is one, else with the CPU reference raycaster."};

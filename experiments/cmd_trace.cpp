@@ -17,6 +17,7 @@ int cmd_trace(int argc, char** argv) {
   po::options_description options("options");
   add_gpu_scene_options(options);
   const SplitLimits limits;
+  // clang-format off
   options.add_options()
       ("out", po::value<std::string>()->required(), "the trace file to write")
       ("force", "overwrite an existing --out")
@@ -28,6 +29,7 @@ int cmd_trace(int argc, char** argv) {
        "stop after this many seconds and keep the frames measured so far (0: no limit)")
       ("encoding", po::value<std::string>()->default_value("float16"), "cost encoding: float16 or float32")
       ("json", "print a summary as one JSON document on stdout");
+  // clang-format on
   const CommandSpec spec{"trace", "--out FILE [--frames N] [--brick-size S] [--max-depth K] [scene options]",
                          "Walks the camera path of Sec. 6 and, in every frame, times every job box the split rule can "
                          "produce within K levels (all tie orders, the whole bricks included) with CUDA events "

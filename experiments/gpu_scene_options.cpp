@@ -11,28 +11,30 @@ std::string GpuScene::volume_source() const { return procedural ? gpu::describe(
 
 void add_gpu_scene_options(po::options_description& options) {
   const CameraPathParams cam;
-  options.add_options()("volume", po::value<std::string>()->default_value("1024"),
-                        "procedural volume size: X (a cube) or X,Y,Z")(
-      "voxel-type", po::value<std::string>()->default_value("uint16"), "procedural voxels: uint8, uint16 or float32")(
-      "source", po::value<std::string>()->default_value("shells"), "procedural volume: shells or marschner-lobb")(
-      "volume-seed", po::value<std::int64_t>()->default_value(1), "seed of the procedural volume's noise")(
-      "volume-file", po::value<std::string>(),
-      "a volume file instead: NAME_XxYxZ_TYPE.raw, .nhdr or .nrrd (raw encoding)")(
-      "brick-size", po::value<std::int64_t>()->default_value(352), "brick edge in voxels")(
-      "image", po::value<std::string>()->default_value("1024"), "image size: N (square) or W,H")(
-      "fov", po::value<double>()->default_value(30.0), "vertical field of view in degrees")(
-      "step", po::value<double>()->default_value(1.0), "ray step in voxels")(
-      "tf", po::value<std::string>()->default_value("ct"), "transfer function: ct, ml or ramp")(
-      "ert", po::value<double>()->default_value(0.99),
-      "early ray termination at this accumulated opacity within a job (1 disables it)")(
-      "unroll", po::value<std::int64_t>()->default_value(4), "samples fetched per loop iteration: 1, 2, 4 or 8")(
-      "backend", po::value<std::string>()->default_value("auto"), "gpu, cpu (the reference raycaster) or auto")(
-      "frames", po::value<std::int64_t>()->default_value(cam.frames), "frames on the camera path")(
-      "seed", po::value<std::int64_t>()->default_value(static_cast<std::int64_t>(cam.seed)), "camera path seed")(
-      "candidates", po::value<std::int64_t>()->default_value(cam.candidates), "candidate steps per frame")(
-      "max-distance", po::value<double>()->default_value(cam.max_distance),
-      "the eye stays within this many volume diagonals of the centre")(
-      "max-step", po::value<double>()->default_value(cam.max_step), "largest step, in volume diagonals");
+  // clang-format off
+  options.add_options()
+      ("volume", po::value<std::string>()->default_value("1024"), "procedural volume size: X (a cube) or X,Y,Z")
+      ("voxel-type", po::value<std::string>()->default_value("uint16"), "procedural voxels: uint8, uint16 or float32")
+      ("source", po::value<std::string>()->default_value("shells"), "procedural volume: shells or marschner-lobb")
+      ("volume-seed", po::value<std::int64_t>()->default_value(1), "seed of the procedural volume's noise")
+      ("volume-file", po::value<std::string>(),
+       "a volume file instead: NAME_XxYxZ_TYPE.raw, .nhdr or .nrrd (raw encoding)")
+      ("brick-size", po::value<std::int64_t>()->default_value(352), "brick edge in voxels")
+      ("image", po::value<std::string>()->default_value("1024"), "image size: N (square) or W,H")
+      ("fov", po::value<double>()->default_value(30.0), "vertical field of view in degrees")
+      ("step", po::value<double>()->default_value(1.0), "ray step in voxels")
+      ("tf", po::value<std::string>()->default_value("ct"), "transfer function: ct, ml or ramp")
+      ("ert", po::value<double>()->default_value(0.99),
+       "early ray termination at this accumulated opacity within a job (1 disables it)")
+      ("unroll", po::value<std::int64_t>()->default_value(4), "samples fetched per loop iteration: 1, 2, 4 or 8")
+      ("backend", po::value<std::string>()->default_value("auto"), "gpu, cpu (the reference raycaster) or auto")
+      ("frames", po::value<std::int64_t>()->default_value(cam.frames), "frames on the camera path")
+      ("seed", po::value<std::int64_t>()->default_value(static_cast<std::int64_t>(cam.seed)), "camera path seed")
+      ("candidates", po::value<std::int64_t>()->default_value(cam.candidates), "candidate steps per frame")
+      ("max-distance", po::value<double>()->default_value(cam.max_distance),
+       "the eye stays within this many volume diagonals of the centre")
+      ("max-step", po::value<double>()->default_value(cam.max_step), "largest step, in volume diagonals");
+  // clang-format on
 }
 
 GpuScene read_gpu_scene(const po::variables_map& vm, const std::string& command) {
