@@ -4,13 +4,17 @@
 
 #include "experiments/commands.hpp"
 #include "gpu/device_info.hpp"
+#include "sim/scene.hpp"
 
 namespace brickyard {
 
 std::string GpuScene::volume_source() const { return procedural ? gpu::describe(*procedural) : "file:" + volume_file; }
 
 void add_gpu_scene_options(po::options_description& options) {
-  const CameraPathParams cam;
+  // The simulator's defaults, so that a trace captured with the defaults replays in an experiment that keeps them.
+  const SimConfig sim;
+  const CameraPathParams& cam = sim.camera;
+  const SceneParams& scene = sim.scene;
   // clang-format off
   options.add_options()
       ("volume", po::value<std::string>()->default_value("1024"), "procedural volume size: X (a cube) or X,Y,Z")
@@ -19,10 +23,12 @@ void add_gpu_scene_options(po::options_description& options) {
       ("volume-seed", po::value<std::int64_t>()->default_value(1), "seed of the procedural volume's noise")
       ("volume-file", po::value<std::string>(),
        "a volume file instead: NAME_XxYxZ_TYPE.raw, .nhdr or .nrrd (raw encoding)")
-      ("brick-size", po::value<std::int64_t>()->default_value(352), "brick edge in voxels")
-      ("image", po::value<std::string>()->default_value("1024"), "image size: N (square) or W,H")
-      ("fov", po::value<double>()->default_value(30.0), "vertical field of view in degrees")
-      ("step", po::value<double>()->default_value(1.0), "ray step in voxels")
+      ("brick-size", po::value<std::int64_t>()->default_value(scene.brick_size), "brick edge in voxels")
+      ("image", po::value<std::string>()->default_value(std::to_string(scene.image_width) + "," +
+                                                        std::to_string(scene.image_height)),
+       "image size: N (square) or W,H")
+      ("fov", po::value<double>()->default_value(scene.fov_y_deg), "vertical field of view in degrees")
+      ("step", po::value<double>()->default_value(scene.step), "ray step in voxels")
       ("tf", po::value<std::string>()->default_value("ct"), "transfer function: ct, ml or ramp")
       ("ert", po::value<double>()->default_value(0.99),
        "early ray termination at this accumulated opacity within a job (1 disables it)")

@@ -209,7 +209,11 @@ struct Raycaster::Impl {
   void upload_settings(const RenderSettings& s) {
     static_assert(sizeof(TfEntry) == sizeof(float4));
     tf.reserve(kTfEntries);
-    BRICKYARD_CUDA(cudaMemcpy(tf.get(), s.tf.table.data(), sizeof(float4) * kTfEntries, cudaMemcpyHostToDevice));
+    // On our stream and waited for: the kernels run on a non-blocking stream, which the legacy default stream of a
+    // plain cudaMemcpy would not order against.
+    BRICKYARD_CUDA(cudaMemcpyAsync(tf.get(), s.tf.table.data(), sizeof(float4) * kTfEntries, cudaMemcpyHostToDevice,
+                                   stream.get()));
+    BRICKYARD_CUDA(cudaStreamSynchronize(stream.get()));
     settings = s;
   }
 
@@ -328,7 +332,8 @@ Raycaster::Raycaster(const BrickGrid& grid, const HostVolume& volume)
     copy.dstArray = impl_->textures.back().array();
     copy.extent = ext;
     copy.kind = cudaMemcpyHostToDevice;
-    BRICKYARD_CUDA(cudaMemcpy3D(&copy));
+    BRICKYARD_CUDA(cudaMemcpy3DAsync(&copy, impl_->stream.get()));
+    BRICKYARD_CUDA(cudaStreamSynchronize(impl_->stream.get()));  // before `bytes` goes
   }
   impl_->upload_settings(RenderSettings{});
 }
@@ -448,7 +453,8 @@ std::vector<std::uint8_t> Raycaster::download_brick(BrickId b) const {
   copy.dstPtr = make_cudaPitchedPtr(out.data(), ext.width * vb, ext.width, ext.height);
   copy.extent = ext;
   copy.kind = cudaMemcpyDeviceToHost;
-  BRICKYARD_CUDA(cudaMemcpy3D(&copy));
+  BRICKYARD_CUDA(cudaMemcpy3DAsync(&copy, impl_->stream.get()));
+  BRICKYARD_CUDA(cudaStreamSynchronize(impl_->stream.get()));
   return out;
 }
 
