@@ -75,7 +75,9 @@ std::string num(double v) {
 
 std::string header_text(const TraceHeader& h) {
   std::string t;
-  const auto put = [&t](const char* key, const std::string& value) { t += std::string(key) + "=" + escape(value) + "\n"; };
+  const auto put = [&t](const char* key, const std::string& value) {
+    t += std::string(key) + "=" + escape(value) + "\n";
+  };
   put("gpu", h.gpu);
   put("driver", h.driver);
   put("cuda", h.cuda);
@@ -234,8 +236,8 @@ void check_structure(const std::string& where, const Trace& t) {
   for (std::size_t i = 0; i < t.cost_ms.size(); ++i) {
     if (!(t.cost_ms[i] >= 0.0f) || !std::isfinite(t.cost_ms[i])) {
       fail(where, "cost of frame " + std::to_string(i / std::max<std::size_t>(t.boxes.size(), 1)) + ", box " +
-                      std::to_string(i % std::max<std::size_t>(t.boxes.size(), 1)) +
-                      " must be finite and >= 0, got " + std::to_string(t.cost_ms[i]));
+                      std::to_string(i % std::max<std::size_t>(t.boxes.size(), 1)) + " must be finite and >= 0, got " +
+                      std::to_string(t.cost_ms[i]));
     }
   }
 }
@@ -313,7 +315,8 @@ std::vector<JobBox> reachable_boxes(const BrickGrid& grid, BrickId brick, int ma
     throw std::invalid_argument("reachable_boxes: brick " + std::to_string(brick.value()) + " is not in the grid of " +
                                 std::to_string(grid.brick_count()) + " bricks");
   }
-  if (max_depth < 0) throw std::invalid_argument("reachable_boxes: max_depth must be >= 0, got " + std::to_string(max_depth));
+  if (max_depth < 0)
+    throw std::invalid_argument("reachable_boxes: max_depth must be >= 0, got " + std::to_string(max_depth));
   std::vector<JobBox> found{JobBox{brick, {0, 0, 0}, {0, 0, 0}}};
   std::vector<JobBox> frontier = found;
   const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -405,7 +408,8 @@ Trace read_trace(const std::string& path) {
   const std::uint32_t enc = u32(12);
   if (enc != 1 && enc != 2) fail(path, "unknown cost encoding " + std::to_string(enc) + " (expected 1 or 2)");
   const std::uint64_t frames = u32(16), boxes = u32(20), bricks = u32(24), poses = u32(28), hdr = u32(32);
-  if (poses != 0 && poses != frames) fail(path, "pose count " + std::to_string(poses) + " is neither 0 nor the frame count");
+  if (poses != 0 && poses != frames)
+    fail(path, "pose count " + std::to_string(poses) + " is neither 0 nor the frame count");
   const std::uint64_t cost_size = enc == 1 ? 4 : 2;
   const std::uint64_t boxes_at = pad8(kFixedBytes + hdr);
   const std::uint64_t offsets_at = boxes_at + kBoxBytes * boxes;

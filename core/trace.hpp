@@ -57,11 +57,11 @@ struct TraceHeader {
 
 struct Trace {
   TraceHeader header;
-  std::vector<JobBox> boxes;              // grouped by brick, ascending brick id
-  std::vector<std::int32_t> brick_offset; // boxes of brick b: [brick_offset[b], brick_offset[b + 1])
+  std::vector<JobBox> boxes;               // grouped by brick, ascending brick id
+  std::vector<std::int32_t> brick_offset;  // boxes of brick b: [brick_offset[b], brick_offset[b + 1])
   std::int32_t frames{0};
-  std::vector<float> cost_ms;             // frames × boxes.size(), frame-major
-  std::vector<CameraPose> poses;          // the camera of each frame as measured (empty: not recorded)
+  std::vector<float> cost_ms;     // frames × boxes.size(), frame-major
+  std::vector<CameraPose> poses;  // the camera of each frame as measured (empty: not recorded)
 
   [[nodiscard]] float cost(std::int32_t frame, std::size_t box) const {
     return cost_ms[static_cast<std::size_t>(frame) * boxes.size() + box];

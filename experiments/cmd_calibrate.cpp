@@ -7,6 +7,7 @@
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 #include "gpu/calibration.hpp"
+#include "sim/scene.hpp"
 
 namespace brickyard {
 
@@ -29,8 +30,8 @@ int cmd_calibrate(int argc, char** argv) {
       ("trace", po::value<std::string>()->required(), "the trace to fit")
       ("frames", po::value<std::int64_t>()->default_value(300), "fit on the first N frames")
       ("heldout", po::value<std::int64_t>()->default_value(300), "report the error on the next M frames too")
-      ("subsample", po::value<std::int64_t>()->default_value(8),
-       "the model traces one ray per S x S pixels (the simulator's default is 8)")
+      ("subsample", po::value<std::int64_t>()->default_value(SimConfig{}.costs.subsample),
+       "the model traces one ray per S x S pixels (default: the simulator's)")
       ("out", po::value<std::string>(), "also write the result as JSON to this file")
       ("json", "print the result as one JSON document on stdout");
   // clang-format on

@@ -22,7 +22,8 @@ ErrorStats stats(std::vector<double> e) {
   for (const double v : e) sum += v;
   s.mean = sum / static_cast<double>(e.size());
   const auto nth = [&e](double q) {
-    const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(e.size() - 1), q * static_cast<double>(e.size())));
+    const auto k = static_cast<std::size_t>(
+        std::min<double>(static_cast<double>(e.size() - 1), q * static_cast<double>(e.size())));
     std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(k), e.end());
     return e[k];
   };
@@ -55,7 +56,8 @@ bool solve_subset(const std::vector<Sample>& data, bool relative, unsigned mask,
     const long double w = relative ? 1.0L / (static_cast<long double>(s.y) * s.y) : 1.0L;
     for (int r = 0; r < n; ++r) {
       const long double xr = s.x[static_cast<std::size_t>(cols[r])] * scale[static_cast<std::size_t>(r)];
-      for (int c = 0; c < n; ++c) a[r][c] += w * xr * s.x[static_cast<std::size_t>(cols[c])] * scale[static_cast<std::size_t>(c)];
+      for (int c = 0; c < n; ++c)
+        a[r][c] += w * xr * s.x[static_cast<std::size_t>(cols[c])] * scale[static_cast<std::size_t>(c)];
       a[r][3] += w * xr * s.y;
     }
   }

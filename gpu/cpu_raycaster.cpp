@@ -27,11 +27,14 @@ SubImage render(const BrickVoxels& brick, const Camera& cam, const VoxelBox& box
   sub.pixels.assign(static_cast<std::size_t>(w) * h, Pixel{0, 0, 0, 0});
   if (bound) bound->assign(sub.pixels.size(), 0.0f);
   const RayCamera<R> rc = to_ray_camera<R>(cam);
-  const V3<R> lo = v3<R>(static_cast<double>(box.lo[0]), static_cast<double>(box.lo[1]), static_cast<double>(box.lo[2]));
-  const V3<R> hi = v3<R>(static_cast<double>(box.hi[0]), static_cast<double>(box.hi[1]), static_cast<double>(box.hi[2]));
+  const V3<R> lo =
+      v3<R>(static_cast<double>(box.lo[0]), static_cast<double>(box.lo[1]), static_cast<double>(box.lo[2]));
+  const V3<R> hi =
+      v3<R>(static_cast<double>(box.hi[0]), static_cast<double>(box.hi[1]), static_cast<double>(box.hi[2]));
   // Texture coordinates of the brick: world minus the brick's origin plus the ghost voxel.
-  const V3<R> origin_tex = rc.eye - v3<R>(static_cast<double>(brick.box.lo[0] - 1), static_cast<double>(brick.box.lo[1] - 1),
-                                          static_cast<double>(brick.box.lo[2] - 1));
+  const V3<R> origin_tex =
+      rc.eye - v3<R>(static_cast<double>(brick.box.lo[0] - 1), static_cast<double>(brick.box.lo[1] - 1),
+                     static_cast<double>(brick.box.lo[2] - 1));
   const R step = static_cast<R>(settings.step);
   const R inv_step = R(1) / step;
   const R t_stop = static_cast<R>(ert_transmittance(settings));
@@ -88,7 +91,8 @@ CpuRaycaster::CpuRaycaster(const HostVolume& volume, const BrickGrid& grid) : gr
                                 std::to_string(volume.extent.y) + "x" + std::to_string(volume.extent.z));
   }
   bricks_.reserve(static_cast<std::size_t>(grid.brick_count()));
-  for (std::int32_t b = 0; b < grid.brick_count(); ++b) bricks_.push_back(extract_brick(volume, grid.voxels(BrickId(b))));
+  for (std::int32_t b = 0; b < grid.brick_count(); ++b)
+    bricks_.push_back(extract_brick(volume, grid.voxels(BrickId(b))));
 }
 
 SubImage CpuRaycaster::render_job(const Camera& cam, const JobSpec& job, const RenderSettings& settings,

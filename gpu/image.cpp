@@ -121,7 +121,8 @@ void write_png(const std::string& path, const Image& image, Rgba<float> backgrou
     z.push_back(static_cast<std::uint8_t>(len >> 8));
     z.push_back(static_cast<std::uint8_t>(~len & 0xFF));
     z.push_back(static_cast<std::uint8_t>((~len >> 8) & 0xFF));
-    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(at), raw.begin() + static_cast<std::ptrdiff_t>(at + len));
+    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(at),
+             raw.begin() + static_cast<std::ptrdiff_t>(at + len));
     at += len;
   } while (at < raw.size());
   std::uint32_t a = 1, b = 0;

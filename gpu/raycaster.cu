@@ -4,8 +4,8 @@
 
 #include "core/cost_model.hpp"
 #include "gpu/cuda_check.cuh"
-#include "gpu/raycaster.hpp"
 #include "gpu/ray_math.hpp"
+#include "gpu/raycaster.hpp"
 #include "gpu/volume_gen.hpp"
 
 namespace brickyard::gpu {
@@ -175,9 +175,12 @@ __global__ void generate_kernel(T* out, gen::Kind kind, std::uint64_t seed, long
 
 cudaChannelFormatDesc channel(VoxelType t) {
   switch (t) {
-    case VoxelType::uint8: return cudaCreateChannelDesc<unsigned char>();
-    case VoxelType::uint16: return cudaCreateChannelDesc<unsigned short>();
-    case VoxelType::float32: return cudaCreateChannelDesc<float>();
+    case VoxelType::uint8:
+      return cudaCreateChannelDesc<unsigned char>();
+    case VoxelType::uint16:
+      return cudaCreateChannelDesc<unsigned short>();
+    case VoxelType::float32:
+      return cudaCreateChannelDesc<float>();
   }
   return {};
 }
@@ -253,10 +256,18 @@ struct Raycaster::Impl {
     const dim3 blocks(static_cast<unsigned>(std::max(1, (p.w + kBlockX - 1) / kBlockX)),
                       static_cast<unsigned>(std::max(1, (p.h + kBlockY - 1) / kBlockY)));
     switch (unroll) {
-      case 1: job_kernel<M, 1><<<blocks, block, 0, stream.get()>>>(p); break;
-      case 2: job_kernel<M, 2><<<blocks, block, 0, stream.get()>>>(p); break;
-      case 4: job_kernel<M, 4><<<blocks, block, 0, stream.get()>>>(p); break;
-      default: job_kernel<M, 8><<<blocks, block, 0, stream.get()>>>(p); break;
+      case 1:
+        job_kernel<M, 1><<<blocks, block, 0, stream.get()>>>(p);
+        break;
+      case 2:
+        job_kernel<M, 2><<<blocks, block, 0, stream.get()>>>(p);
+        break;
+      case 4:
+        job_kernel<M, 4><<<blocks, block, 0, stream.get()>>>(p);
+        break;
+      default:
+        job_kernel<M, 8><<<blocks, block, 0, stream.get()>>>(p);
+        break;
     }
     BRICKYARD_CUDA_LAUNCHED("job_kernel");
   }
@@ -300,9 +311,15 @@ Raycaster::Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelTyp
                                                                box.lo[2] - 1, nx, ny, nz, vol.x, vol.y, vol.z);
     };
     switch (type) {
-      case VoxelType::uint8: go(staging.get()); break;
-      case VoxelType::uint16: go(reinterpret_cast<std::uint16_t*>(staging.get())); break;
-      case VoxelType::float32: go(reinterpret_cast<float*>(staging.get())); break;
+      case VoxelType::uint8:
+        go(staging.get());
+        break;
+      case VoxelType::uint16:
+        go(reinterpret_cast<std::uint16_t*>(staging.get()));
+        break;
+      case VoxelType::float32:
+        go(reinterpret_cast<float*>(staging.get()));
+        break;
     }
     BRICKYARD_CUDA_LAUNCHED("generate_kernel");
     cudaMemcpy3DParms copy{};

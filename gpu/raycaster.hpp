@@ -47,8 +47,8 @@ class Raycaster {
   Image render_frame(const Camera& cam, std::span<const JobSpec> jobs);
   // GPU time of every job in milliseconds (ms_out[i] for jobs[i]). The jobs run back to back in one stream with a
   // CUDA event between consecutive jobs; a short kernel holds the GPU until 256 jobs are queued (at most 20 ms),
-  // so the host stays ahead of the GPU and its launch rate does not leak into the timings. A job with an empty footprint still launches
-  // one block: it costs the launch, as in a real renderer.
+  // so the host stays ahead of the GPU and its launch rate does not leak into the timings. A job with an empty
+  // footprint still launches one block: it costs the launch, as in a real renderer.
   void time_jobs(const Camera& cam, std::span<const JobSpec> jobs, std::span<float> ms_out,
                  KernelMode mode = KernelMode::render);
   // Lattice samples per job, counted by the kernel (the same rays and lattice as the render).

@@ -27,8 +27,8 @@ struct JobSpec {
 template <class R>
 RayCamera<R> to_ray_camera(const Camera& cam) {
   const auto v = [](Vec3 a) { return V3<R>{static_cast<R>(a.x), static_cast<R>(a.y), static_cast<R>(a.z)}; };
-  return {v(cam.eye), v(cam.forward), v(cam.right), v(cam.up), static_cast<R>(cam.pixel_scale()), cam.width,
-          cam.height};
+  return {v(cam.eye), v(cam.forward), v(cam.right), v(cam.up), static_cast<R>(cam.pixel_scale()),
+          cam.width,  cam.height};
 }
 
 // Transmittance below which a ray stops (ert_opacity ≥ 1: never).

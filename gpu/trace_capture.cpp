@@ -55,7 +55,8 @@ Trace capture_trace(const CaptureParams& params, JobTimer& timer) {
   trace.poses = camera_path(h.camera);
   trace.frames = static_cast<std::int32_t>(trace.poses.size());
   std::vector<JobSpec> jobs;
-  for (const std::size_t i : layout.timing_order) jobs.push_back({trace.boxes[i].brick, job_voxels(grid, trace.boxes[i])});
+  for (const std::size_t i : layout.timing_order)
+    jobs.push_back({trace.boxes[i].brick, job_voxels(grid, trace.boxes[i])});
   std::vector<float> ms(jobs.size());
   trace.cost_ms.resize(static_cast<std::size_t>(trace.frames) * trace.boxes.size());
   for (int w = 0; w < params.warmup_frames; ++w) {
@@ -71,7 +72,8 @@ Trace capture_trace(const CaptureParams& params, JobTimer& timer) {
       trace.cost_ms.resize(static_cast<std::size_t>(f) * trace.boxes.size());
       break;
     }
-    const Camera cam = make_camera(trace.poses[static_cast<std::size_t>(f)], h.fov_y_deg, h.image_width, h.image_height);
+    const Camera cam =
+        make_camera(trace.poses[static_cast<std::size_t>(f)], h.fov_y_deg, h.image_width, h.image_height);
     timer.time(cam, jobs, ms);
     float* row = trace.cost_ms.data() + static_cast<std::size_t>(f) * trace.boxes.size();
     for (std::size_t j = 0; j < jobs.size(); ++j) row[layout.timing_order[j]] = ms[j];

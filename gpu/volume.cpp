@@ -17,18 +17,24 @@ static_assert(std::endian::native == std::endian::little, "voxel files and textu
 
 int voxel_bytes(VoxelType t) {
   switch (t) {
-    case VoxelType::uint8: return 1;
-    case VoxelType::uint16: return 2;
-    case VoxelType::float32: return 4;
+    case VoxelType::uint8:
+      return 1;
+    case VoxelType::uint16:
+      return 2;
+    case VoxelType::float32:
+      return 4;
   }
   return 0;
 }
 
 std::string_view to_string(VoxelType t) {
   switch (t) {
-    case VoxelType::uint8: return "uint8";
-    case VoxelType::uint16: return "uint16";
-    case VoxelType::float32: return "float32";
+    case VoxelType::uint8:
+      return "uint8";
+    case VoxelType::uint16:
+      return "uint16";
+    case VoxelType::float32:
+      return "float32";
   }
   return "?";
 }
@@ -55,7 +61,8 @@ std::string describe(const ProceduralSpec& spec) {
 float HostVolume::normalized(std::int64_t i, std::int64_t j, std::int64_t k) const {
   const auto at = static_cast<std::size_t>(index(i, j, k));
   switch (type) {
-    case VoxelType::uint8: return static_cast<float>(bytes[at]) / 255.0f;
+    case VoxelType::uint8:
+      return static_cast<float>(bytes[at]) / 255.0f;
     case VoxelType::uint16: {
       std::uint16_t v;
       std::memcpy(&v, bytes.data() + 2 * at, 2);
@@ -74,7 +81,9 @@ namespace {
 
 void store_voxel(std::uint8_t* dst, VoxelType type, double v) {
   switch (type) {
-    case VoxelType::uint8: *dst = gen::to_unorm8(v); break;
+    case VoxelType::uint8:
+      *dst = gen::to_unorm8(v);
+      break;
     case VoxelType::uint16: {
       const std::uint16_t q = gen::to_unorm16(v);
       std::memcpy(dst, &q, 2);
@@ -108,8 +117,8 @@ void check_box(const HostVolume& volume, const VoxelBox& box) {
 
 HostVolume generate_volume(const ProceduralSpec& spec, Extent3 extent, VoxelType type) {
   if (extent.x < 1 || extent.y < 1 || extent.z < 1) {
-    throw std::invalid_argument("generate_volume: extent must be >= 1 per axis, got " + std::to_string(extent.x) +
-                                "x" + std::to_string(extent.y) + "x" + std::to_string(extent.z));
+    throw std::invalid_argument("generate_volume: extent must be >= 1 per axis, got " + std::to_string(extent.x) + "x" +
+                                std::to_string(extent.y) + "x" + std::to_string(extent.z));
   }
   HostVolume vol{extent, type, {}};
   const int vb = voxel_bytes(type);

@@ -48,7 +48,7 @@ HostVolume generate_volume(const ProceduralSpec& spec, Extent3 extent, VoxelType
 // A brick's voxels as the CPU reference samples them: the box [lo − 1, hi + 1) per axis (one ghost voxel per side),
 // coordinates outside the volume clamped to its border (the whole-volume texture's clamp addressing), normalised.
 struct BrickVoxels {
-  VoxelBox box;                   // the brick's own voxels, without ghosts
+  VoxelBox box;                      // the brick's own voxels, without ghosts
   std::int64_t nx{0}, ny{0}, nz{0};  // box extent + 2
   std::vector<float> values;
   [[nodiscard]] float at(int i, int j, int k) const {

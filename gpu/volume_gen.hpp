@@ -16,18 +16,24 @@ inline constexpr double kPi = 3.14159265358979323846;
 // (error below 1e-16 there).
 BRICKYARD_HD double sin_poly(double x) {
   const double x2 = x * x;
-  return x * (1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 +
-                        x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800.0 + x2 * (-1.0 / 1307674368000.0))))))));
+  return x * (1.0 + x2 * (-1.0 / 6 +
+                          x2 * (1.0 / 120 + x2 * (-1.0 / 5040 +
+                                                  x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800 +
+                                                                             x2 * (1.0 / 6227020800.0 +
+                                                                                   x2 * (-1.0 / 1307674368000.0))))))));
 }
 BRICKYARD_HD double cos_poly(double x) {
   const double x2 = x * x;
-  return 1.0 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 +
-                   x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0)))))));
+  return 1.0 +
+         x2 * (-0.5 + x2 * (1.0 / 24 +
+                            x2 * (-1.0 / 720 +
+                                  x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 +
+                                                            x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0)))))));
 }
 BRICKYARD_HD double det_sin(double x, bool cosine = false) {
   constexpr double two_over_pi = 0.63661977236758134308;
-  constexpr double pio2_hi = 1.5707963267341256;      // π/2 rounded to 33 bits
-  constexpr double pio2_lo = 6.077100506506192e-11;   // π/2 − pio2_hi
+  constexpr double pio2_hi = 1.5707963267341256;     // π/2 rounded to 33 bits
+  constexpr double pio2_lo = 6.077100506506192e-11;  // π/2 − pio2_hi
   const double kq = floor(x * two_over_pi + 0.5);
   const double r = (x - kq * pio2_hi) - kq * pio2_lo;
   long long q = static_cast<long long>(kq) + (cosine ? 1 : 0);

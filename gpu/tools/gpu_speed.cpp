@@ -146,8 +146,8 @@ int main(int argc, char** argv) {
       const double g = static_cast<double>(samples) / (ms * 1e-3) * 1e-9;
       std::fprintf(stderr, "bricked %lld^3 (%d jobs): raycast %.1f G/s (%.3f ms)\n",
                    static_cast<long long>(o.brick_size), grid.brick_count(), g, ms);
-      json += ",\"bricked\":{\"brick_size\":" + std::to_string(o.brick_size) + ",\"jobs\":" +
-              std::to_string(grid.brick_count()) + ",\"samples\":" + std::to_string(samples) +
+      json += ",\"bricked\":{\"brick_size\":" + std::to_string(o.brick_size) +
+              ",\"jobs\":" + std::to_string(grid.brick_count()) + ",\"samples\":" + std::to_string(samples) +
               ",\"ms\":" + std::to_string(ms) + ",\"gsps\":" + std::to_string(g) + "}";
       // Launch overhead: jobs whose box lies behind the camera have an empty footprint and launch one block.
       const Vec3 back = pose.eye + (pose.eye - pose.focus);

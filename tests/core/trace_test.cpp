@@ -223,7 +223,7 @@ TEST(Crc32, MatchesTheStandardCheckValue) {
 TEST(Float16, ConvertsExactValuesAndRoundsToNearestEven) {
   EXPECT_EQ(float_to_half(1.0f), 0x3C00);
   EXPECT_EQ(float_to_half(65504.0f), 0x7BFF);
-  EXPECT_EQ(float_to_half(65520.0f), 0x7C00);       // rounds up to infinity
+  EXPECT_EQ(float_to_half(65520.0f), 0x7C00);               // rounds up to infinity
   EXPECT_EQ(float_to_half(std::ldexp(1.0f, -24)), 0x0001);  // smallest subnormal
   EXPECT_EQ(float_to_half(std::ldexp(1.0f, -26)), 0x0000);
   EXPECT_EQ(float_to_half(1.0f + std::ldexp(1.0f, -11)), 0x3C00);  // halfway: to even
@@ -239,7 +239,8 @@ TEST(TracePythonReader, ReadsTheSameNumbersWithNumpy) {
   const Trace t = small_trace(3);
   const std::string p = temp_path("brickyard_trace_py.bytrace"), out = temp_path("brickyard_trace_py.txt");
   write_trace(p, t, CostEncoding::float16);
-  const std::string cmd = std::string("/usr/bin/python3 ") + BRICKYARD_SOURCE_DIR + "/data/read_trace.py " + p + " > " + out;
+  const std::string cmd =
+      std::string("/usr/bin/python3 ") + BRICKYARD_SOURCE_DIR + "/data/read_trace.py " + p + " > " + out;
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream f(out);
   std::map<std::string, std::string> kv;
@@ -254,9 +255,9 @@ TEST(TracePythonReader, ReadsTheSameNumbersWithNumpy) {
   EXPECT_EQ(kv["boxes"], std::to_string(t.boxes.size()));
   EXPECT_EQ(kv["bricks"], std::to_string(t.brick_offset.size() - 1));
   EXPECT_NEAR(std::stod(kv["cost_sum"]), sum, 1e-6 * sum);
-  EXPECT_EQ(kv["last_box"], std::to_string(t.boxes.back().brick.value()) + " " +
-                                std::to_string(t.boxes.back().level[0]) + "," + std::to_string(t.boxes.back().level[1]) +
-                                "," + std::to_string(t.boxes.back().level[2]));
+  EXPECT_EQ(kv["last_box"],
+            std::to_string(t.boxes.back().brick.value()) + " " + std::to_string(t.boxes.back().level[0]) + "," +
+                std::to_string(t.boxes.back().level[1]) + "," + std::to_string(t.boxes.back().level[2]));
   EXPECT_EQ(kv["brick_size"], "20");
   EXPECT_EQ(kv["eye0"], "-10.0,3.0,4.0");
   std::filesystem::remove(p);

@@ -15,9 +15,9 @@
 namespace brickyard::gpu {
 namespace {
 
-#define REQUIRE_GPU()                                                          \
-  do {                                                                         \
-    const DeviceInfo dev = query_device();                                     \
+#define REQUIRE_GPU()                                                                     \
+  do {                                                                                    \
+    const DeviceInfo dev = query_device();                                                \
     if (!dev.available) GTEST_SKIP() << "no CUDA device (" << dev.why_unavailable << ")"; \
   } while (0)
 
@@ -36,8 +36,10 @@ RenderSettings settings() {
 }
 
 const std::vector<CameraPose>& poses() {
-  static const std::vector<CameraPose> p{{{-40, 15, 60}, {20, 18, 22}}, {{20, 18, -50}, {20, 18, 22}},
-                                         {{85, 70, 10}, {18, 20, 25}}, {{40, 36, 44.5}, {10, 5, 20}}};
+  static const std::vector<CameraPose> p{{{-40, 15, 60}, {20, 18, 22}},
+                                         {{20, 18, -50}, {20, 18, 22}},
+                                         {{85, 70, 10}, {18, 20, 25}},
+                                         {{40, 36, 44.5}, {10, 5, 20}}};
   return p;
 }
 

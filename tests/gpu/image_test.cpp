@@ -68,8 +68,8 @@ TEST(VisibilityOrder, RefusesOverlappingBoxes) {
 }
 
 TEST(Composite, BlendsSubImagesFrontToBackInTheGivenOrder) {
-  std::vector<SubImage> subs{{{0, 0, 1, 1}, {Pixel{0.5f, 0, 0, 0.5f}}}, {{0, 0, 2, 1}, {Pixel{0, 0.4f, 0, 0.4f},
-                                                                                      Pixel{0, 0, 1, 1}}}};
+  std::vector<SubImage> subs{{{0, 0, 1, 1}, {Pixel{0.5f, 0, 0, 0.5f}}},
+                             {{0, 0, 2, 1}, {Pixel{0, 0.4f, 0, 0.4f}, Pixel{0, 0, 1, 1}}}};
   const std::vector<std::size_t> front_first{0, 1};
   const Image a = composite(2, 1, subs, front_first);
   EXPECT_FLOAT_EQ(a.pixels[0].r, 0.5f);
@@ -102,7 +102,8 @@ TEST(Png, IsAValidFileWhoseStoredBlocksHoldTheSrgbPixels) {
   std::vector<std::string> chunks;
   while (at + 12 <= b.size()) {
     const std::uint32_t len = be32(b, at);
-    const std::string type(b.begin() + static_cast<std::ptrdiff_t>(at + 4), b.begin() + static_cast<std::ptrdiff_t>(at + 8));
+    const std::string type(b.begin() + static_cast<std::ptrdiff_t>(at + 4),
+                           b.begin() + static_cast<std::ptrdiff_t>(at + 8));
     chunks.push_back(type);
     const std::span<const std::uint8_t> body(b.data() + at + 4, len + 4);
     EXPECT_EQ(crc32(body), be32(b, at + 8 + len)) << type;
@@ -110,7 +111,9 @@ TEST(Png, IsAValidFileWhoseStoredBlocksHoldTheSrgbPixels) {
       EXPECT_EQ(be32(b, at + 8), 300u);
       EXPECT_EQ(be32(b, at + 12), 200u);
     }
-    if (type == "IDAT") idat.assign(b.begin() + static_cast<std::ptrdiff_t>(at + 8), b.begin() + static_cast<std::ptrdiff_t>(at + 8 + len));
+    if (type == "IDAT")
+      idat.assign(b.begin() + static_cast<std::ptrdiff_t>(at + 8),
+                  b.begin() + static_cast<std::ptrdiff_t>(at + 8 + len));
     at += 12 + len;
   }
   EXPECT_EQ(chunks, (std::vector<std::string>{"IHDR", "IDAT", "IEND"}));
@@ -122,7 +125,8 @@ TEST(Png, IsAValidFileWhoseStoredBlocksHoldTheSrgbPixels) {
     ASSERT_EQ(idat[p] & 6, 0) << "stored blocks only";
     const std::size_t len = idat[p + 1] | (idat[p + 2] << 8);
     ASSERT_EQ(len ^ 0xFFFF, static_cast<std::size_t>(idat[p + 3] | (idat[p + 4] << 8)));
-    raw.insert(raw.end(), idat.begin() + static_cast<std::ptrdiff_t>(p + 5), idat.begin() + static_cast<std::ptrdiff_t>(p + 5 + len));
+    raw.insert(raw.end(), idat.begin() + static_cast<std::ptrdiff_t>(p + 5),
+               idat.begin() + static_cast<std::ptrdiff_t>(p + 5 + len));
     p += 5 + len;
   }
   ASSERT_EQ(raw.size(), 200u * (1 + 3 * 300));

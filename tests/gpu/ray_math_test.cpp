@@ -44,7 +44,8 @@ TEST(RayBox, AgreesWithCoresSlabTestIncludingZeroDirectionComponents) {
     double t0 = 0, t1 = 0, u0 = 0, u1 = 0;
     const bool want = intersect_ray_box(o, d, box, t0, t1);
     const bool got = ray_box(v3(o), v3(d), v3(box.lo), v3(box.hi), u0, u1);
-    ASSERT_EQ(got, want) << "o=(" << o.x << "," << o.y << "," << o.z << ") d=(" << d.x << "," << d.y << "," << d.z << ")";
+    ASSERT_EQ(got, want) << "o=(" << o.x << "," << o.y << "," << o.z << ") d=(" << d.x << "," << d.y << "," << d.z
+                         << ")";
     if (want) {
       ++hits;
       EXPECT_EQ(u0, t0);
@@ -72,7 +73,8 @@ TEST(RayBox, ABoxBehindTheEyeOrOnlyTouchedAtAnEdgeIsAMiss) {
   double t0, t1;
   EXPECT_FALSE(ray_box(V3<double>{0, 0, 50}, V3<double>{0, 0, 1}, V3<double>{-1, -1, 0}, V3<double>{1, 1, 10}, t0, t1));
   // The diagonal ray through the edge (x = 10, y = 0) of the box only touches it.
-  EXPECT_FALSE(ray_box(V3<double>{0, 10, 5}, V3<double>{1, -1, 0}, V3<double>{10, 0, 0}, V3<double>{20, 10, 10}, t0, t1));
+  EXPECT_FALSE(
+      ray_box(V3<double>{0, 10, 5}, V3<double>{1, -1, 0}, V3<double>{10, 0, 0}, V3<double>{20, 10, 10}, t0, t1));
 }
 
 template <class R>
@@ -90,7 +92,8 @@ void expect_partition_adds_up() {
   const R inv_step = R(1) / R(0.7);
   for (int i = 0; i < 3000; ++i) {
     const V3<R> o{static_cast<R>(rng.uniform(-40, 80)), static_cast<R>(rng.uniform(-40, 80)), static_cast<R>(-30)};
-    const V3<R> target{static_cast<R>(rng.uniform(0, 48)), static_cast<R>(rng.uniform(0, 48)), static_cast<R>(rng.uniform(0, 48))};
+    const V3<R> target{static_cast<R>(rng.uniform(0, 48)), static_cast<R>(rng.uniform(0, 48)),
+                       static_cast<R>(rng.uniform(0, 48))};
     V3<R> d = target - o;
     const R len = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
     d = d * (R(1) / len);
@@ -99,8 +102,8 @@ void expect_partition_adds_up() {
     for (int a = 0; a < 48; a += 16) {
       for (int b = 0; b < 48; b += 12) {
         for (int c = 0; c < 48; c += 20) {
-          parts += samples_in(o, d, V3<R>{R(a), R(b), R(c)}, V3<R>{R(a + 16), R(b + 12), R(std::min(c + 20, 48))},
-                              inv_step);
+          parts +=
+              samples_in(o, d, V3<R>{R(a), R(b), R(c)}, V3<R>{R(a + 16), R(b + 12), R(std::min(c + 20, 48))}, inv_step);
         }
       }
     }

@@ -85,16 +85,15 @@ TEST_P(Seam, BrickedAndCompositedImageEqualsTheSingleBoxRender) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cameras, Seam,
-    ::testing::Values(
-        SeamCase{"EyeAndFocusOnBrickPlanesLookingAlongY", {{16, -40, 32}, {16, 24, 32}}, 16},
-        SeamCase{"AxisAlignedAlongZ", {{24, 24, -60}, {24, 24, 24}}, 16},
-        SeamCase{"AxisAlignedAlongMinusXOnPlanes", {{110, 32, 16}, {20, 32, 16}}, 16},
-        SeamCase{"GrazingTheTopFace", {{-30, 24, 48.02}, {60, 24, 47.5}}, 16},
-        SeamCase{"EyeOnTheTopFacePlane", {{24, -50, 48}, {24, 40, 40}}, 16},
-        SeamCase{"CornerDiagonal", {{-25, -25, -25}, {24, 24, 24}}, 16},
-        SeamCase{"AtAVolumeCorner", {{48, 48, 48.001}, {20, 10, 30}}, 16},
-        SeamCase{"PartialEdgeBricks", {{90, -35, 70}, {20, 30, 22}}, 20},
-        SeamCase{"ObliqueOddBricks", {{-40, 70, 20}, {30, 20, 25}}, 13}),
+    ::testing::Values(SeamCase{"EyeAndFocusOnBrickPlanesLookingAlongY", {{16, -40, 32}, {16, 24, 32}}, 16},
+                      SeamCase{"AxisAlignedAlongZ", {{24, 24, -60}, {24, 24, 24}}, 16},
+                      SeamCase{"AxisAlignedAlongMinusXOnPlanes", {{110, 32, 16}, {20, 32, 16}}, 16},
+                      SeamCase{"GrazingTheTopFace", {{-30, 24, 48.02}, {60, 24, 47.5}}, 16},
+                      SeamCase{"EyeOnTheTopFacePlane", {{24, -50, 48}, {24, 40, 40}}, 16},
+                      SeamCase{"CornerDiagonal", {{-25, -25, -25}, {24, 24, 24}}, 16},
+                      SeamCase{"AtAVolumeCorner", {{48, 48, 48.001}, {20, 10, 30}}, 16},
+                      SeamCase{"PartialEdgeBricks", {{90, -35, 70}, {20, 30, 22}}, 20},
+                      SeamCase{"ObliqueOddBricks", {{-40, 70, 20}, {30, 20, 25}}, 13}),
     [](const auto& p) { return p.param.name; });
 
 TEST(SeamSingle, SinglePrecisionBrickedRenderStaysWithinRoundingOfTheReference) {
@@ -103,7 +102,8 @@ TEST(SeamSingle, SinglePrecisionBrickedRenderStaysWithinRoundingOfTheReference) 
   const Camera cam = make_camera({{90, -35, 70}, {20, 30, 22}}, 50.0, 41, 41);
   const BrickGrid whole_grid({kN, kN, kN}, kN);
   const BrickGrid grid({kN, kN, kN}, 16);
-  const Image a = CpuRaycaster(volume(), whole_grid).render_frame(cam, brick_jobs(whole_grid), settings(), Precision::single);
+  const Image a =
+      CpuRaycaster(volume(), whole_grid).render_frame(cam, brick_jobs(whole_grid), settings(), Precision::single);
   const Image b = CpuRaycaster(volume(), grid).render_frame(cam, brick_jobs(grid), settings(), Precision::single);
   EXPECT_LE(max_difference(a, b), 1e-3);
 }

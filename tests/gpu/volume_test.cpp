@@ -40,8 +40,8 @@ TEST(ProceduralVolume, IsDeterministicInTheSeedAndHasEmptySpaceAroundABody) {
   EXPECT_EQ(a.bytes, b.bytes);
   EXPECT_NE(a.bytes, c.bytes);
   ASSERT_EQ(a.bytes.size(), static_cast<std::size_t>(e.volume() * 2));
-  EXPECT_EQ(a.normalized(0, 0, 0), 0.0f);       // a corner: empty space
-  EXPECT_GT(a.normalized(12, 10, 14), 0.2f);    // the centre: the body's core
+  EXPECT_EQ(a.normalized(0, 0, 0), 0.0f);     // a corner: empty space
+  EXPECT_GT(a.normalized(12, 10, 14), 0.2f);  // the centre: the body's core
   // The same values in every type, up to quantisation.
   const HostVolume f = generate_volume({ProceduralKind::shells, 4}, e, VoxelType::float32);
   const HostVolume u8 = generate_volume({ProceduralKind::shells, 4}, e, VoxelType::uint8);
