@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -98,19 +99,76 @@ std::string describe(const Json& value) {
   return text;
 }
 
+Json parse_json_text(const std::string& text, const std::string& display_name) {
+  // The parser's callback sees every key in order: one frame per open object or array keeps the keys seen so far
+  // (nlohmann would keep the last of two equal keys without a word) and the JSON pointer for the error.
+  struct Frame {
+    bool array{false};
+    std::size_t index{0};
+    std::string key;
+    std::vector<std::string> keys;
+  };
+  std::vector<Frame> frames;
+  const auto where = [&] {
+    JsonWhere at(display_name);
+    for (const Frame& f : frames) at = f.array ? at / f.index : at / f.key;
+    return at;
+  };
+  const auto element_done = [&] {
+    if (!frames.empty() && frames.back().array) ++frames.back().index;
+  };
+  using Event = nlohmann::detail::parse_event_t;
+  const Json::parser_callback_t callback = [&](int, Event event, Json& parsed) {
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        // dump() and the destructor recurse: a document nested this deep would overflow the stack.
+        if (frames.size() >= kMaxJsonDepth) {
+          where().fail_text("JSON nested at most " + std::to_string(kMaxJsonDepth) + " deep", "deeper nesting");
+        }
+        frames.push_back({event == Event::array_start, 0, {}, {}});
+        break;
+      case Event::key: {
+        Frame& f = frames.back();
+        f.key = parsed.get<std::string>();
+        if (std::find(f.keys.begin(), f.keys.end(), f.key) != f.keys.end()) {
+          where().fail_text("every key once", "\"" + f.key + "\" twice");
+        }
+        f.keys.push_back(f.key);
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        frames.pop_back();
+        element_done();
+        break;
+      case Event::value:
+        element_done();
+        break;
+    }
+    return true;
+  };
+  try {
+    return Json::parse(text, callback);
+  } catch (const Json::exception& e) {
+    // nlohmann's text starts with "[json.exception.parse_error.101] "; the rest says where and what.
+    std::string what = e.what();
+    if (const auto close = what.find("] "); close != std::string::npos) what = what.substr(close + 2);
+    if (dynamic_cast<const Json::parse_error*>(&e) != nullptr) what = "a " + what;
+    throw InputError(display_name + ": expected valid JSON, got " + what);
+  }
+}
+
 Json read_json_file(const std::string& path, const std::string& display_name) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(display_name + ": expected a JSON file, got a directory");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(display_name + ": cannot open the file (expected a readable JSON file)");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  try {
-    return Json::parse(buffer.str());
-  } catch (const Json::parse_error& e) {
-    // nlohmann's text starts with "[json.exception.parse_error.101] "; the rest says where and what.
-    std::string what = e.what();
-    if (const auto close = what.find("] "); close != std::string::npos) what = what.substr(close + 2);
-    throw InputError(display_name + ": expected valid JSON, got a " + what);
-  }
+  return parse_json_text(buffer.str(), display_name);
 }
 
 std::int64_t read_int(const Json& value, const JsonWhere& where, std::int64_t lo, std::int64_t hi) {

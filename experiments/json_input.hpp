@@ -44,7 +44,14 @@ class JsonWhere {
 // A value as an error line shows it: its compact JSON, abbreviated past 60 characters.
 std::string describe(const Json& value);
 
-// Reads and parses a JSON file; an unreadable file or a syntax error is an InputError naming `display_name`.
+// Deepest nesting of objects and arrays a JSON input may have (the schema needs 4).
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
+// Parses JSON text strictly: a syntax error, a number beyond double range, a key written twice in one object or
+// nesting deeper than kMaxJsonDepth is an InputError naming `display_name` (and the JSON pointer where known).
+Json parse_json_text(const std::string& text, const std::string& display_name);
+
+// Reads and parses a JSON file as parse_json_text does; an unreadable file or a directory is an InputError too.
 Json read_json_file(const std::string& path, const std::string& display_name);
 
 // Typed readers: each checks type and range and fails at `where` otherwise. Numbers written with a fraction that is
