@@ -610,13 +610,23 @@ SetOption parse_set_option(std::string_view text) {
     } else if (c == ',' && depth <= 0) {
       const std::string piece(values.substr(start, i - start));
       if (piece.empty()) where.fail_text("a value after = (values are separated by commas)", "an empty value");
-      try {
-        option.values.push_back(Json::parse(piece));
-      } catch (const Json::parse_error&) {
-        option.values.emplace_back(piece);
+      if (piece.front() == '[' || piece.front() == '{') {
+        // A list or an object is JSON or an error, never a string that happens to start with a bracket.
+        option.values.push_back(parse_json_text(piece, where.source()));
+      } else {
+        try {
+          option.values.push_back(Json::parse(piece));
+        } catch (const Json::exception&) {
+          // A bare word (standard) or a number beyond double range (1e400): a string, which the key's type check
+          // then names.
+          option.values.emplace_back(piece);
+        }
       }
       start = i + 1;
     }
+  }
+  if (depth != 0 || in_string) {
+    where.fail_text("KEY=VALUE[,VALUE...] with balanced brackets and quotes", "'" + std::string(values) + "'");
   }
   return option;
 }
