@@ -147,14 +147,23 @@ void write_frames_csv(std::ostream& out, const RunRecord& record) {
 void check_out_dir(const std::string& dir, bool force) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::exists(dir, ec)) return;
-  if (!fs::is_directory(dir, ec)) throw InputError("--out " + dir + ": expected a directory, got a file");
-  if (force) return;
-  for (const char* name : kResultFiles) {
-    if (fs::exists(fs::path(dir) / name, ec)) {
-      throw InputError("--out " + dir + ": expected a directory without an earlier result, got one with " + name +
-                       " (pass --force to overwrite it)");
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw InputError("--out " + dir + ": expected a directory, got a file");
+    for (const char* name : kResultFiles) {
+      if (!force && fs::exists(fs::path(dir) / name, ec)) {
+        throw InputError("--out " + dir + ": expected a directory without an earlier result, got one with " + name +
+                         " (pass --force to overwrite it)");
+      }
     }
+  } else {
+    fs::create_directories(dir, ec);
+    if (ec) throw InputError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
+  }
+  const fs::path probe = fs::path(dir) / ".brickyard-write-test";
+  const bool writable = static_cast<bool>(std::ofstream(probe));
+  fs::remove(probe, ec);
+  if (!writable) {
+    throw InputError("--out " + dir + ": expected a writable directory, got one where no file can be made");
   }
 }
 
