@@ -1,4 +1,5 @@
 // brickyard schedule: one scheduling problem from a JSON file, solved by a scheduler of core/.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <stdexcept>
@@ -40,6 +41,7 @@ ScheduleInput read_jobs(const Json& doc, const JsonWhere& where, bool upload_all
   const Json& jobs = read_array(doc["jobs"], jobs_at);
   std::vector<DeviceId> holders;
   std::vector<bool> seen(static_cast<std::size_t>(devices));
+  double total = 0.0;
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     const JsonWhere at = jobs_at / j;
     const Json& job = read_object(jobs[j], at);
@@ -61,6 +63,14 @@ ScheduleInput read_jobs(const Json& doc, const JsonWhere& where, bool upload_all
       holders.push_back(DeviceId(d));
     }
     in.jobs.add(cost, holders);
+    total += cost;
+  }
+  // Every load is at most the total cost on the slowest device: where that is finite, so are loads and makespan.
+  const auto& speeds = in.problem.speeds;
+  const double slowest = speeds.empty() ? 1.0 : *std::min_element(speeds.begin(), speeds.end());
+  if (!std::isfinite(total / slowest)) {
+    jobs_at.fail_text("costs whose sum divided by the smallest speed is a finite number",
+                      "a sum that overflows a double");
   }
   return in;
 }
