@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -9,13 +10,24 @@
 
 namespace brickyard {
 
+namespace {
+
+// A double as an error message shows it: "0.03", "1e+308" (std::to_string writes 309 digits for the latter).
+std::string number_text(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+}  // namespace
+
 double Camera::pixel_scale() const {
   return 2.0 * std::tan(0.5 * fov_y_deg * std::numbers::pi / 180.0) / static_cast<double>(height);
 }
 
 Camera make_camera(const CameraPose& pose, double fov_y_deg, int width, int height) {
   if (!(fov_y_deg > 0.0 && fov_y_deg < 180.0)) {
-    throw std::invalid_argument("make_camera: fov_y_deg must be in (0, 180), got " + std::to_string(fov_y_deg));
+    throw std::invalid_argument("make_camera: fov_y_deg must be in (0, 180), got " + number_text(fov_y_deg));
   }
   if (width < 1 || height < 1) {
     throw std::invalid_argument("make_camera: image size must be at least 1x1, got " + std::to_string(width) + "x" +
@@ -23,8 +35,8 @@ Camera make_camera(const CameraPose& pose, double fov_y_deg, int width, int heig
   }
   const Vec3 view = pose.focus - pose.eye;
   if (!(length(view) > 0.0)) {
-    throw std::invalid_argument("make_camera: eye and focus coincide at (" + std::to_string(pose.eye.x) + ", " +
-                                std::to_string(pose.eye.y) + ", " + std::to_string(pose.eye.z) + ")");
+    throw std::invalid_argument("make_camera: eye and focus coincide at (" + number_text(pose.eye.x) + ", " +
+                                number_text(pose.eye.y) + ", " + number_text(pose.eye.z) + ")");
   }
   Camera cam;
   cam.eye = pose.eye;
@@ -55,7 +67,7 @@ void validate(const CameraPathParams& p) {
   if (p.frames < 1) fail("frames must be >= 1, got " + std::to_string(p.frames));
   if (p.candidates < 1) fail("candidates must be >= 1, got " + std::to_string(p.candidates));
   if (!(p.max_step > 0.0) || !std::isfinite(p.max_step)) {
-    fail("max_step must be a finite value > 0, got " + std::to_string(p.max_step));
+    fail("max_step must be a finite value > 0, got " + number_text(p.max_step));
   }
   // Above half the diagonal the ball around the centre contains the whole box, so the eye's region is one
   // connected shell; below, it falls apart into caps over the faces and the walk could never leave the first.
@@ -63,11 +75,11 @@ void validate(const CameraPathParams& p) {
     fail(
         "max_distance must be a finite value > 0.5 (half the diagonal: the eye must fit outside the volume all "
         "around it), got " +
-        std::to_string(p.max_distance));
+        number_text(p.max_distance));
   }
   if (p.max_distance / p.max_step > 1e9) {
     fail("max_distance / max_step must be <= 1e9 (more steps than that to cross the region is no walk), got " +
-         std::to_string(p.max_distance) + " / " + std::to_string(p.max_step));
+         number_text(p.max_distance) + " / " + number_text(p.max_step));
   }
 }
 
@@ -175,8 +187,8 @@ std::vector<Vec3> walk(const CameraPathParams& params, PathPoint point, Vec3 sta
     if (best_sq < 0.0) {
       throw std::invalid_argument(std::string("camera_path: no valid ") + (point == PathPoint::eye ? "eye" : "focus") +
                                   " step in " + std::to_string(max_empty_candidate_sets) + " candidate sets at frame " +
-                                  std::to_string(positions.size()) + " (max_step " + std::to_string(params.max_step) +
-                                  ", max_distance " + std::to_string(params.max_distance) + ", candidates " +
+                                  std::to_string(positions.size()) + " (max_step " + number_text(params.max_step) +
+                                  ", max_distance " + number_text(params.max_distance) + ", candidates " +
                                   std::to_string(params.candidates) + "): the constraints leave no room to move");
     }
     positions.push_back(best);

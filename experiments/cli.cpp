@@ -20,7 +20,9 @@ bool parse_command_line(const CommandSpec& spec, po::options_description& option
     parser.options(options);
     // No abbreviated options: --volum must not silently mean --volume in a script.
     parser.style(po::command_line_style::default_style & ~po::command_line_style::allow_guessing);
-    if (positional != nullptr) parser.positional(*positional);
+    // Without positional arguments of its own a command refuses stray words instead of ignoring them.
+    const po::positional_options_description none;
+    parser.positional(positional != nullptr ? *positional : none);
     po::store(parser.run(), vm);
     if (vm.count("help") != 0) {
       std::cout << "usage: " << command << " " << spec.synopsis << "\n\n" << spec.summary << "\n\n" << options;
@@ -103,6 +105,12 @@ void TextTable::print(std::ostream& out) const {
   };
   line(headers_);
   for (const auto& row : rows_) line(row);
+}
+
+std::string number_text(double value) {
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return ec == std::errc() ? std::string(buffer, end) : std::to_string(value);
 }
 
 std::string fixed(double value, int decimals) {

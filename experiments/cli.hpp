@@ -50,6 +50,9 @@ class TextTable {
   std::vector<std::vector<std::string>> rows_;
 };
 
+// The shortest text that reads back as `value` ("0.03", not 0.029999999999999999): for defaults in --help.
+std::string number_text(double value);
+
 // A number with a fixed count of decimals ("12.35"); "-" for NaN.
 std::string fixed(double value, int decimals);
 

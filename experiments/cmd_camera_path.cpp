@@ -19,9 +19,9 @@ int cmd_camera_path(int argc, char** argv) {
       ("seed", po::value<std::int64_t>()->default_value(static_cast<std::int64_t>(defaults.seed)), "path seed")
       ("volume", po::value<std::string>()->default_value("1024"), "volume size in voxels: X (a cube) or X,Y,Z")
       ("candidates", po::value<std::int64_t>()->default_value(defaults.candidates), "candidate steps per frame")
-      ("max-distance", po::value<double>()->default_value(defaults.max_distance),
+      ("max-distance", po::value<double>()->default_value(defaults.max_distance, number_text(defaults.max_distance)),
        "the eye stays within this many volume diagonals of the volume's centre")
-      ("max-step", po::value<double>()->default_value(defaults.max_step),
+      ("max-step", po::value<double>()->default_value(defaults.max_step, number_text(defaults.max_step)),
        "each step of eye and focus is at most this many volume diagonals")
       ("json", "print the path as one JSON document on stdout");
   // clang-format on
