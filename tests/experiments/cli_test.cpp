@@ -366,7 +366,52 @@ INSTANTIATE_TEST_SUITE_P(
         BadJobs{R"({"devices":2,"jobs":[],"speeds":[1,0]})", "/speeds/1: expected a number > 0, got 0"},
         BadJobs{R"({"devices":0,"jobs":[]})", "/devices: expected an integer in [1, 1048576], got 0"},
         BadJobs{R"({"jobs":[]})", "expected an object with \"devices\" and \"jobs\", got no \"devices\""},
-        BadJobs{R"([1,2])", "expected an object, got [1,2]"}));
+        BadJobs{R"([1,2])", "expected an object, got [1,2]"},
+        // Review regressions: nlohmann keeps the last of two equal keys silently, throws out_of_range (an
+        // "internal error") on 1e400, recurses past the stack on deep nesting; sums of huge costs printed null.
+        BadJobs{R"({"devices":2,"devices":3,"jobs":[]})", "/devices: expected every key once, got \"devices\" twice"},
+        BadJobs{R"({"devices":2,"jobs":[{"cost":1,"holders":[0]},{"cost":1,"cost":2,"holders":[0]}]})",
+                "/jobs/1/cost: expected every key once, got \"cost\" twice"},
+        BadJobs{R"({"devices":2,"jobs":[{"cost":1e400,"holders":[0]}]})",
+                "expected valid JSON, got number overflow parsing '1e400'"},
+        BadJobs{R"({"devices":2,"jobs":[{"cost":1e308,"holders":[0]},{"cost":1e308,"holders":[1]}]})",
+                "/jobs: expected costs whose sum divided by the smallest speed is a finite number, got a sum that "
+                "overflows a double"}));
+
+TEST(Schedule, NestingDeeperThanTheLimitIsOneLineNotAStackOverflow) {
+  TempDir dir;
+  const std::string file = dir.write("JOBS.json", std::string(100000, '[') + std::string(100000, ']'));
+  const std::string line = expect_input_error(run_brickyard({"schedule", "--input", file, "--json"}));
+  EXPECT_NE(line.find("expected JSON nested at most 64 deep"), std::string::npos) << line;
+}
+
+TEST(Schedule, ADirectoryAsInputIsNamedAsOne) {
+  TempDir dir;
+  const std::string line =
+      expect_input_error(run_brickyard({"schedule", "--input", dir.path().string(), "--json"}));
+  EXPECT_EQ(line, dir.path().string() + ": expected a JSON file, got a directory");
+}
+
+class StrayArgument : public ::testing::TestWithParam<std::vector<std::string>> {};
+
+// Boost.Program_options drops a word that no option takes unless the parser is told there are no positionals.
+TEST_P(StrayArgument, IsRefusedInsteadOfIgnored) {
+  TempDir dir;
+  std::vector<std::string> args = GetParam();
+  for (auto& a : args) {
+    if (a == "JOBS") a = dir.write("JOBS.json", R"({"devices":1,"jobs":[]})");
+  }
+  args.emplace_back("stray");
+  const std::string line = expect_input_error(run_brickyard(args));
+  EXPECT_NE(line.find("too many positional options"), std::string::npos) << line;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, StrayArgument,
+    ::testing::Values(std::vector<std::string>{"distribute", "--volume", "8", "--brick-size", "4", "--devices", "2",
+                                               "--bricks-per-device", "8", "--json"},
+                      std::vector<std::string>{"schedule", "--input", "JOBS", "--json"},
+                      std::vector<std::string>{"camera-path", "--frames", "2", "--json"}));
 
 TEST(Schedule, MalformedJsonNamesTheFileAndTheSyntaxError) {
   TempDir dir;
@@ -426,6 +471,18 @@ TEST(CameraPath, TheSameSeedGivesTheSamePathAndAnotherSeedAnother) {
   };
   EXPECT_EQ(path("5"), path("5"));
   EXPECT_NE(path("5"), path("6"));
+}
+
+TEST(CameraPath, HelpShowsDefaultsAsWritten) {
+  const CommandResult r = run_brickyard({"camera-path", "--help"});
+  EXPECT_NE(r.out.find("(=0.03)"), std::string::npos) << r.out;
+}
+
+TEST(CameraPath, AHugeStepIsNamedInAShortNumber) {
+  const std::string line =
+      expect_input_error(run_brickyard({"camera-path", "--frames", "3", "--max-step", "1e308", "--json"}));
+  EXPECT_NE(line.find("max_step 1e+308"), std::string::npos) << line;
+  EXPECT_LT(line.size(), 300U) << line;
 }
 
 TEST(CameraPath, ZeroFramesIsABadValue) {

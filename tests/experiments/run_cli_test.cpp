@@ -311,5 +311,37 @@ TEST(Run, SetErrorsNameTheOptionAndKeyInsteadOfTheFile) {
             "--set cluster.devices: expected KEY=VALUE[,VALUE...], got no KEY=");
 }
 
+// Review regressions: "[2" left no value and crashed on front(); 1e400 escaped as an internal error.
+TEST(Run, SetWithUnbalancedBracketsIsOneLine) {
+  TempDir dir;
+  const std::string line = expect_input_error(
+      run_brickyard({"run", dir.write("exp.json", tiny_experiment().dump()), "--set", "cluster.devices=[2", "--json"}));
+  EXPECT_EQ(line, "--set cluster.devices: expected KEY=VALUE[,VALUE...] with balanced brackets and quotes, got '[2'");
+}
+
+TEST(Run, SetWithANumberBeyondDoubleRangeIsATypeError) {
+  TempDir dir;
+  const std::string line = expect_input_error(
+      run_brickyard({"run", dir.write("exp.json", tiny_experiment().dump()), "--set", "cluster.devices=1e400"}));
+  EXPECT_EQ(line, "--set cluster.devices: expected an integer in [1, 1048576], got \"1e400\"");
+}
+
+TEST(Run, ADuplicateKeyInTheExperimentIsRefused) {
+  TempDir dir;
+  const std::string file =
+      dir.write("exp.json", R"({"name":"a","camera":{"frames":2,"frames":3},"scene":{"volume":64,"brick_size":32}})");
+  const std::string line = expect_input_error(run_brickyard({"run", file, "--json"}));
+  EXPECT_EQ(line, file + ": /camera/frames: expected every key once, got \"frames\" twice");
+}
+
+TEST(Run, AnOutDirectoryThatCannotBeMadeFailsBeforeAnyPointRuns) {
+  TempDir dir;
+  const std::string blocker = dir.write("file", "x");
+  const std::string out = blocker + "/sub";
+  const std::string line = expect_input_error(
+      run_brickyard({"run", dir.write("exp.json", tiny_experiment().dump()), "--out", out, "--json"}));
+  EXPECT_EQ(line.rfind("--out " + out + ": cannot create the directory", 0), 0U) << line;
+}
+
 }  // namespace
 }  // namespace brickyard
