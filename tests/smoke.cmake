@@ -203,3 +203,7 @@ foreach(plot fig9:scaling fig10:variants table1:table1)
   set_tests_properties(plot.${script} PROPERTIES LABELS plot FIXTURES_REQUIRED smoke_${source} SKIP_RETURN_CODE 77
                                                  TIMEOUT 120)
 endforeach()
+
+# The GPU half's commands (trace, calibrate, render-frame, and a trace replayed by run) on the CPU reference backend.
+add_test(NAME smoke.gpu_commands_cpu COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/gpu_commands_smoke.sh $<TARGET_FILE:brickyard>)
+set_tests_properties(smoke.gpu_commands_cpu PROPERTIES LABELS smoke TIMEOUT 120)

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The GPU half's commands end to end on the CPU reference raycaster (what CI can run): capture a tiny trace, fit the
+# cost model to it, replay it through the simulator, and render a frame to PNG.
+set -euo pipefail
+by="$1"
+dir="$(mktemp -d)"
+trap 'rm -rf "$dir"' EXIT
+cd "$dir"
+scene=(--volume 64 --brick-size 32 --image 48 --min-edge 2)
+"$by" trace --backend cpu "${scene[@]}" --frames 12 --out t.bytrace 2>trace.log
+grep -q "12 frames x 216 boxes (8 bricks, K = 3)" trace.log || { cat trace.log; echo "FAIL: trace summary"; exit 1; }
+
+"$by" calibrate --trace t.bytrace --frames 6 --heldout 6 --subsample 1 --json >cal.json 2>cal.log
+/usr/bin/python3 - <<'PY'
+import json, math
+c = json.load(open("cal.json"))
+for k in ("alpha_ms_per_sample", "beta_ms_per_ray", "gamma_ms_per_job"):
+    v = c["relative"][k]
+    assert math.isfinite(v) and v >= 0, (k, v)
+assert c["relative_fit_error"]["pairs"] == 6 * 216, c["relative_fit_error"]
+PY
+
+cat >e.json <<'JSON'
+{"name": "tiny-trace", "scene": {"volume": 64, "brick_size": 32, "image": [48, 48]},
+ "cluster": {"devices": 4, "memory_mib": 1, "reserve_mib": 0}, "camera": {"frames": 12},
+ "costs": {"source": "trace", "trace": "t.bytrace"}, "policy": {"r_ms": 0, "min_edge": 2}}
+JSON
+"$by" run e.json --json >run.json 2>run.log
+/usr/bin/python3 - <<'PY'
+import json, math
+s = json.load(open("run.json"))
+m = s["points"][0]["metrics"]
+assert m["frames"] == 12 and math.isfinite(m["mean_max_render_ms"]) and m["mean_max_render_ms"] > 0, m
+assert m["mean_min_render_ms"] <= m["mean_max_render_ms"], m
+PY
+# A scene the trace was not captured for is refused with the field named.
+if "$by" run e.json --set scene.brick_size=16 --json >bad.json 2>bad.log; then echo "FAIL: mismatched trace accepted"; exit 1; fi
+[ ! -s bad.json ] || { echo "FAIL: stdout not empty on bad input"; exit 1; }
+
+"$by" render-frame --backend cpu --volume 64 --brick-size 32 --image 64 --frame 0 --out f.png 2>render.log
+[ "$(head -c 8 f.png | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || { echo "FAIL: not a PNG"; exit 1; }
+echo "gpu commands on the CPU backend: ok"
