@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "core/trace.hpp"
 #include "experiments/config.hpp"
 #include "experiments/runner.hpp"
 
@@ -15,9 +16,8 @@ namespace {
 
 using Cells = std::map<std::pair<PolicyVariant, int>, double>;  // (variant, devices) → mean max render ms
 
-Cells run_table1(const std::vector<std::string>& sets) {
-  Experiment e = load_experiment(std::string(BRICKYARD_SOURCE_DIR) + "/experiments/table1.json");
-  apply_set(e, parse_set_option("camera.frames=1000"));
+Cells run_table1(const std::vector<std::string>& sets, const char* file = "table1.json") {
+  Experiment e = load_experiment(std::string(BRICKYARD_SOURCE_DIR) + "/experiments/" + file);
   for (const auto& s : sets) apply_set(e, parse_set_option(s));
   const std::vector<Point> points = expand_points(e);
   RunnerOptions options;
@@ -34,7 +34,7 @@ Cells run_table1(const std::vector<std::string>& sets) {
 }
 
 const Cells& shipped() {
-  static const Cells cells = run_table1({});
+  static const Cells cells = run_table1({"camera.frames=1000"});
   return cells;
 }
 
@@ -86,10 +86,53 @@ TEST(Table1Findings, WithTheShippedOverheadsNoRedundancyIsLessThanFifteenPercent
 }
 
 TEST(Table1Findings, WithoutPerJobAndPerRayOverheadsNoRedundancyIsFifteenPercentSlowerAndStandardScalesSuperLinearly) {
-  const Cells c = run_table1({"costs.beta=0", "costs.gamma=0"});
+  const Cells c = run_table1({"camera.frames=1000", "costs.beta=0", "costs.gamma=0"});
   EXPECT_GE(ratio(c, PolicyVariant::no_redundancy, 8), 1.15);
   EXPECT_GE(c.at({PolicyVariant::standard, 4}) / c.at({PolicyVariant::standard, 8}), 2.0);
   for (PolicyVariant v : kAll) EXPECT_LE(ratio(c, PolicyVariant::standard, 8), 1.02 * ratio(c, v, 8)) << to_string(v);
+}
+
+// The same findings with job costs measured by the CUDA raycaster (data/trace-352.bytrace, NVIDIA H200, the first
+// 3487 frames of the path): experiments/table1-trace.json as shipped.
+const Cells& measured() {
+  static const Cells cells = run_table1({}, "table1-trace.json");
+  return cells;
+}
+
+TEST(Table1TraceFindings, AtEightDevicesStandardIsTheBestVariantWithinTwoPercent) {
+  const Cells& c = measured();
+  for (PolicyVariant v : kAll) EXPECT_LE(ratio(c, PolicyVariant::standard, 8), 1.02 * ratio(c, v, 8)) << to_string(v);
+}
+
+TEST(Table1TraceFindings, AtEightDevicesBrickClusterAndNoRedundancyIsTheSlowest) {
+  const Cells& c = measured();
+  for (PolicyVariant v : kAll) {
+    if (v != PolicyVariant::cluster_no_redundancy) {
+      EXPECT_GT(c.at({PolicyVariant::cluster_no_redundancy, 8}), c.at({v, 8})) << to_string(v);
+    }
+  }
+}
+
+TEST(Table1TraceFindings, AtFourDevicesNoRedundancyAndNoJobSplitAreWithinFivePercentOfStandard) {
+  const Cells& c = measured();
+  EXPECT_NEAR(ratio(c, PolicyVariant::no_redundancy, 4), 1.0, 0.05);
+  EXPECT_NEAR(ratio(c, PolicyVariant::no_split, 4), 1.0, 0.05);
+}
+
+// Fig. 8: the previous frame's measured render time predicts the next frame's "within a few percent".
+TEST(Table1TraceFindings, ThePreviousFramePredictsTheNextFramesTotalWithinAFewPercent) {
+  const Trace t = read_trace(std::string(BRICKYARD_SOURCE_DIR) + "/data/trace-352.bytrace");
+  std::vector<double> change;
+  double previous = 0;
+  for (std::int32_t f = 0; f < t.frames; ++f) {
+    double total = 0;  // whole bricks: the first box of every brick is the brick itself
+    for (std::size_t b = 0; b + 1 < t.brick_offset.size(); ++b) total += t.cost(f, static_cast<std::size_t>(t.brick_offset[b]));
+    if (f > 0) change.push_back(std::abs(total / previous - 1));
+    previous = total;
+  }
+  std::sort(change.begin(), change.end());
+  EXPECT_LT(change[change.size() / 2], 0.02);
+  EXPECT_LT(change[change.size() * 95 / 100], 0.05);
 }
 
 }  // namespace
