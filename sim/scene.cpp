@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/number_text.hpp"
+
 namespace brickyard {
 
 namespace {
@@ -22,15 +24,6 @@ constexpr std::array<VariantName, 6> kVariants{{
     {PolicyVariant::cluster_no_split, "cluster-no-split"},
 }};
 
-std::string num(double v) {
-  std::string s = std::to_string(v);
-  // to_string gives six decimals; trim the zeros so "3" reads as 3, not 3.000000.
-  if (s.find('.') != std::string::npos) {
-    while (!s.empty() && s.back() == '0') s.pop_back();
-    if (!s.empty() && s.back() == '.') s.pop_back();
-  }
-  return s;
-}
 
 [[noreturn]] void fail(const std::string& field, const std::string& expected, const std::string& got) {
   throw std::invalid_argument(field + ": expected " + expected + ", got " + got);
@@ -41,10 +34,10 @@ void require(bool ok, const std::string& field, const std::string& expected, con
 }
 
 void require_at_least(double v, double lo, const std::string& field) {
-  require(std::isfinite(v) && v >= lo, field, ">= " + num(lo), num(v));
+  require(std::isfinite(v) && v >= lo, field, ">= " + number_text(lo), number_text(v));
 }
 
-void require_positive(double v, const std::string& field) { require(std::isfinite(v) && v > 0, field, "> 0", num(v)); }
+void require_positive(double v, const std::string& field) { require(std::isfinite(v) && v > 0, field, "> 0", number_text(v)); }
 
 }  // namespace
 
@@ -105,7 +98,7 @@ void validate_config(const SimConfig& c) {
   require(s.image_width >= 1 && s.image_height >= 1, "scene.image", "a width and height >= 1",
           std::to_string(s.image_width) + "," + std::to_string(s.image_height));
   require(std::isfinite(s.fov_y_deg) && s.fov_y_deg > 0 && s.fov_y_deg < 180, "scene.fov_deg", "a value in (0, 180)",
-          num(s.fov_y_deg));
+          number_text(s.fov_y_deg));
   require_positive(s.step, "scene.step");
 
   const ClusterParams& cl = c.cluster;
@@ -146,7 +139,7 @@ void validate_config(const SimConfig& c) {
   require(c.camera.candidates >= 1, "camera.candidates", ">= 1", std::to_string(c.camera.candidates));
   // The eye must fit outside the volume: farther than half the diagonal from its centre.
   require(std::isfinite(c.camera.max_distance) && c.camera.max_distance > 0.5, "camera.max_distance", "> 0.5",
-          num(c.camera.max_distance));
+          number_text(c.camera.max_distance));
   require_positive(c.camera.max_step, "camera.max_step");
 
   const CostParams& k = c.costs;

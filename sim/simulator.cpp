@@ -14,6 +14,7 @@
 #include "core/rng.hpp"
 #include "core/trace.hpp"
 #include "sim/frame_engine.hpp"
+#include "sim/number_text.hpp"
 #include "sim/model_trace.hpp"
 #include "sim/trace_cost_source.hpp"
 
@@ -28,14 +29,6 @@ constexpr std::int32_t kChunkFrames = 25;
 // The first frame's estimate of every brick ("the same, arbitrary value", Sec. 5.1).
 constexpr double kInitialEstimateMs = 1.0;
 
-std::string num(double v) {
-  std::string s = std::to_string(v);
-  if (s.find('.') != std::string::npos) {
-    while (!s.empty() && s.back() == '0') s.pop_back();
-    if (!s.empty() && s.back() == '.') s.pop_back();
-  }
-  return s;
-}
 
 }  // namespace
 
@@ -138,8 +131,8 @@ void check_trace_matches(const Trace& trace, const SimConfig& c, const std::stri
   if (h.image_height != c.scene.image_height) {
     mismatch("scene.image", std::to_string(h.image_height), std::to_string(c.scene.image_height));
   }
-  if (h.fov_y_deg != c.scene.fov_y_deg) mismatch("scene.fov_deg", num(h.fov_y_deg), num(c.scene.fov_y_deg));
-  if (h.step != c.scene.step) mismatch("scene.step", num(h.step), num(c.scene.step));
+  if (h.fov_y_deg != c.scene.fov_y_deg) mismatch("scene.fov_deg", number_text(h.fov_y_deg), number_text(c.scene.fov_y_deg));
+  if (h.step != c.scene.step) mismatch("scene.step", number_text(h.step), number_text(c.scene.step));
   if (h.camera.seed != c.camera.seed) {
     mismatch("camera.seed", std::to_string(h.camera.seed), std::to_string(c.camera.seed));
   }
@@ -147,10 +140,10 @@ void check_trace_matches(const Trace& trace, const SimConfig& c, const std::stri
     mismatch("camera.candidates", std::to_string(h.camera.candidates), std::to_string(c.camera.candidates));
   }
   if (h.camera.max_distance != c.camera.max_distance) {
-    mismatch("camera.max_distance", num(h.camera.max_distance), num(c.camera.max_distance));
+    mismatch("camera.max_distance", number_text(h.camera.max_distance), number_text(c.camera.max_distance));
   }
   if (h.camera.max_step != c.camera.max_step) {
-    mismatch("camera.max_step", num(h.camera.max_step), num(c.camera.max_step));
+    mismatch("camera.max_step", number_text(h.camera.max_step), number_text(c.camera.max_step));
   }
   if (c.camera.frames > trace.frames) {
     mismatch("camera.frames", "at most " + std::to_string(trace.frames), std::to_string(c.camera.frames));
