@@ -104,7 +104,7 @@ void expect_invalid(auto&& f, const std::string& needle) {
 TEST(Camera, RejectsDegenerateParameters) {
   expect_invalid([] { (void)make_camera({{1, 1, 1}, {1, 1, 1}}, 30, 10, 10); }, "coincide");
   expect_invalid([] { (void)make_camera({{0, 0, 0}, {1, 1, 1}}, 0, 10, 10); }, "fov_y_deg");
-  expect_invalid([] { (void)make_camera({{0, 0, 0}, {1, 1, 1}}, 180, 10, 10); }, "180.0");
+  expect_invalid([] { (void)make_camera({{0, 0, 0}, {1, 1, 1}}, 180, 10, 10); }, "got 180");
   expect_invalid([] { (void)make_camera({{0, 0, 0}, {1, 1, 1}}, 30, 0, 10); }, "0x10");
 }
 
