@@ -105,7 +105,7 @@ struct ImageRect {
   bool empty;
 };
 
-ImageRect project_box(const Camera& cam, const Box3& box) {
+ImageRect project_box(const Camera& cam, const Box3& box, double scale) {
   const auto w = static_cast<double>(cam.width);
   const auto h = static_cast<double>(cam.height);
   const ImageRect full{0, 0, w, h, false};
@@ -117,7 +117,6 @@ ImageRect project_box(const Camera& cam, const Box3& box) {
     const Vec3 d = corner(box, c) - cam.eye;
     q[c] = {dot(d, cam.right), dot(d, cam.up), dot(d, cam.forward)};
   }
-  const double scale = cam.pixel_scale();
   double u0 = infinity, v0 = infinity, u1 = -infinity, v1 = -infinity;
   bool any_in_front = false;
   for (const Vec3& p : q) {
@@ -229,7 +228,11 @@ bool intersect_ray_box(Vec3 origin, Vec3 dir, const Box3& box, double& t_enter, 
 }
 
 ScreenRect screen_footprint(const Camera& cam, const Box3& box) {
-  const ImageRect r = project_box(cam, box);
+  return screen_footprint(cam, box, cam.pixel_scale());
+}
+
+ScreenRect screen_footprint(const Camera& cam, const Box3& box, double scale) {
+  const ImageRect r = project_box(cam, box, scale);
   if (r.empty) return {};
   const ScreenRect rect{static_cast<int>(std::floor(r.u0)), static_cast<int>(std::floor(r.v0)),
                         static_cast<int>(std::ceil(r.u1)), static_cast<int>(std::ceil(r.v1))};
@@ -239,11 +242,11 @@ ScreenRect screen_footprint(const Camera& cam, const Box3& box) {
 RayStats trace_box(const Camera& cam, const Box3& box, double step, int subsample) {
   validate(step, subsample);
   validate(box);
-  const ScreenRect rect = screen_footprint(cam, box);
+  const double scale = cam.pixel_scale();
+  const ScreenRect rect = screen_footprint(cam, box, scale);
   if (rect.pixels() == 0) return {};
   const BlockAxis bx{subsample, cam.width};
   const BlockAxis by{subsample, cam.height};
-  const double scale = cam.pixel_scale();
   return trace_blocks(relative_to(cam.eye, box), blocks_near(rect, bx, by), bx, by, 1.0 / step,
                       [&](int i, int j) { return block_ray(cam, scale, bx, by, i, j); });
 }
@@ -257,16 +260,16 @@ void trace_boxes(const Camera& cam, std::span<const Box3> boxes, double step, in
   for (const Box3& box : boxes) validate(box);
   const BlockAxis bx{subsample, cam.width};
   const BlockAxis by{subsample, cam.height};
+  const double scale = cam.pixel_scale();
   std::vector<BlockRange> ranges(boxes.size());
   BlockRange all{bx.count(), 0, by.count(), 0};
   for (std::size_t b = 0; b < boxes.size(); ++b) {
-    const ScreenRect rect = screen_footprint(cam, boxes[b]);
+    const ScreenRect rect = screen_footprint(cam, boxes[b], scale);
     ranges[b] = rect.pixels() > 0 ? blocks_near(rect, bx, by) : BlockRange{0, 0, 0, 0};
     if (ranges[b].i0 >= ranges[b].i1 || ranges[b].j0 >= ranges[b].j1) continue;
     all = {std::min(all.i0, ranges[b].i0), std::max(all.i1, ranges[b].i1), std::min(all.j0, ranges[b].j0),
            std::max(all.j1, ranges[b].j1)};
   }
-  const double scale = cam.pixel_scale();
   const auto stride = static_cast<std::size_t>(std::max(0, all.i1 - all.i0));
   std::vector<RaySetup> table(stride * static_cast<std::size_t>(std::max(0, all.j1 - all.j0)));
   for (int j = all.j0; j < all.j1; ++j) {
@@ -290,7 +293,8 @@ RayStats estimate_box(const Camera& cam, const Box3& box, double step) {
   for (int c = 0; c < 8 && far_field; ++c) far_field = dot(corner(box, c) - cam.eye, cam.forward) > 0.0;
   if (!far_field) return trace_box(cam, box, step, std::max(1, std::max(cam.width, cam.height) / 64));
 
-  const std::int64_t footprint = screen_footprint(cam, box).pixels();
+  const double scale = cam.pixel_scale();
+  const std::int64_t footprint = screen_footprint(cam, box, scale).pixels();
   if (footprint == 0) return {};
   const Vec3 size = box.hi - box.lo;
   const Vec3 to_centre = (box.lo + box.hi) * 0.5 - cam.eye;
@@ -299,7 +303,6 @@ RayStats estimate_box(const Camera& cam, const Box3& box, double step) {
   const double cos_theta = dot(w, cam.forward);
   const double projected_area =
       size.y * size.z * std::abs(w.x) + size.x * size.z * std::abs(w.y) + size.x * size.y * std::abs(w.z);
-  const double scale = cam.pixel_scale();
   const double pixel_solid_angle = scale * scale * cos_theta * cos_theta * cos_theta;
   const double rays = projected_area / (r * r * pixel_solid_angle);
   const double samples = size.x * size.y * size.z / (r * r * pixel_solid_angle * step);

@@ -75,6 +75,9 @@ struct ScreenRect {
   friend constexpr bool operator==(const ScreenRect&, const ScreenRect&) = default;
 };
 ScreenRect screen_footprint(const Camera& cam, const Box3& box);
+// The same with `scale` = cam.pixel_scale() computed once by a caller that projects many boxes from one camera (it
+// costs a tan()): bit for bit the result above when scale is that value.
+ScreenRect screen_footprint(const Camera& cam, const Box3& box, double scale);
 
 // job cost = alpha · samples + beta · rays + gamma (milliseconds when alpha, beta, gamma are in ms).
 struct CostCoefficients {

@@ -138,8 +138,10 @@ double lower_bound_core(const Instance& in, ScheduleWorkspace& ws) {
       fastest = c / max_speed + in.upload;
       w = c + in.upload * min_speed;
     } else {
-      fastest = c / ws.speed[hs[0].index()];
-      for (const DeviceId h : hs.subspan(1)) fastest = std::min(fastest, c / ws.speed[h.index()]);
+      // Correctly rounded division is monotone, so c / (the largest speed) is the least of the c / speed_h.
+      double speed = ws.speed[hs[0].index()];
+      for (const DeviceId h : hs.subspan(1)) speed = std::max(speed, ws.speed[h.index()]);
+      fastest = c / speed;
       if (hs.size() == 1) single[hs[0].index()] += c;
     }
     bound = std::max(bound, fastest);
@@ -152,10 +154,21 @@ double lower_bound_core(const Instance& in, ScheduleWorkspace& ws) {
 
   if (in.devices > max_subset_devices) return bound;
   ws.mask_work.clear();
+  // Counts the distinct sets on the way (open addressing, 0 = free: no job's mask is 0), so that a frame with more
+  // than max_subset_sets of them gives up before sorting its jobs.
+  std::array<std::uint64_t, 2 * max_subset_sets> seen{};
+  std::size_t distinct = 0;
   for (std::size_t j = 0; j < n; ++j) {
     std::uint64_t mask = 0;
     for (const DeviceId h : in.jobs.holders_of(j)) mask |= std::uint64_t{1} << h.value();
-    if (mask != 0) ws.mask_work.emplace_back(mask, in.jobs.cost[j]);
+    if (mask == 0) continue;
+    ws.mask_work.emplace_back(mask, in.jobs.cost[j]);
+    std::size_t slot = static_cast<std::size_t>((mask * 0x9E37'79B9'7F4A'7C15ULL) >> 32) % seen.size();
+    while (seen[slot] != 0 && seen[slot] != mask) slot = (slot + 1) % seen.size();
+    if (seen[slot] == 0) {
+      if (++distinct > max_subset_sets) return bound;
+      seen[slot] = mask;
+    }
   }
   std::sort(ws.mask_work.begin(), ws.mask_work.end());
   std::size_t sets = 0;
@@ -187,10 +200,14 @@ void greedy_core(const Instance& in, ScheduleWorkspace& ws, Schedule& out) {
   const auto d_count = static_cast<std::size_t>(in.devices);
   ws.sorted.resize(n);
   for (std::size_t j = 0; j < n; ++j) ws.sorted[j] = {in.jobs.cost[j], static_cast<std::int32_t>(j)};
-  // Cost descending, ties by job index: a total order, so the result is what a stable sort gives.
-  std::sort(ws.sorted.begin(), ws.sorted.end(), [](const auto& a, const auto& b) {
+  // Cost descending, ties by job index: a total order, so the result is what a stable sort gives. Callers usually
+  // pass the jobs in that order already (the simulator does), and checking costs one pass.
+  const auto before = [](const auto& a, const auto& b) {
     return a.first > b.first || (a.first == b.first && a.second < b.second);
-  });
+  };
+  if (!std::is_sorted(ws.sorted.begin(), ws.sorted.end(), before)) {
+    std::sort(ws.sorted.begin(), ws.sorted.end(), before);
+  }
   out.device_of_job.assign(n, DeviceId(0));
   out.load.assign(d_count, 0.0);
   out.uploads = 0;

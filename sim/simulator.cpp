@@ -299,6 +299,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   for (std::int32_t f = 0; f < frames; ++f) {
     const Camera camera =
         make_camera((*poses)[static_cast<std::size_t>(f)], scene.fov_y_deg, scene.image_width, scene.image_height);
+    const double pixel_scale = camera.pixel_scale();  // one tan() per frame, not one per job's footprint
     source.begin_frame(FrameIndex(f), camera);
     JobForest::UpdateStats stats{};
     if (split) {
@@ -345,7 +346,8 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
       const double speed = speeds_on ? cluster.speeds[d.index()] : 1.0;
       FrameJob& fj = plan.jobs[static_cast<std::size_t>(device_fill[d.index()]++)];
       fj.render = SimTime::from_ms(cost[j] / speed);
-      fj.pixels = footprints ? screen_footprint(camera, to_world(job_voxels(grid, jobs[j].box))).pixels() : 0;
+      fj.pixels =
+          footprints ? screen_footprint(camera, to_world(job_voxels(grid, jobs[j].box)), pixel_scale).pixels() : 0;
       fj.upload = -1;
       if (unheld(j)) {
         const BrickId b = jobs[j].box.brick;
