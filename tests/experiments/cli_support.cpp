@@ -1,5 +1,7 @@
 #include "cli_support.hpp"
 
+#include <algorithm>
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -91,6 +93,13 @@ CommandResult run_brickyard(const std::vector<std::string>& args, const std::str
   result.out = read_file(out_path);
   result.err = read_file(err_path);
   return result;
+}
+
+std::string expect_input_error(const CommandResult& r) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  return r.err.substr(0, r.err.find('\n'));
 }
 
 }  // namespace brickyard::testing

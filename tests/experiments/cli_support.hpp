@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 namespace brickyard::testing {
 
 struct CommandResult {
@@ -41,5 +43,16 @@ std::string read_file(const std::filesystem::path& path);
 
 // The lines of a text.
 std::vector<std::string> lines_of(const std::string& text);
+
+// A successful run's stdout, which must be one JSON document and nothing else (parse refuses trailing text). Json is
+// nlohmann::json or nlohmann::ordered_json.
+template <class Json>
+Json parse_stdout(const CommandResult& r) {
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return Json::parse(r.out);
+}
+
+// Bad input: exit 2, nothing on stdout, exactly one line on stderr; returns that line.
+std::string expect_input_error(const CommandResult& r);
 
 }  // namespace brickyard::testing

@@ -15,22 +15,10 @@ namespace {
 
 using nlohmann::json;
 using testing::CommandResult;
+using testing::expect_input_error;
+using testing::parse_stdout;
 using testing::run_brickyard;
 using testing::TempDir;
-
-// stdout must be one JSON document and nothing else (json::parse refuses trailing text).
-json parse_stdout(const CommandResult& r) {
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return json::parse(r.out);
-}
-
-// Bad input: exit 2, nothing on stdout, exactly one line on stderr; returns that line.
-std::string expect_input_error(const CommandResult& r) {
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(r.out, "");
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  return r.err.substr(0, r.err.find('\n'));
-}
 
 TEST(Cli, HelpListsEverySubcommandOnStdout) {
   const CommandResult r = run_brickyard({"--help"});
@@ -102,7 +90,7 @@ double eq1(const json& bricks, const json& held) {
 json distribute(std::vector<std::string> args) {
   args.insert(args.begin(), "distribute");
   args.push_back("--json");
-  return parse_stdout(run_brickyard(args));
+  return parse_stdout<json>(run_brickyard(args));
 }
 
 TEST(Distribute, PrintsExactlyTheDocumentedKeys) {
@@ -252,7 +240,7 @@ struct Schedule {
 Schedule schedule(const TempDir& dir, const std::string& jobs, std::vector<std::string> extra = {}) {
   std::vector<std::string> args{"schedule", "--input", dir.write("jobs.json", jobs), "--json"};
   args.insert(args.end(), extra.begin(), extra.end());
-  const json doc = parse_stdout(run_brickyard(args));
+  const json doc = parse_stdout<json>(run_brickyard(args));
   std::set<std::string> keys;
   for (const auto& [k, v] : doc.items()) keys.insert(k);
   EXPECT_EQ(keys, (std::set<std::string>{"assignment", "loads", "makespan", "lower_bound"}));
@@ -435,7 +423,7 @@ TEST(Schedule, AnUnknownSchedulerNamesTheOption) {
 // ---- camera-path
 
 TEST(CameraPath, EyeStaysOutsideFocusInsideAndStepsAreBounded) {
-  const json doc = parse_stdout(run_brickyard({"camera-path", "--frames", "300", "--seed", "7", "--volume",
+  const json doc = parse_stdout<json>(run_brickyard({"camera-path", "--frames", "300", "--seed", "7", "--volume",
                                                "200,100,50", "--max-step", "0.02", "--max-distance", "1.5", "--json"}));
   const auto& frames = doc["frames"];
   ASSERT_EQ(frames.size(), 300u);

@@ -18,6 +18,8 @@ namespace {
 // Ordered, so that a sweep written here crosses in the order written.
 using json = nlohmann::ordered_json;
 using testing::CommandResult;
+using testing::expect_input_error;
+using testing::parse_stdout;
 using testing::lines_of;
 using testing::read_file;
 using testing::run_brickyard;
@@ -34,22 +36,10 @@ json tiny_experiment() {
   })");
 }
 
-json parse_stdout(const CommandResult& r) {
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return json::parse(r.out);
-}
-
-std::string expect_input_error(const CommandResult& r) {
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(r.out, "");
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  return r.err.substr(0, r.err.find('\n'));
-}
-
 json run_json(const TempDir& dir, const json& experiment, std::vector<std::string> extra = {}) {
   std::vector<std::string> args{"run", dir.write("exp.json", experiment.dump()), "--json"};
   args.insert(args.end(), extra.begin(), extra.end());
-  return parse_stdout(run_brickyard(args));
+  return parse_stdout<json>(run_brickyard(args));
 }
 
 // The summary without the wall-clock times, which are the only values allowed to differ between runs.
