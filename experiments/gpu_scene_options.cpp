@@ -33,6 +33,8 @@ void add_gpu_scene_options(po::options_description& options) {
       ("ert", po::value<double>()->default_value(0.99),
        "early ray termination at this accumulated opacity within a job (1 disables it)")
       ("unroll", po::value<std::int64_t>()->default_value(4), "samples fetched per loop iteration: 1, 2, 4 or 8")
+      ("kernel-shape", po::value<std::string>()->default_value(gpu::to_string(gpu::kKernelShapes[0])),
+       "pixels per thread block, WxH, with -morton for interleaved thread order (brickyard_gpu_speed lists them)")
       ("backend", po::value<std::string>()->default_value("auto"), "gpu, cpu (the reference raycaster) or auto")
       ("frames", po::value<std::int64_t>()->default_value(cam.frames), "frames on the camera path")
       ("seed", po::value<std::int64_t>()->default_value(static_cast<std::int64_t>(cam.seed)), "camera path seed")
@@ -84,6 +86,11 @@ GpuScene read_gpu_scene(const po::variables_map& vm, const std::string& command)
   if (s.unroll != 1 && s.unroll != 2 && s.unroll != 4 && s.unroll != 8) {
     throw InputError("--unroll: expected 1, 2, 4 or 8, got " + std::to_string(s.unroll));
   }
+  try {
+    s.kernel_shape = gpu::parse_kernel_shape(vm["kernel-shape"].as<std::string>());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--kernel-shape: ") + e.what());
+  }
   const std::string backend = vm["backend"].as<std::string>();
   if (backend != "gpu" && backend != "cpu" && backend != "auto") {
     throw InputError("--backend: expected gpu, cpu or auto, got '" + backend + "'");
@@ -134,6 +141,7 @@ SceneRaycaster make_scene_raycaster(const GpuScene& s) {
   if (r.gpu) {
     r.gpu->set_settings(s.render);
     r.gpu->set_unroll(s.unroll);
+    r.gpu->set_kernel_shape(s.kernel_shape);
   }
   return r;
 }

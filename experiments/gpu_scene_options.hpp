@@ -25,6 +25,7 @@ struct GpuScene {
   double fov_y_deg{30};
   gpu::RenderSettings render;
   int unroll{4};
+  gpu::KernelShape kernel_shape{gpu::kKernelShapes[0]};
   bool use_gpu{true};
   CameraPathParams camera;
   [[nodiscard]] std::string volume_source() const;

@@ -4,8 +4,13 @@
 #   bash gpu/device-run.sh [FRAMES] [LIMIT352] [LIMIT256]
 # builds, runs the GPU tests and the speed benchmark, then captures the traces of 352^3 and 256^3 bricks along the
 # first FRAMES frames (default 5000) of the camera path, each stopping after LIMIT seconds (default 150 and 200)
-# with the frames done, so that everything fits one 10-minute call.
+# with the frames done, so that everything fits one 10-minute call. Environment:
+#   BRICKS="352 256"   the brick sizes to capture (e.g. BRICKS=256 for a second call)
+#   SPEED=0            skip the GPU tests and the speed benchmark; then SHAPE and UNROLL (default 8x16 and 4) say
+#                      which kernel captures (otherwise the benchmark's fastest shape and unroll do)
 set -uo pipefail
+bricks="${BRICKS:-352 256}"
+run_speed="${SPEED:-1}"
 
 frames="${1:-5000}"
 limit352="${2:-150}"
@@ -62,11 +67,15 @@ cmake --build build-gpu -j16 --target brickyard >> "$out/build.txt" 2>&1 || echo
 echo "build: $(( $(date +%s) - t0 )) s"
 fi
 
-"$tests" > "$out/gpu_tests.txt" 2>&1; echo "gpu tests rc=$?"
-grep -E "^\[  (PASSED|FAILED|SKIPPED) |GPU vs CPU|composited frame|Failure" "$out/gpu_tests.txt" | head -20
-
-"$speed" > "$top/speed.json" 2> "$out/speed.txt"; cat "$out/speed.txt"
-unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['best_unroll'])" 2>/dev/null || echo 4)
+shape="${SHAPE:-8x16}" unroll="${UNROLL:-4}"
+if [ "$run_speed" = 1 ]; then
+  "$tests" > "$out/gpu_tests.txt" 2>&1; echo "gpu tests rc=$?"
+  grep -E "^\[  (PASSED|FAILED|SKIPPED) |GPU vs CPU|composited frame|Failure" "$out/gpu_tests.txt" | head -20
+  "$speed" > "$top/speed.json" 2> "$out/speed.txt"; cat "$out/speed.txt"
+  unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['best_unroll'])" 2>/dev/null || echo 4)
+  shape=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['best_shape'])" 2>/dev/null || echo 8x16)
+fi
+echo "capturing with kernel shape $shape, unroll $unroll"
 
 if [ ! -x "$by" ]; then
   # The full executable needs every branch's code; the GPU commands alone link from the libraries.
@@ -91,16 +100,16 @@ CPP
     build-gpu/gpu/libbrickyard_gpu.a build-gpu/core/libbrickyard_core.a -lboost_program_options \
     -o build-gpu/brickyard || { echo "no brickyard executable: no traces"; exit 1; }
 fi
-for bs in 352 256; do
+for bs in $bricks; do
   t1=$(date +%s)
   limit=$limit352; [ "$bs" = 256 ] && limit=$limit256
   "$by" trace --volume 1024 --voxel-type uint16 --source shells --brick-size "$bs" --image 1024 \
-    --frames "$frames" --max-depth 3 --unroll "$unroll" --time-limit "$limit" --out "$top/trace-$bs.bytrace" --force \
+    --frames "$frames" --max-depth 3 --unroll "$unroll" --kernel-shape "$shape" --time-limit "$limit" --out "$top/trace-$bs.bytrace" --force \
     --backend gpu 2> "$out/trace-$bs.txt"
   tail -2 "$out/trace-$bs.txt"
   echo "trace $bs: $(( $(date +%s) - t1 )) s"
 done
-"$by" render-frame --brick-size 352 --frame 0 --unroll "$unroll" --out "$top/frame0.png" 2>&1 | tail -1
+"$by" render-frame --brick-size 352 --frame 0 --unroll "$unroll" --kernel-shape "$shape" --out "$top/frame0.png" 2>&1 | tail -1
 # The files that come back: at most 16 MB each, so a large trace travels in parts (cat them together here).
 for f in "$top"/trace-*.bytrace; do
   if [ "$(stat -c %s "$f")" -gt 15000000 ]; then split -b 15000000 -d "$f" "$f.part"; rm "$f"; fi

@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <cstddef>
+#include <utility>
 #include <stdexcept>
 #include <string>
 
@@ -6,6 +8,7 @@
 #include "gpu/cuda_check.cuh"
 #include "gpu/ray_math.hpp"
 #include "gpu/raycaster.hpp"
+#include "gpu/thread_order.hpp"
 #include "gpu/volume_gen.hpp"
 
 namespace brickyard::gpu {
@@ -14,11 +17,6 @@ namespace {
 
 using V3f = V3<float>;
 
-// 8 × 16 threads: warp w covers an 8 × 4 pixel tile, whose rays stay within a few voxels of each other, so the
-// texture cache serves most of the trilinear footprints.
-constexpr int kBlockX = 8;
-constexpr int kBlockY = 16;
-constexpr int kBlockThreads = kBlockX * kBlockY;
 constexpr long long kHoldMaxNs = 20'000'000;
 constexpr std::size_t kReleaseAfterJobs = 256;
 
@@ -81,16 +79,17 @@ __device__ __forceinline__ float march_fetch_only(const JobParams& p, V3f d, int
   return sum;
 }
 
-template <int M, int Unroll>
-__global__ void __launch_bounds__(kBlockThreads) job_kernel(JobParams p) {
+template <int M, int Unroll, int BX, int BY, bool Morton>
+__global__ void __launch_bounds__(BX* BY) job_kernel(JobParams p) {
   __shared__ float4 tf[kTfEntries];
   if constexpr (M == kRender) {
-    const int tid = threadIdx.x + kBlockX * threadIdx.y;
-    for (int i = tid; i < kTfEntries; i += kBlockThreads) tf[i] = p.tf[i];
+    for (int i = static_cast<int>(threadIdx.x); i < kTfEntries; i += BX * BY) tf[i] = p.tf[i];
     __syncthreads();
   }
-  const int x = blockIdx.x * kBlockX + threadIdx.x;
-  const int y = blockIdx.y * kBlockY + threadIdx.y;
+  int tx, ty;
+  thread_pixel<BX, BY, Morton>(static_cast<int>(threadIdx.x), tx, ty);
+  const int x = static_cast<int>(blockIdx.x) * BX + tx;
+  const int y = static_cast<int>(blockIdx.y) * BY + ty;
   if (x >= p.w || y >= p.h) return;
   const V3f d = pixel_ray_dir(p.cam, p.x0 + x, p.y0 + y);
   float t_in, t_out;
@@ -132,15 +131,18 @@ __global__ void blend_kernel(float4* image, int image_w, const float4* sub, int 
   dst = make_float4(front.r, front.g, front.b, front.a);
 }
 
-__global__ void sweep_kernel(cudaTextureObject_t tex, int nx, int ny, int nz, float* out) {
+__global__ void sweep_kernel(cudaTextureObject_t tex, int nx, int ny, int nz, int z_chunk, float z_offset,
+                             float* out) {
   const int x = blockIdx.x * blockDim.x + threadIdx.x;
   const int y = blockIdx.y * blockDim.y + threadIdx.y;
   if (x >= nx || y >= ny) return;
+  const int z0 = static_cast<int>(blockIdx.z) * z_chunk;
+  const int z1 = min(nz, z0 + z_chunk);
   const float u = static_cast<float>(x) + 0.37f, v = static_cast<float>(y) + 0.71f;
   float sum = 0;
 #pragma unroll 8
-  for (int z = 0; z < nz; ++z) sum += tex3D<float>(tex, u, v, static_cast<float>(z) + 0.5f);
-  out[y * nx + x] = sum;
+  for (int z = z0; z < z1; ++z) sum += tex3D<float>(tex, u, v, static_cast<float>(z) + z_offset);
+  out[(static_cast<std::size_t>(blockIdx.z) * ny + y) * nx + x] = sum;
 }
 
 template <class T>
@@ -201,6 +203,7 @@ struct Raycaster::Impl {
   cuda::DeviceBuffer<float4> tf;
   RenderSettings settings;
   int unroll{4};
+  std::size_t shape{0};  // index into kKernelShapes
   cuda::Stream stream;
   cuda::DeviceBuffer<float4> scratch;
   cuda::DeviceBuffer<float4> image;
@@ -250,24 +253,44 @@ struct Raycaster::Impl {
     return p;
   }
 
-  template <int M>
-  void launch(const JobParams& p) {
-    const dim3 block(kBlockX, kBlockY);
-    const dim3 blocks(static_cast<unsigned>(std::max(1, (p.w + kBlockX - 1) / kBlockX)),
-                      static_cast<unsigned>(std::max(1, (p.h + kBlockY - 1) / kBlockY)));
+  template <int M, int Unroll, std::size_t S>
+  void launch_with(const JobParams& p) {
+    constexpr KernelShape kS = kKernelShapes[S];
+    const dim3 blocks(static_cast<unsigned>(std::max(1, (p.w + kS.block_x - 1) / kS.block_x)),
+                      static_cast<unsigned>(std::max(1, (p.h + kS.block_y - 1) / kS.block_y)));
+    job_kernel<M, Unroll, kS.block_x, kS.block_y, kS.morton>
+        <<<blocks, static_cast<unsigned>(kS.block_x * kS.block_y), 0, stream.get()>>>(p);
+  }
+
+  template <int M, std::size_t S>
+  void launch_shape(const JobParams& p) {
     switch (unroll) {
       case 1:
-        job_kernel<M, 1><<<blocks, block, 0, stream.get()>>>(p);
+        launch_with<M, 1, S>(p);
         break;
       case 2:
-        job_kernel<M, 2><<<blocks, block, 0, stream.get()>>>(p);
+        launch_with<M, 2, S>(p);
         break;
       case 4:
-        job_kernel<M, 4><<<blocks, block, 0, stream.get()>>>(p);
+        launch_with<M, 4, S>(p);
         break;
       default:
-        job_kernel<M, 8><<<blocks, block, 0, stream.get()>>>(p);
+        launch_with<M, 8, S>(p);
         break;
+    }
+  }
+
+  template <int M, std::size_t... S>
+  void launch_any(const JobParams& p, std::index_sequence<S...> /*shapes*/) {
+    ((shape == S ? launch_shape<M, S>(p) : void()), ...);
+  }
+
+  template <int M>
+  void launch(const JobParams& p) {
+    if constexpr (M == kCount) {
+      launch_with<kCount, 1, 0>(p);  // counting does not depend on the shape
+    } else {
+      launch_any<M>(p, std::make_index_sequence<std::size(kKernelShapes)>{});
     }
     BRICKYARD_CUDA_LAUNCHED("job_kernel");
   }
@@ -369,6 +392,14 @@ void Raycaster::set_unroll(int samples) {
     throw std::invalid_argument("Raycaster: unroll must be 1, 2, 4 or 8, got " + std::to_string(samples));
   }
   impl_->unroll = samples;
+}
+
+void Raycaster::set_kernel_shape(const KernelShape& shape) {
+  const auto it = std::find(std::begin(kKernelShapes), std::end(kKernelShapes), shape);
+  if (it == std::end(kKernelShapes)) {
+    throw std::invalid_argument("Raycaster: kernel shape " + to_string(shape) + " is not compiled");
+  }
+  impl_->shape = static_cast<std::size_t>(it - std::begin(kKernelShapes));
 }
 
 std::vector<SubImage> Raycaster::render_jobs(const Camera& cam, std::span<const JobSpec> jobs) {
@@ -483,19 +514,22 @@ std::int64_t Raycaster::texture_bytes() const {
   return n;
 }
 
-double Raycaster::fetch_sweep_gsps(int repeats) {
+double Raycaster::fetch_sweep_gsps(int repeats, float z_offset, int z_chunk) {
   Impl& m = *impl_;
   const cuda::Texture3D& t = m.textures.front();
   const auto nx = static_cast<int>(t.extent().width), ny = static_cast<int>(t.extent().height),
              nz = static_cast<int>(t.extent().depth);
-  m.sweep_out.reserve(static_cast<std::size_t>(nx) * ny);
+  const int chunk = z_chunk > 0 ? std::min(z_chunk, nz) : nz;
+  const int chunks = (nz + chunk - 1) / chunk;
+  m.sweep_out.reserve(static_cast<std::size_t>(nx) * ny * chunks);
   const dim3 block(32, 4);
-  const dim3 blocks(static_cast<unsigned>((nx + 31) / 32), static_cast<unsigned>((ny + 3) / 4));
+  const dim3 blocks(static_cast<unsigned>((nx + 31) / 32), static_cast<unsigned>((ny + 3) / 4),
+                    static_cast<unsigned>(chunks));
   cuda::Event start, stop;
   std::vector<float> ms;
   for (int r = -1; r < repeats; ++r) {
     BRICKYARD_CUDA(cudaEventRecord(start.get(), m.stream.get()));
-    sweep_kernel<<<blocks, block, 0, m.stream.get()>>>(t.object(), nx, ny, nz, m.sweep_out.get());
+    sweep_kernel<<<blocks, block, 0, m.stream.get()>>>(t.object(), nx, ny, nz, chunk, z_offset, m.sweep_out.get());
     BRICKYARD_CUDA_LAUNCHED("sweep_kernel");
     BRICKYARD_CUDA(cudaEventRecord(stop.get(), m.stream.get()));
     BRICKYARD_CUDA(cudaEventSynchronize(stop.get()));

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/brick_grid.hpp"
@@ -17,6 +18,22 @@
 #include "gpu/volume.hpp"
 
 namespace brickyard::gpu {
+
+// How a job kernel's threads cover its footprint: blocks of block_x × block_y pixels; a warp takes 32 consecutive
+// threads, x fastest (a block_x × 32/block_x pixel tile when block_x ≤ 32), or, with `morton`, the threads' index
+// bits interleaved (x bit 0, y bit 0, x bit 1, …) so that a warp and every quad of lanes cover squares.
+struct KernelShape {
+  int block_x{8}, block_y{16};
+  bool morton{false};
+  friend bool operator==(const KernelShape&, const KernelShape&) = default;
+};
+// The shapes the kernels are compiled for; the first is the default. brickyard_gpu_speed measures them all.
+inline constexpr KernelShape kKernelShapes[] = {{8, 16, false}, {8, 16, true},  {16, 8, false}, {32, 4, false},
+                                                {4, 32, false}, {16, 16, true}, {8, 8, true},   {32, 8, false}};
+// "8x16", or "8x16-morton".
+std::string to_string(const KernelShape& s);
+// The compiled shape named `name` (as to_string writes it); throws std::invalid_argument listing them otherwise.
+KernelShape parse_kernel_shape(const std::string& name);
 
 enum class KernelMode {
   render,      // transfer function and compositing: the raycaster
@@ -40,6 +57,8 @@ class Raycaster {
   // Samples per thread per loop iteration, issued before any is composited (1, 2, 4 or 8; default 4): more fetches
   // in flight per thread. Throws std::invalid_argument otherwise.
   void set_unroll(int samples);
+  // One of kKernelShapes (default the first); throws std::invalid_argument otherwise.
+  void set_kernel_shape(const KernelShape& shape);
 
   // Each job into its own sub-image, downloaded.
   std::vector<SubImage> render_jobs(const Camera& cam, std::span<const JobSpec> jobs);
@@ -58,9 +77,10 @@ class Raycaster {
   // Bytes of device memory held by the brick textures.
   [[nodiscard]] std::int64_t texture_bytes() const;
 
-  // Pure trilinear fetch rate of brick 0's texture in G samples/s: one thread per (x, y) voxel column sweeping z,
-  // summing fetches between voxel centres; the median of `repeats` timed runs after a warm-up.
-  double fetch_sweep_gsps(int repeats);
+  // Pure trilinear fetch rate of brick 0's texture in G samples/s: one thread per (x, y) voxel column sweeping z
+  // (all of it, or chunks of z_chunk > 0 voxels, one thread each), summing fetches at (x + 0.37, y + 0.71,
+  // z + z_offset) in texel coordinates; the median of `repeats` timed runs after a warm-up.
+  double fetch_sweep_gsps(int repeats, float z_offset = 0.5f, int z_chunk = 0);
 
  private:
   struct Impl;

@@ -19,13 +19,14 @@ Raycaster::Raycaster(Raycaster&&) noexcept = default;
 Raycaster& Raycaster::operator=(Raycaster&&) noexcept = default;
 void Raycaster::set_settings(const RenderSettings&) { unavailable(); }
 void Raycaster::set_unroll(int) { unavailable(); }
+void Raycaster::set_kernel_shape(const KernelShape&) { unavailable(); }
 std::vector<SubImage> Raycaster::render_jobs(const Camera&, std::span<const JobSpec>) { unavailable(); }
 Image Raycaster::render_frame(const Camera&, std::span<const JobSpec>) { unavailable(); }
 void Raycaster::time_jobs(const Camera&, std::span<const JobSpec>, std::span<float>, KernelMode) { unavailable(); }
 std::vector<std::int64_t> Raycaster::count_samples(const Camera&, std::span<const JobSpec>) { unavailable(); }
 std::vector<std::uint8_t> Raycaster::download_brick(BrickId) const { unavailable(); }
 std::int64_t Raycaster::texture_bytes() const { unavailable(); }
-double Raycaster::fetch_sweep_gsps(int) { unavailable(); }
+double Raycaster::fetch_sweep_gsps(int, float, int) { unavailable(); }
 
 }  // namespace brickyard::gpu
 #endif

@@ -39,4 +39,9 @@ if "$by" run e.json --set scene.brick_size=16 --json >bad.json 2>bad.log; then e
 
 "$by" render-frame --backend cpu --volume 64 --brick-size 32 --image 64 --frame 0 --out f.png 2>render.log
 [ "$(head -c 8 f.png | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || { echo "FAIL: not a PNG"; exit 1; }
+# A kernel shape that is not compiled: one line naming the option, exit 2.
+rc=0; "$by" render-frame --backend cpu --volume 64 --brick-size 32 --kernel-shape 7x7 --out g.png 2>shape.log || rc=$?
+[ "$rc" = 2 ] && [ "$(wc -l <shape.log)" = 1 ] && grep -q "^--kernel-shape: expected one of 8x16, .*, got '7x7'$" shape.log \
+  || { cat shape.log; echo "FAIL: bad --kernel-shape (rc $rc)"; exit 1; }
+[ ! -e g.png ] || { echo "FAIL: a PNG was written for bad input"; exit 1; }
 echo "gpu commands on the CPU backend: ok"

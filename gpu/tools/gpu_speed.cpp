@@ -97,48 +97,102 @@ int main(int argc, char** argv) {
 
     double sweep = 0, best_render = 0, best_fetch = 0;
     int best_unroll = 0;
+    gpu::KernelShape best_shape = gpu::kKernelShapes[0];
     {
       const BrickGrid whole(vol, o.volume);
       gpu::Raycaster rc(whole, spec, gpu::VoxelType::uint16);
       const std::vector<gpu::JobSpec> jobs{{BrickId(0), whole.voxels(BrickId(0))}};
-      sweep = rc.fetch_sweep_gsps(o.repeats);
+      // The reference is the fastest of three pure sweeps: whole columns at voxel centres in z (no z interpolation
+      // weight), whole columns between centres, and 32-voxel chunks of columns (more threads in flight).
+      struct Sweep {
+        const char* name;
+        float z_offset;
+        int z_chunk;
+      };
+      json += ",\"sweeps\":[";
+      for (const Sweep& sw : {Sweep{"columns, z at centres", 0.5f, 0}, Sweep{"columns, z between centres", 0.29f, 0},
+                              Sweep{"32-voxel chunks, z between", 0.29f, 32}}) {
+        const double g = rc.fetch_sweep_gsps(o.repeats, sw.z_offset, sw.z_chunk);
+        std::fprintf(stderr, "pure trilinear sweep (%-27s) %7.1f G samples/s\n", sw.name, g);
+        json += std::string(sweep == 0 ? "" : ",") + "{\"name\":\"" + sw.name +
+                "\",\"z_offset\":" + std::to_string(sw.z_offset) + ",\"z_chunk\":" + std::to_string(sw.z_chunk) +
+                ",\"gsps\":" + std::to_string(g) + "}";
+        sweep = std::max(sweep, g);
+      }
       const std::int64_t samples = total(rc.count_samples(cam, jobs));
-      std::fprintf(stderr, "pure trilinear sweep            %8.1f G samples/s\n", sweep);
-      std::fprintf(stderr, "samples of the view             %8.3f G\n", static_cast<double>(samples) * 1e-9);
-      json += ",\"samples\":" + std::to_string(samples) + ",\"sweep_gsps\":" + std::to_string(sweep) + ",\"unroll\":[";
-      for (const int unroll : {1, 2, 4, 8}) {
-        rc.set_unroll(unroll);
-        const double fetch_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::fetch_only);
-        const double render_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
-        const double f = static_cast<double>(samples) / (fetch_ms * 1e-3) * 1e-9;
-        const double r = static_cast<double>(samples) / (render_ms * 1e-3) * 1e-9;
-        std::fprintf(stderr,
-                     "unroll %d: fetch-only rays %7.1f G/s (%.3f ms), raycast %7.1f G/s (%.3f ms) = %5.1f%% of "
-                     "fetch-only, %5.1f%% of sweep\n",
-                     unroll, f, fetch_ms, r, render_ms, 100 * r / f, 100 * r / sweep);
-        json += std::string(unroll == 1 ? "" : ",") + "{\"unroll\":" + std::to_string(unroll) +
-                ",\"fetch_ms\":" + std::to_string(fetch_ms) + ",\"render_ms\":" + std::to_string(render_ms) +
-                ",\"fetch_gsps\":" + std::to_string(f) + ",\"render_gsps\":" + std::to_string(r) + "}";
-        if (r > best_render) {
-          best_render = r;
-          best_fetch = f;
-          best_unroll = unroll;
+      std::fprintf(stderr, "reference (fastest sweep)            %7.1f G samples/s\n", sweep);
+      std::fprintf(stderr, "samples of the view                  %7.3f G\n", static_cast<double>(samples) * 1e-9);
+      std::fprintf(stderr, "%-12s %6s %12s %12s %9s %9s\n", "shape", "unroll", "fetch G/s", "raycast G/s",
+                   "% fetch", "% sweep");
+      json += "],\"samples\":" + std::to_string(samples) + ",\"sweep_gsps\":" + std::to_string(sweep) +
+              ",\"variants\":[";
+      bool first = true;
+      for (const gpu::KernelShape& shape : gpu::kKernelShapes) {
+        rc.set_kernel_shape(shape);
+        for (const int unroll : {1, 2, 4, 8}) {
+          rc.set_unroll(unroll);
+          const double fetch_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::fetch_only);
+          const double render_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
+          const double f = static_cast<double>(samples) / (fetch_ms * 1e-3) * 1e-9;
+          const double r = static_cast<double>(samples) / (render_ms * 1e-3) * 1e-9;
+          std::fprintf(stderr, "%-12s %6d %12.1f %12.1f %8.1f%% %8.1f%%\n", gpu::to_string(shape).c_str(), unroll, f,
+                       r, 100 * r / f, 100 * r / sweep);
+          json += std::string(first ? "" : ",") + "{\"shape\":\"" + gpu::to_string(shape) +
+                  "\",\"unroll\":" + std::to_string(unroll) + ",\"fetch_ms\":" + std::to_string(fetch_ms) +
+                  ",\"render_ms\":" + std::to_string(render_ms) + ",\"fetch_gsps\":" + std::to_string(f) +
+                  ",\"render_gsps\":" + std::to_string(r) + "}";
+          first = false;
+          if (r > best_render) {
+            best_render = r;
+            best_fetch = f;
+            best_unroll = unroll;
+            best_shape = shape;
+          }
         }
       }
       json += "]";
       rc.set_unroll(best_unroll);
+      rc.set_kernel_shape(best_shape);
+      // Other views of the same volume: along the z axis (rays cross the texture's slices, pixels follow its rows)
+      // and along x, with the best shape and the default one.
+      json += ",\"views\":[";
+      first = true;
+      for (const Vec3 axis : {Vec3{0, 0, 1}, Vec3{1, 0, 0}, Vec3{1, 1, 1}}) {
+        const Vec3 a = normalize(axis);
+        const Camera view = make_camera({Vec3{c, c, c} - a * (2.0 * static_cast<double>(o.volume)), Vec3{c, c, c}},
+                                        30.0, o.image, o.image);
+        const std::vector<gpu::JobSpec> one{{BrickId(0), whole.voxels(BrickId(0))}};
+        const std::int64_t n = total(rc.count_samples(view, one));
+        for (const gpu::KernelShape& shape : {gpu::kKernelShapes[0], best_shape}) {
+          rc.set_kernel_shape(shape);
+          const double ms = median_sum_ms(rc, view, one, o.repeats, gpu::KernelMode::render);
+          const double g = static_cast<double>(n) / (ms * 1e-3) * 1e-9;
+          std::fprintf(stderr, "view from -(%.0f,%.0f,%.0f), %-12s raycast %7.1f G/s (%.3f ms)\n", axis.x, axis.y,
+                       axis.z, gpu::to_string(shape).c_str(), g, ms);
+          json += std::string(first ? "" : ",") + "{\"axis\":[" + std::to_string(axis.x) + "," +
+                  std::to_string(axis.y) + "," + std::to_string(axis.z) + "],\"shape\":\"" + gpu::to_string(shape) +
+                  "\",\"samples\":" + std::to_string(n) + ",\"ms\":" + std::to_string(ms) +
+                  ",\"gsps\":" + std::to_string(g) + "}";
+          first = false;
+        }
+      }
+      json += "]";
+      rc.set_kernel_shape(best_shape);
       gpu::RenderSettings ert;
       ert.ert_opacity = 0.99;
       rc.set_settings(ert);
       const double ert_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
       std::fprintf(stderr, "early ray termination at 0.99: %.3f ms (lattice samples / time = %.1f G/s)\n", ert_ms,
                    static_cast<double>(samples) / (ert_ms * 1e-3) * 1e-9);
-      json += ",\"best_unroll\":" + std::to_string(best_unroll) + ",\"ert_ms\":" + std::to_string(ert_ms);
+      json += ",\"best_unroll\":" + std::to_string(best_unroll) + ",\"best_shape\":\"" +
+              gpu::to_string(best_shape) + "\",\"best_render_gsps\":" + std::to_string(best_render) +
+              ",\"ert_ms\":" + std::to_string(ert_ms);
     }
     {
       const BrickGrid grid(vol, o.brick_size);
       gpu::Raycaster rc(grid, spec, gpu::VoxelType::uint16);
       rc.set_unroll(best_unroll);
+      rc.set_kernel_shape(best_shape);
       std::vector<gpu::JobSpec> jobs;
       for (std::int32_t b = 0; b < grid.brick_count(); ++b) jobs.push_back({BrickId(b), grid.voxels(BrickId(b))});
       const std::int64_t samples = total(rc.count_samples(cam, jobs));
@@ -161,8 +215,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "per-job overhead (empty job, median of %zu): %.2f us\n", empty.size(), launch_us);
       json += ",\"launch_overhead_us\":" + std::to_string(launch_us);
     }
-    std::fprintf(stderr, "best: raycast %.1f G/s = %.1f%% of the pure sweep, %.1f%% of fetch-only rays (unroll %d)\n",
-                 best_render, 100 * best_render / sweep, 100 * best_render / best_fetch, best_unroll);
+    std::fprintf(stderr,
+                 "best: raycast %.1f G/s = %.1f%% of the fastest pure sweep, %.1f%% of fetch-only rays (shape %s, "
+                 "unroll %d)\n",
+                 best_render, 100 * best_render / sweep, 100 * best_render / best_fetch,
+                 gpu::to_string(best_shape).c_str(), best_unroll);
     json += "}";
     std::cout << json << "\n";
     return 0;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,48 @@ TEST(Gpu, ImagesMatchTheCpuReferenceWithinTheBoundOfEightBitTextureWeights) {
   std::printf("GPU vs CPU: worst absolute error %.3g, worst error / bound %.3f, %lld of %lld values over the bound\n",
               worst_error, worst_ratio, static_cast<long long>(violations), static_cast<long long>(values));
   EXPECT_EQ(violations, 0);
+}
+
+TEST(Gpu, EveryKernelShapeAndUnrollRendersTheSamePixelsBitForBit) {
+  REQUIRE_GPU();
+  // A pixel's ray does not depend on which thread computes it: only the mapping of threads to pixels changes.
+  const BrickGrid grid(kVolume, 16);
+  Raycaster rc(grid, volume());
+  RenderSettings s = settings();
+  s.ert_opacity = 0.9;  // the unrolled loop's early exit too
+  rc.set_settings(s);
+  const std::vector<JobSpec> jobs = brick_jobs(grid);
+  for (const CameraPose& pose : poses()) {
+    const Camera cam = make_camera(pose, 45.0, 53, 37);  // not a multiple of any block edge
+    rc.set_kernel_shape(kKernelShapes[0]);
+    rc.set_unroll(1);
+    const std::vector<SubImage> want = rc.render_jobs(cam, jobs);
+    for (const KernelShape& shape : kKernelShapes) {
+      for (const int unroll : {1, 2, 4, 8}) {
+        rc.set_kernel_shape(shape);
+        rc.set_unroll(unroll);
+        const std::vector<SubImage> got = rc.render_jobs(cam, jobs);
+        ASSERT_EQ(got.size(), want.size());
+        for (std::size_t j = 0; j < jobs.size(); ++j) {
+          ASSERT_EQ(got[j].rect, want[j].rect);
+          for (std::size_t i = 0; i < want[j].pixels.size(); ++i) {
+            const Pixel& a = got[j].pixels[i];
+            const Pixel& b = want[j].pixels[i];
+            ASSERT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a)
+                << to_string(shape) << " unroll " << unroll << " job " << j << " pixel " << i;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(Gpu, AShapeThatIsNotCompiledIsRefused) {
+  REQUIRE_GPU();
+  Raycaster rc(BrickGrid(kVolume, 16), volume());
+  EXPECT_THROW(rc.set_kernel_shape({7, 7, false}), std::invalid_argument);
+  EXPECT_THROW(rc.set_kernel_shape({16, 8, true}), std::invalid_argument);  // 16x8 is compiled, not in Morton order
+  EXPECT_NO_THROW(rc.set_kernel_shape({16, 8, false}));
 }
 
 TEST(Gpu, TheCompositedFrameMatchesTheCpuFrame) {
