@@ -28,8 +28,9 @@ struct KernelShape {
   friend bool operator==(const KernelShape&, const KernelShape&) = default;
 };
 // The shapes the kernels are compiled for; the first is the default. brickyard_gpu_speed measures them all.
-inline constexpr KernelShape kKernelShapes[] = {{8, 16, false}, {8, 16, true},  {16, 8, false}, {32, 4, false},
-                                                {4, 32, false}, {16, 16, true}, {8, 8, true},   {32, 8, false}};
+inline constexpr KernelShape kKernelShapes[] = {{8, 16, false}, {8, 16, true},  {16, 8, false},
+                                                {32, 4, false}, {4, 32, false}, {16, 16, true},
+                                                {8, 8, true},   {32, 8, false}, {32, 32, true}};
 // "8x16", or "8x16-morton".
 std::string to_string(const KernelShape& s);
 // The compiled shape named `name` (as to_string writes it); throws std::invalid_argument listing them otherwise.

@@ -60,6 +60,7 @@ TEST(ThreadPixel, EveryShapeCoversItsBlockOnce) {
   expect_bijection<16, 16, true>();
   expect_bijection<8, 8, true>();
   expect_bijection<32, 8, false>();
+  expect_bijection<32, 32, true>();
 }
 
 TEST(ThreadPixel, MortonOrderGivesEveryWarpASquareOrTwoWhereTheBlockAllows) {
