@@ -21,6 +21,14 @@ Json coefficients_json(const CostCoefficients& c) {
   return Json{{"alpha_ms_per_sample", c.alpha}, {"beta_ms_per_ray", c.beta}, {"gamma_ms_per_job", c.gamma}};
 }
 
+const char* fit_name(gpu::CalibrationFit f) { return f == gpu::CalibrationFit::relative ? "relative" : "absolute"; }
+
+Json recommended_json(const gpu::Calibration& c) {
+  Json j = coefficients_json(c.recommended_coefficients());
+  j["fit"] = fit_name(c.recommended);
+  return j;
+}
+
 }  // namespace
 
 int cmd_calibrate(int argc, char** argv) {
@@ -28,8 +36,9 @@ int cmd_calibrate(int argc, char** argv) {
   // clang-format off
   options.add_options()
       ("trace", po::value<std::string>()->required(), "the trace to fit")
-      ("frames", po::value<std::int64_t>()->default_value(300), "fit on the first N frames")
-      ("heldout", po::value<std::int64_t>()->default_value(300), "report the error on the next M frames too")
+      ("frames", po::value<std::int64_t>()->default_value(gpu::kDefaultFitFrames), "fit on the first N frames")
+      ("heldout", po::value<std::int64_t>()->default_value(gpu::kDefaultHeldoutFrames),
+       "report the error on the next M frames too")
       ("subsample", po::value<std::int64_t>()->default_value(SimConfig{}.costs.subsample),
        "the model traces one ray per S x S pixels (default: the simulator's)")
       ("out", po::value<std::string>(), "also write the result as JSON to this file")
@@ -38,8 +47,10 @@ int cmd_calibrate(int argc, char** argv) {
   const CommandSpec spec{"calibrate", "--trace FILE [--frames N] [--heldout M] [--subsample S] [--out FILE] [--json]",
                          "Fits cost = alpha*samples + beta*rays + gamma (core's analytic model) to every (frame, box) "
                          "pair of the first N frames of a trace by least squares on the relative error, with "
-                         "non-negative coefficients; reports the per-job relative error there and on held-out "
-                         "frames, and how well the previous frame predicts the next (the paper's Fig. 8)."};
+                         "non-negative coefficients, and by least squares on the absolute error; reports the "
+                         "per-job relative error of both there and on held-out frames, recommends the one with the "
+                         "smaller held-out median (the costs.model \"fitted\" preset holds it), and how well the "
+                         "previous frame predicts the next (the paper's Fig. 8)."};
   po::variables_map vm;
   if (!parse_command_line(spec, options, nullptr, argc, argv, vm)) return 0;
   const std::string path = vm["trace"].as<std::string>();
@@ -66,11 +77,16 @@ int cmd_calibrate(int argc, char** argv) {
                "p95 %.1f%%\n",
                100 * c.fit_error.median, 100 * c.fit_error.p95, frames, frames + heldout, 100 * c.heldout_error.median,
                100 * c.heldout_error.p95);
+  std::fprintf(stderr, "  absolute LS  alpha %.4e ms/sample  beta %.4e ms/ray  gamma %.4e ms/job\n", c.absolute.alpha,
+               c.absolute.beta, c.absolute.gamma);
   std::fprintf(stderr,
-               "  absolute LS  alpha %.4e  beta %.4e  gamma %.4e; per-job relative error fit median %.1f%% "
+               "    per-job relative error: fit median %.1f%% p95 %.1f%%; held-out [%d, %d) median %.1f%% "
                "p95 %.1f%%\n",
-               c.absolute.alpha, c.absolute.beta, c.absolute.gamma, 100 * c.absolute_fit_error.median,
-               100 * c.absolute_fit_error.p95);
+               100 * c.absolute_fit_error.median, 100 * c.absolute_fit_error.p95, frames, frames + heldout,
+               100 * c.absolute_heldout_error.median, 100 * c.absolute_heldout_error.p95);
+  const CostCoefficients& best = c.recommended_coefficients();
+  std::fprintf(stderr, "  recommended (smaller %s median error): %s LS  alpha %.4e  beta %.4e  gamma %.4e\n",
+               heldout > 0 ? "held-out" : "fit", fit_name(c.recommended), best.alpha, best.beta, best.gamma);
   std::fprintf(stderr,
                "  previous frame as the estimate: per job median %.2f%% p95 %.2f%%; frame total median "
                "%.2f%% p95 %.2f%%\n",
@@ -88,6 +104,7 @@ int cmd_calibrate(int argc, char** argv) {
                     {"absolute", coefficients_json(c.absolute)},
                     {"absolute_fit_error", error_json(c.absolute_fit_error)},
                     {"absolute_heldout_error", error_json(c.absolute_heldout_error)},
+                    {"recommended", recommended_json(c)},
                     {"previous_frame_per_job", error_json(p.per_job)},
                     {"previous_frame_total", error_json(p.per_frame_total)}};
   if (vm.count("out") != 0) {

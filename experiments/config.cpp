@@ -330,6 +330,9 @@ const std::vector<Field>& fields() {
                                   : (std::filesystem::path(base_dir) / p).lexically_normal().string();
        },
        [](const SimConfig& c) { return Json(c.costs.trace_path); }},
+      {"costs.model",
+       [](SimConfig& c, const Json& v, W w, S) { c.costs.model = read_enum(v, w, kCostModelPresets); },
+       [](const SimConfig& c) { return Json(std::string(to_string(c.costs.model))); }},
       {"costs.alpha", [](SimConfig& c, const Json& v, W w, S) { c.costs.coefficients.alpha = read_number(v, w, 0.0); },
        [](const SimConfig& c) { return Json(c.costs.coefficients.alpha); }},
       {"costs.beta", [](SimConfig& c, const Json& v, W w, S) { c.costs.coefficients.beta = read_number(v, w, 0.0); },
@@ -399,12 +402,24 @@ std::string pointer_of(std::string_view key) {
   return p;
 }
 
+// costs.model sets the keys of its preset that no file, sweep or --set wrote, so an explicit value wins over the
+// preset whichever comes first.
+void apply_cost_model(SimConfig& config, const Origins& origins) {
+  const CostModelSpec preset = cost_model_spec(config.costs.model);
+  const auto unset = [&](std::string_view key) { return !origins.contains(key); };
+  if (unset("costs.alpha")) config.costs.coefficients.alpha = preset.coefficients.alpha;
+  if (unset("costs.beta")) config.costs.coefficients.beta = preset.coefficients.beta;
+  if (unset("costs.gamma")) config.costs.coefficients.gamma = preset.coefficients.gamma;
+  if (unset("policy.r_ms")) config.policy.r_ms = preset.r_ms;
+}
+
 // Applies one value at a dotted key: a field, a section (an object of its keys, merged) or an effect parameter.
 void apply_key(SimConfig& config, Origins& origins, std::string_view key, const Json& value, const JsonWhere& where,
                const std::string& base_dir) {
   if (const Field* f = find_field(key)) {
     f->set(config, value, where, base_dir);
     origins.insert_or_assign(std::string(key), where);
+    if (key == "costs.model") apply_cost_model(config, origins);
     return;
   }
   const EffectSpec* spec = nullptr;

@@ -50,6 +50,17 @@ void write_file(const std::filesystem::path& path, const std::string& text) {
   if (ec) throw InputError(path.string() + ": cannot write (" + ec.message() + ")");
 }
 
+// Where the point's job costs came from: the trace, or the model's preset and the coefficients it ran with (explicit
+// keys may have changed the preset's).
+Json costs_json(const CostParams& costs) {
+  if (costs.source == CostSourceKind::trace) return Json{{"source", "trace"}, {"trace", costs.trace_path}};
+  return Json{{"source", "model"},
+              {"model", std::string(to_string(costs.model))},
+              {"alpha", costs.coefficients.alpha},
+              {"beta", costs.coefficients.beta},
+              {"gamma", costs.coefficients.gamma}};
+}
+
 constexpr const char* kResultFiles[] = {"summary.json", "frames.csv", "config.json"};
 
 }  // namespace
@@ -70,6 +81,7 @@ Json summary_json(const RunRecord& record) {
     point["seed"] = p.config.seed;
     point["camera_seed"] = p.config.camera.seed;
     point["r_ms"] = p.config.policy.r_ms;
+    point["costs"] = costs_json(p.config.costs);
     if (!r.reproducible) point["reproducible"] = false;  // a measured wall time entered the results
     points.push_back(std::move(point));
   }

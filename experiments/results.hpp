@@ -22,7 +22,8 @@ struct RunRecord {
 };
 
 // {"experiment":name, "points":[{"index":i, "params":{…}, "metrics":{…}, "effects":[…], "seed":s,
-// "camera_seed":c, "r_ms":r}, …]} over the finished points, plus "comparison" for a Table 1 experiment and
+// "camera_seed":c, "r_ms":r, "costs":{"source":"model", "model":preset, "alpha":a, "beta":b, "gamma":g} or
+// {"source":"trace", "trace":path}}, …]} over the finished points, plus "comparison" for a Table 1 experiment and
 // "interrupted":true when SIGINT stopped the run.
 Json summary_json(const RunRecord& record);
 

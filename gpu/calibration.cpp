@@ -154,6 +154,10 @@ Calibration calibrate(const Trace& trace, int fit_frames, int heldout_frames, in
   c.heldout_error = stats(relative_errors(held_data, c.relative));
   c.absolute_fit_error = stats(relative_errors(fit_data, c.absolute));
   c.absolute_heldout_error = stats(relative_errors(held_data, c.absolute));
+  const bool held_out = !held_data.empty();
+  const double relative_median = held_out ? c.heldout_error.median : c.fit_error.median;
+  const double absolute_median = held_out ? c.absolute_heldout_error.median : c.absolute_fit_error.median;
+  c.recommended = absolute_median < relative_median ? CalibrationFit::absolute : CalibrationFit::relative;
   return c;
 }
 

@@ -14,6 +14,13 @@ struct ErrorStats {
   std::int64_t count{0};
 };
 
+// `brickyard calibrate`'s defaults, shared with the test that checks the fitted cost-model preset against them
+// (sim/cost_presets.hpp). The subsample is the simulator's (CostParams::subsample).
+inline constexpr int kDefaultFitFrames = 300;
+inline constexpr int kDefaultHeldoutFrames = 300;
+
+enum class CalibrationFit { relative, absolute };
+
 struct Calibration {
   // Minimises the summed squared RELATIVE error (every job counts alike, as the scheduler compares jobs), with
   // α, β, γ ≥ 0 (the best of the non-negative least-squares fits on every subset of the three).
@@ -23,6 +30,12 @@ struct Calibration {
   int fit_frames{0}, heldout_frames{0}, subsample{0};
   ErrorStats fit_error, heldout_error;                    // of `relative`
   ErrorStats absolute_fit_error, absolute_heldout_error;  // of `absolute`
+  // The fit with the smaller median per-job relative error on the held-out frames (on the fit frames when none are
+  // held out; `relative` on a tie): what predicts frames it was not fitted on, the job the simulator gives it.
+  CalibrationFit recommended{CalibrationFit::relative};
+  [[nodiscard]] const CostCoefficients& recommended_coefficients() const {
+    return recommended == CalibrationFit::relative ? relative : absolute;
+  }
 };
 
 // Fits on frames [0, fit_frames) and reports the error there and on the next heldout_frames frames, with the model's

@@ -41,6 +41,13 @@ void require_positive(double v, const std::string& field) { require(std::isfinit
 
 }  // namespace
 
+void use_cost_model(SimConfig& config, CostModelPreset preset) {
+  const CostModelSpec spec = cost_model_spec(preset);
+  config.costs.model = preset;
+  config.costs.coefficients = spec.coefficients;
+  config.policy.r_ms = spec.r_ms;
+}
+
 PolicyVariant parse_policy_variant(std::string_view name) {
   for (const VariantName& v : kVariants) {
     if (v.name == name) return v.variant;

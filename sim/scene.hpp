@@ -14,6 +14,7 @@
 #include "core/distribution.hpp"
 #include "core/job_tree.hpp"
 #include "core/scheduler.hpp"
+#include "sim/cost_presets.hpp"
 
 namespace brickyard {
 
@@ -49,7 +50,7 @@ struct ClusterParams {
 
 struct PolicyParams {
   PolicyVariant variant{PolicyVariant::standard};
-  double r_ms{5.0};  // Eq. 2's lower bound on a job's estimated cost
+  double r_ms{cost_model_spec(CostModelPreset::fitted).r_ms};  // Eq. 2's lower bound on a job's estimated cost
   SplitLimits limits{};
   SchedulerKind scheduler{SchedulerKind::greedy};
 };
@@ -59,7 +60,8 @@ enum class CostSourceKind { model, trace };
 struct CostParams {
   CostSourceKind source{CostSourceKind::model};
   std::string trace_path;                                                    // for source == trace
-  CostCoefficients coefficients{.alpha = 1e-6, .beta = 1e-5, .gamma = 0.2};  // see "The paper's setup" below
+  CostModelPreset model{CostModelPreset::fitted};  // the preset selected; coefficients and policy.r_ms start from it
+  CostCoefficients coefficients{cost_model_spec(CostModelPreset::fitted).coefficients};
   int subsample{32};  // model: trace every subsample-th pixel per axis
 };
 
@@ -97,22 +99,18 @@ struct EffectsParams {
   [[nodiscard]] std::vector<std::string> enabled() const;
 };
 
-// The paper's setup, and what it leaves open. SimConfig{} is the Table 1 point "Standard, 8 devices": a 1024³ 16-bit
-// volume in 352³ bricks (27), 1 GiB devices keeping 128 MiB for images and the runtime (10 bricks each), a 1024²
-// image, 5000 frames of the Sec. 6 camera path, r = 5 ms (Sec. 5.1). The free parameters of the cost model were
-// chosen once, for these reasons, before comparing with Table 1, and are not tuned per finding:
+// The paper's setup, and what it leaves open. SimConfig{} is the scene of Table 1's point "Standard, 8 devices": a
+// 1024³ 16-bit volume in 352³ bricks (27), 1 GiB devices keeping 128 MiB for images and the runtime (10 bricks
+// each), a 1024² image, 5000 frames of the Sec. 6 camera path. Its costs and r are the fitted preset's (a measured
+// GPU, sim/cost_presets.hpp); use_cost_model(c, CostModelPreset::gtx285) makes it the paper's point, with r = 5 ms
+// (Sec. 5.1). The other free parameters were chosen once, for these reasons, before comparing with Table 1, and are
+// not tuned per finding:
 //   scene.fov_y_deg = 30     a common default view angle of scientific viewers (ParaView's, VTK's camera).
 //   camera.max_distance = 2  diagonals from the centre. The near end of the eye's range touches the volume (the
 //                            path keeps it outside); at the far end the whole volume (bounding sphere of radius
 //                            diag/2) fits the 30° view, which needs 1 / (2 sin 15°) = 1.93 diagonals: the path spans
 //                            close-ups to the whole data set, as an interactive session does.
 //   scene.step = 1 voxel     one sample per voxel along the ray, the usual rate of GPU raycasters of the time.
-//   alpha = 1e-6 ms/sample   1 G samples/s on a GTX 285: consistent with the paper's own numbers, where 8 devices
-//                            × 55.5 ms of rendering (≈ 0.45 s of GPU time) render one frame of a few 100 M samples.
-//   beta = 1e-5 ms/ray       a ray's fixed work (set-up, the slab test against its job box, writing its RGBA
-//                            pixel) is worth about 10 samples.
-//   gamma = 0.2 ms/job       a job's fixed work on a 2009 GPU and driver: kernel launch, sub-image set-up and the
-//                            synchronous read-back; the cost that makes splitting worth something (Sec. 5.1's r).
 //   costs.subsample = 32     measured against subsample 1 on frames 0, 1000, …, 4000 of the path: whole-brick costs
 //                            within 0.2% (median; 95th percentile 0.7%), boxes 4–6 levels deep within 1.1% (95th
 //                            percentile 4.5%); the 12 Table 1 metrics move by at most 0.2% from subsample 8 to 32
@@ -127,6 +125,9 @@ struct SimConfig {
   EffectsParams effects;
   std::uint64_t seed{1};  // distribution and effect noise; the camera path has its own seed in camera.seed
 };
+
+// Selects a preset: costs.model, costs.coefficients and policy.r_ms all become the preset's.
+void use_cost_model(SimConfig& config, CostModelPreset preset);
 
 // Throws std::invalid_argument naming the field by its experiment-schema key (experiments/README.md: "cluster.speeds:
 // expected 8 values, got 3"; an element as "cluster.speeds[2]") for a configuration no run can use: sizes < 1, list
