@@ -330,8 +330,7 @@ const std::vector<Field>& fields() {
                                   : (std::filesystem::path(base_dir) / p).lexically_normal().string();
        },
        [](const SimConfig& c) { return Json(c.costs.trace_path); }},
-      {"costs.model",
-       [](SimConfig& c, const Json& v, W w, S) { c.costs.model = read_enum(v, w, kCostModelPresets); },
+      {"costs.model", [](SimConfig& c, const Json& v, W w, S) { c.costs.model = read_enum(v, w, kCostModelPresets); },
        [](const SimConfig& c) { return Json(std::string(to_string(c.costs.model))); }},
       {"costs.alpha", [](SimConfig& c, const Json& v, W w, S) { c.costs.coefficients.alpha = read_number(v, w, 0.0); },
        [](const SimConfig& c) { return Json(c.costs.coefficients.alpha); }},

@@ -49,7 +49,9 @@ constexpr CostModelSpec cost_model_spec(CostModelPreset p) {
   if (p == CostModelPreset::gtx285) {
     return {"gtx285", "NVIDIA GeForce GTX 285 (assumed)", {.alpha = 1e-6, .beta = 1e-5, .gamma = 0.2}, 5.0};
   }
-  return {"fitted", "NVIDIA H200", {.alpha = 3.3785e-9, .beta = 0.0, .gamma = 4.1966e-2},
+  return {"fitted",
+          "NVIDIA H200",
+          {.alpha = 3.3785e-9, .beta = 0.0, .gamma = 4.1966e-2},
           kSplitThresholdOverheads * kH200JobOverheadUs * 1e-3};
 }
 

@@ -59,7 +59,7 @@ enum class CostSourceKind { model, trace };
 
 struct CostParams {
   CostSourceKind source{CostSourceKind::model};
-  std::string trace_path;                                                    // for source == trace
+  std::string trace_path;                          // for source == trace
   CostModelPreset model{CostModelPreset::fitted};  // the preset selected; coefficients and policy.r_ms start from it
   CostCoefficients coefficients{cost_model_spec(CostModelPreset::fitted).coefficients};
   int subsample{32};  // model: trace every subsample-th pixel per axis

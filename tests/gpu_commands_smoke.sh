@@ -18,6 +18,9 @@ for k in ("alpha_ms_per_sample", "beta_ms_per_ray", "gamma_ms_per_job"):
     v = c["relative"][k]
     assert math.isfinite(v) and v >= 0, (k, v)
 assert c["relative_fit_error"]["pairs"] == 6 * 216, c["relative_fit_error"]
+best = "absolute" if c["absolute_heldout_error"]["median"] < c["relative_heldout_error"]["median"] else "relative"
+assert c["recommended"]["fit"] == best, c["recommended"]
+assert all(c["recommended"][k] == c[best][k] for k in ("alpha_ms_per_sample", "beta_ms_per_ray", "gamma_ms_per_job"))
 PY
 
 cat >e.json <<'JSON'

@@ -20,7 +20,8 @@ std::vector<SimConfig> table1_points() {
     for (const PolicyVariant v :
          {PolicyVariant::standard, PolicyVariant::cluster, PolicyVariant::no_redundancy,
           PolicyVariant::cluster_no_redundancy, PolicyVariant::no_split, PolicyVariant::cluster_no_split}) {
-      SimConfig c;  // the defaults are the paper's setup (sim/scene.hpp)
+      SimConfig c;  // the defaults are the paper's setup (sim/scene.hpp), with the paper's GPU
+      use_cost_model(c, CostModelPreset::gtx285);
       c.cluster.devices = devices;
       c.policy.variant = v;
       points.push_back(c);
@@ -67,6 +68,7 @@ BENCHMARK(BM_Table1)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->I
 // first frame, are not in the rate).
 void BM_SimEvents(benchmark::State& state) {
   SimConfig c;
+  use_cost_model(c, CostModelPreset::gtx285);  // the jobs and splits the README's event rates were measured with
   c.scene.brick_size = 64;
   c.cluster.devices = 64;
   c.cluster.memory_mib = {110};  // 200 bricks of 66³ × 2 bytes each: 12800 slots for 4096 bricks

@@ -1,5 +1,6 @@
-// The paper's Table 1 findings, checked on the shipped experiments/table1.json (analytic cost model) over the first
-// 1000 frames of its camera path: every point of the file is run as the file says, only shorter.
+// The paper's Table 1 findings, checked on the shipped experiments/table1.json (the analytic cost model's gtx285
+// preset, which the file selects) over the first 1000 frames of its camera path: every point of the file is run as
+// the file says, only shorter.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,0 +1,113 @@
+// The fitted cost-model preset (sim/cost_presets.hpp) is what `brickyard calibrate` recommends for the committed
+// trace: the fit rerun with the command's defaults gives the preset's coefficients. After the trace is recaptured this
+// fails, printing the new fit, until the preset holds it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/brick_grid.hpp"
+#include "core/camera.hpp"
+#include "core/job_tree.hpp"
+#include "core/trace.hpp"
+#include "gpu/calibration.hpp"
+#include "sim/scene.hpp"
+
+namespace brickyard {
+namespace {
+
+const Trace& committed_trace() {
+  static const Trace trace = read_trace(std::string(BRICKYARD_SOURCE_DIR) + "/data/trace-352.bytrace");
+  return trace;
+}
+
+const int kSubsample = SimConfig{}.costs.subsample;  // calibrate's default
+
+const gpu::Calibration& default_calibration() {
+  static const gpu::Calibration c =
+      gpu::calibrate(committed_trace(), gpu::kDefaultFitFrames, gpu::kDefaultHeldoutFrames, kSubsample);
+  return c;
+}
+
+bool within_relative(double a, double b, double tolerance) {
+  return std::abs(a - b) <= tolerance * std::max(std::abs(a), std::abs(b));
+}
+
+TEST(FittedCostModel, HoldsTheFitCalibrateRecommendsForTheCommittedTrace) {
+  const CostCoefficients& fit = default_calibration().recommended_coefficients();
+  const CostCoefficients& preset = cost_model_spec(CostModelPreset::fitted).coefficients;
+  const auto hint = [&] {
+    char text[200];
+    std::snprintf(text, sizeof text, "update sim/cost_presets.hpp to alpha %.4e, beta %.4e, gamma %.4e", fit.alpha,
+                  fit.beta, fit.gamma);
+    return std::string(text);
+  };
+  EXPECT_TRUE(within_relative(preset.alpha, fit.alpha, 1e-3)) << hint();
+  EXPECT_TRUE(within_relative(preset.beta, fit.beta, 1e-3)) << hint();
+  EXPECT_TRUE(within_relative(preset.gamma, fit.gamma, 1e-3)) << hint();
+}
+
+TEST(FittedCostModel, DescribesTheGpuTheTraceWasMeasuredOn) {
+  EXPECT_EQ(cost_model_spec(CostModelPreset::fitted).gpu, committed_trace().header.gpu);
+}
+
+TEST(FittedCostModel, ItsSplitThresholdIsFiftyTimesTheMeasuredJobOverhead) {
+  EXPECT_NEAR(cost_model_spec(CostModelPreset::fitted).r_ms, 50 * 3.97e-3, 1e-12);  // 3.97 µs on the H200
+}
+
+// Median per-job relative error of `c` on frames [first, last), computed here from the trace and core's model.
+double median_error(const CostCoefficients& c, int first, int last) {
+  const Trace& t = committed_trace();
+  const TraceHeader& h = t.header;
+  const BrickGrid grid(h.volume, h.brick_size);
+  std::vector<Box3> boxes;
+  for (const JobBox& b : t.boxes) boxes.push_back(to_world(job_voxels(grid, b)));
+  std::vector<CameraPose> poses = t.poses;
+  if (poses.empty()) {  // a trace without recorded poses: the path its header describes
+    CameraPathParams p = h.camera;
+    p.volume = h.volume;
+    poses = camera_path(p);
+  }
+  std::vector<RayStats> stats(boxes.size());
+  std::vector<double> errors;
+  for (int f = first; f < last; ++f) {
+    const Camera cam = make_camera(poses[static_cast<std::size_t>(f)], h.fov_y_deg, h.image_width, h.image_height);
+    trace_boxes(cam, boxes, h.step, kSubsample, stats);
+    for (std::size_t b = 0; b < boxes.size(); ++b) {
+      const double measured = t.cost(f, b);
+      if (measured > 0) errors.push_back(std::abs(job_cost(c, stats[b]) - measured) / measured);
+    }
+  }
+  std::sort(errors.begin(), errors.end());
+  return errors[errors.size() / 2];
+}
+
+TEST(Calibrate, RecommendsTheFitWithTheSmallerHeldOutMedianError) {
+  const gpu::Calibration& c = default_calibration();
+  const int first = gpu::kDefaultFitFrames, last = first + gpu::kDefaultHeldoutFrames;
+  const double relative = median_error(c.relative, first, last);
+  const double absolute = median_error(c.absolute, first, last);
+  EXPECT_NEAR(c.heldout_error.median, relative, 1e-9);
+  EXPECT_NEAR(c.absolute_heldout_error.median, absolute, 1e-9);
+  EXPECT_NE(relative, absolute);
+  EXPECT_EQ(c.recommended, absolute < relative ? gpu::CalibrationFit::absolute : gpu::CalibrationFit::relative);
+  const CostCoefficients& recommended = c.recommended_coefficients();
+  const CostCoefficients& chosen = absolute < relative ? c.absolute : c.relative;
+  EXPECT_EQ(recommended.alpha, chosen.alpha);
+  EXPECT_EQ(recommended.beta, chosen.beta);
+  EXPECT_EQ(recommended.gamma, chosen.gamma);
+}
+
+TEST(Calibrate, WithoutHeldOutFramesRecommendsTheFitWithTheSmallerMedianErrorOnTheFitFrames) {
+  const gpu::Calibration c = gpu::calibrate(committed_trace(), gpu::kDefaultFitFrames, 0, kSubsample);
+  const double relative = median_error(c.relative, 0, gpu::kDefaultFitFrames);
+  const double absolute = median_error(c.absolute, 0, gpu::kDefaultFitFrames);
+  EXPECT_NE(relative, absolute);
+  EXPECT_EQ(c.recommended, absolute < relative ? gpu::CalibrationFit::absolute : gpu::CalibrationFit::relative);
+}
+
+}  // namespace
+}  // namespace brickyard
