@@ -27,7 +27,7 @@ struct CostModelSpec {
 // empty jobs, measured by brickyard_gpu_speed on 2026-12-13 (README.md, "The GPU half").
 inline constexpr double kH200JobOverheadUs = 3.97;
 // r as a multiple of the per-job overhead: the paper's motive for r (a job must hold enough work for the GPU) turned
-// into a rule that carries over to any GPU. At 50× a job spends at most 2% of its time on being a job.
+// into a rule that carries over to any GPU: a job of cost r spends 2% of it on being a job.
 inline constexpr double kSplitThresholdOverheads = 50;
 
 // fitted: `brickyard calibrate --trace data/trace-352.bytrace` (fit on frames 0–299, held out 300–599, subsample 32;
