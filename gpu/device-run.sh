@@ -6,8 +6,9 @@
 # first FRAMES frames (default 5000) of the camera path, each stopping after LIMIT seconds (default 150 and 200)
 # with the frames done, so that everything fits one 10-minute call. Environment:
 #   BRICKS="352 256"   the brick sizes to capture (e.g. BRICKS=256 for a second call)
-#   SPEED=0            skip the GPU tests and the speed benchmark; then SHAPE and UNROLL (default 8x16 and 4) say
-#                      which kernel captures (otherwise the benchmark's fastest shape and unroll do)
+#   SPEED=0            skip the GPU tests and the speed benchmark; then SHAPE and UNROLL say which kernel captures:
+#                      default the fastest that an earlier call's benchmark on the same (warm) machine found, else
+#                      8x16 and 4 (with SPEED=1 the benchmark's fastest shape and unroll capture)
 set -uo pipefail
 bricks="${BRICKS:-352 256}"
 run_speed="${SPEED:-1}"
@@ -74,6 +75,10 @@ if [ "$run_speed" = 1 ]; then
   "$speed" > "$top/speed.json" 2> "$out/speed.txt"; cat "$out/speed.txt"
   unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['best_unroll'])" 2>/dev/null || echo 4)
   shape=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['best_shape'])" 2>/dev/null || echo 8x16)
+  # Kept on the machine for a second call (SPEED=0) while it stays warm: both traces then use the same kernel.
+  echo "$shape $unroll" > /tmp/brickyard-kernel
+elif [ -z "${SHAPE:-}" ] && [ -s /tmp/brickyard-kernel ]; then
+  read -r shape unroll < /tmp/brickyard-kernel
 fi
 echo "capturing with kernel shape $shape, unroll $unroll"
 
