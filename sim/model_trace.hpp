@@ -10,9 +10,14 @@
 // its lattice samples, one entry, and one crossing of the face it came through. A box's samples are the sum over
 // its cells; its rays are the entries into its cells minus the crossings between two of its cells (a ray meets a
 // box in one interval, so it enters it exactly once). Sums over boxes come from 3D prefix sums of integer counts.
+#include <array>
+#include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
+#include <mutex>
+#include <string_view>
 #include <vector>
 
 #include "core/brick_grid.hpp"
@@ -20,6 +25,7 @@
 #include "core/cost_model.hpp"
 #include "core/job_tree.hpp"
 #include "core/trace.hpp"
+#include "sim/cost_source.hpp"
 #include "sim/trace_cost_source.hpp"
 
 namespace brickyard {
@@ -40,43 +46,47 @@ struct ModelTraceParams {
 // Whether two parameter sets give the same trace (every field compared exactly).
 bool same_model(const ModelTraceParams& a, const ModelTraceParams& b);
 
-// Builds a model trace frame range by frame range, so that several threads can fill one trace: compute_frames on
-// disjoint ranges may run concurrently. The header, boxes and camera path are set by the constructor; the costs live
-// in storage of the builder's own.
-class ModelTraceBuilder {
- public:
-  struct Free {
-    void operator()(float* p) const { std::free(p); }
-  };
+// The cells that planes per axis cut the volume into, as a ray walks them (model_trace.cpp): per axis the planes
+// ascending between a -inf and a +inf sentinel (so that a walk never needs a bounds check: the sentinels' t is +inf
+// whichever way the ray goes), the cell count (real planes - 1) and, per voxel, the cell holding it (a first guess).
+struct ModelCellGrid {
+  std::array<std::vector<double>, 3> planes;
+  std::array<std::int32_t, 3> cells{};
+  std::array<std::vector<std::int32_t>, 3> cell_of;
+};
 
+// Every box the split rule can reach, and how one frame's costs of all of them are computed: the planes of every
+// box cut the volume into cells; the rays add their counts per cell; 3D prefix sums give the boxes' sums.
+class ModelBoxTracer {
+ public:
   // Throws std::invalid_argument for parameters the model cannot use (see validate_config) or a camera path whose
   // volume is not the scene's.
-  explicit ModelTraceBuilder(const ModelTraceParams& params);
+  explicit ModelBoxTracer(const ModelTraceParams& params);
+
+  // Per-thread accumulators for one frame, over the cell grid: integer counts (pixels × samples, pixels), so that
+  // sums are exact and independent of the order the rays come in. Sized for one tracer.
+  struct Scratch {
+    explicit Scratch(const ModelBoxTracer& tracer);
+    std::array<std::int64_t, 3> stride{};  // cell index = x + stride[1]·y + stride[2]·z
+    std::vector<std::int64_t> samples, entries;
+    std::array<std::vector<std::int64_t>, 3> crossings;  // [a][c]: crossings of c's low face on axis a
+    std::vector<std::int64_t> prefix;                    // 5 prefix-sum grids of (cells + 1) per axis
+    std::vector<std::int64_t> box_samples, box_rays;     // per trace box
+  };
 
   [[nodiscard]] std::int32_t frames() const { return shape_.frames; }
   [[nodiscard]] const std::vector<CameraPose>& poses() const { return poses_; }
-  // Fills frames [begin, end).
-  void compute_frames(std::int32_t begin, std::int32_t end);
-  // Header, boxes and brick offsets (cost_ms stays empty), and the costs; complete once every frame was computed.
+  // Header, boxes and brick offsets (cost_ms stays empty).
   [[nodiscard]] const Trace& shape() const { return shape_; }
-  [[nodiscard]] CostTable costs() const { return {costs_.get(), shape_.frames, shape_.boxes.size()}; }
-  // A complete Trace (a copy of the costs).
-  [[nodiscard]] Trace trace() const;
+  // Writes the frame's cost of every box, in shape().boxes order, to out[0 .. boxes). Const: several threads may
+  // compute frames at once, each with its own scratch.
+  void compute_frame(std::int32_t frame, Scratch& scratch, float* out) const;
 
  private:
-  struct Scratch;
-  void compute_frame(std::int32_t frame, Scratch& scratch);
-  void trace_ray(Vec3 eye, Vec3 dir, std::int64_t weight, Scratch& s) const;
-
   ModelTraceParams params_;
   Trace shape_;
-  std::unique_ptr<float[], Free> costs_;
   std::vector<CameraPose> poses_;
-  // Per axis: every reachable box's boundaries, ascending, between a -inf and a +inf sentinel (so that a walk
-  // never needs a bounds check: the sentinels' t is +inf whichever way the ray goes).
-  std::array<std::vector<double>, 3> planes_;
-  std::array<std::int32_t, 3> cells_{};               // cells per axis = real planes - 1
-  std::array<std::vector<std::int32_t>, 3> cell_of_;  // per axis, per voxel: the cell holding it (a first guess)
+  ModelCellGrid grid_;
   // How a box's sums are formed. A box whose two halves (along `axis`) are in the trace is their sum, less the rays
   // that cross from one half to the other (the crossings of the halves' shared face, cell plane `mid`); any other
   // box is summed over its cells.
@@ -86,6 +96,113 @@ class ModelTraceBuilder {
     std::int32_t axis{0}, mid{0};
   };
   std::vector<BoxPlan> plans_;  // per trace box
+};
+
+struct FreeCosts {
+  void operator()(float* p) const { std::free(p); }
+};
+using CostStorage = std::unique_ptr<float[], FreeCosts>;
+
+// Builds a model trace frame range by frame range, so that several threads can fill one trace: compute_frames on
+// disjoint ranges may run concurrently. The header, boxes and camera path are set by the constructor; the costs live
+// in storage of the builder's own.
+class ModelTraceBuilder {
+ public:
+  // Throws as ModelBoxTracer.
+  explicit ModelTraceBuilder(const ModelTraceParams& params);
+
+  [[nodiscard]] std::int32_t frames() const { return tracer_.frames(); }
+  [[nodiscard]] const std::vector<CameraPose>& poses() const { return tracer_.poses(); }
+  // Fills frames [begin, end).
+  void compute_frames(std::int32_t begin, std::int32_t end);
+  // Header, boxes and brick offsets (cost_ms stays empty), and the costs; complete once every frame was computed.
+  [[nodiscard]] const Trace& shape() const { return tracer_.shape(); }
+  [[nodiscard]] CostTable costs() const { return {costs_.get(), frames(), shape().boxes.size()}; }
+  // A complete Trace (a copy of the costs).
+  [[nodiscard]] Trace trace() const;
+
+ private:
+  ModelBoxTracer tracer_;
+  CostStorage costs_;
+};
+
+// The model's costs as the simulator needs them, computed no sooner than needed. Whole bricks are all most points
+// ask for (every no-split point, and every brick whose estimate stays below the split threshold, e.g. every brick of
+// the 128³-brick experiments), so they are one table of frames × bricks, filled up front by compute_bricks from a
+// walk of the rays through the brick grid alone. The deeper boxes come from the full ModelBoxTracer, built on the
+// first call that needs one, and are computed frame by frame on first use, then kept and shared.
+//
+// Bit-identical to ModelTraceBuilder for every box: a brick's counts from the brick-grid walk are the same integers
+// as the sums over its cells. The fine walk crosses the brick planes at the very t the coarse one does (same planes,
+// same arithmetic), in the same order (both order crossings by t, ties to the lowest axis), and starts in a cell of
+// the brick the coarse walk starts in; a brick's samples telescope to ceil(t_out/step) - ceil(t_in/step) over each
+// stay, its rays are the walk's entries into it either way. Every cost is then the same float of the same integers.
+class ModelCosts {
+ public:
+  // Throws as ModelBoxTracer.
+  explicit ModelCosts(const ModelTraceParams& params);
+
+  [[nodiscard]] const ModelTraceParams& params() const { return params_; }
+  [[nodiscard]] std::int32_t frames() const { return static_cast<std::int32_t>(poses_.size()); }
+  [[nodiscard]] std::int32_t bricks() const { return bricks_; }
+  [[nodiscard]] const std::vector<CameraPose>& poses() const { return poses_; }
+
+  // Fills the whole-brick costs of frames [begin, end); concurrent calls on disjoint ranges are safe. Every frame
+  // must be filled before brick_costs is read.
+  void compute_bricks(std::int32_t begin, std::int32_t end);
+  // The frame's cost of every brick, by brick id.
+  [[nodiscard]] const float* brick_costs(std::int32_t frame) const {
+    return brick_costs_.get() + static_cast<std::size_t>(frame) * static_cast<std::size_t>(bricks_);
+  }
+
+  // The tracer of every reachable box and the index of its boxes, built on the first call. Thread-safe.
+  const ModelBoxTracer& boxes();
+  const BoxIndex& box_index();
+  // The frame's cost of every reachable box, in boxes().shape().boxes order: computed by the first caller (with
+  // its scratch, which must be sized for boxes()), then kept; a caller that finds the frame being computed waits.
+  // Thread-safe.
+  const float* box_costs(std::int32_t frame, ModelBoxTracer::Scratch& scratch);
+  // Frames whose deeper boxes were computed so far.
+  [[nodiscard]] std::int32_t box_frames_computed();
+
+ private:
+  void build_boxes();
+
+  ModelTraceParams params_;
+  std::vector<CameraPose> poses_;
+  std::int32_t bricks_{0};
+  ModelCellGrid brick_grid_;
+  CostStorage brick_costs_;
+
+  std::once_flag boxes_once_;
+  std::unique_ptr<ModelBoxTracer> tracer_;
+  std::unique_ptr<BoxIndex> index_;
+  std::unique_ptr<std::atomic<const float*>[]> published_;  // per frame: its box costs once computed, else null
+  std::mutex mutex_;
+  std::condition_variable computed_;
+  std::vector<std::unique_ptr<float[]>> frame_costs_;  // under mutex_: per frame, owns what published_ points at
+  std::vector<std::uint8_t> computing_;                // under mutex_: per frame
+};
+
+// The model's costs as a cost source: whole bricks from the brick table, deeper boxes from box_costs on the first
+// such job of a frame. One per simulation (it owns the scratch its box frames are computed with); the costs must
+// outlive it.
+class ModelCostSource final : public CostSource {
+ public:
+  explicit ModelCostSource(ModelCosts& costs) : costs_(&costs) {}
+  // Throws std::invalid_argument for a frame the model does not have.
+  void begin_frame(FrameIndex frame, const Camera& camera) override;
+  // Throws std::invalid_argument naming the box when the model does not have it (deeper than max_depth, or not
+  // reachable by the split rule).
+  double job_cost_ms(const JobBox& job) override;
+  [[nodiscard]] std::string_view name() const override { return "model"; }
+
+ private:
+  ModelCosts* costs_;
+  std::int32_t frame_{-1};
+  const float* brick_costs_{nullptr};
+  const float* box_costs_{nullptr};  // this frame's, once a deeper box was asked for
+  std::unique_ptr<ModelBoxTracer::Scratch> scratch_;
 };
 
 // All frames on the calling thread.

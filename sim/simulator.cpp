@@ -32,13 +32,13 @@ constexpr double kInitialEstimateMs = 1.0;
 
 }  // namespace
 
-// Costs shared by the points of an experiment. Entries are created under `mutex` and never removed; a model trace is
-// then filled chunk by chunk by every thread that asks for it, and read-only once complete.
+// Costs shared by the points of an experiment. Entries are created under `mutex` and never removed; a model's
+// whole-brick costs are then filled chunk by chunk by every thread that asks for them, and read-only once complete
+// (its deeper boxes are computed as the points ask for them, sim/model_trace.hpp ModelCosts).
 struct CostCache::Impl {
   struct Model {
     ModelTraceParams params;
-    std::unique_ptr<ModelTraceBuilder> builder;
-    std::unique_ptr<BoxIndex> index;
+    std::unique_ptr<ModelCosts> costs;
     std::int32_t chunks{0};
     std::atomic<std::int32_t> next_chunk{0};
     std::mutex mutex;
@@ -57,7 +57,8 @@ struct CostCache::Impl {
   std::vector<std::unique_ptr<Model>> models;
   std::vector<std::unique_ptr<Recorded>> traces;
 
-  // The complete model trace for `params`: builds it (helped by any thread that asks meanwhile) or waits for it.
+  // The model for `params`, its whole-brick costs complete: computes them (helped by any thread that asks meanwhile)
+  // or waits for them.
   Model& model(const ModelTraceParams& params) {
     Model* m = nullptr;
     {
@@ -68,9 +69,8 @@ struct CostCache::Impl {
       if (m == nullptr) {
         auto e = std::make_unique<Model>();
         e->params = params;
-        e->builder = std::make_unique<ModelTraceBuilder>(params);
-        e->index = std::make_unique<BoxIndex>(e->builder->shape());
-        e->chunks = (e->builder->frames() + kChunkFrames - 1) / kChunkFrames;
+        e->costs = std::make_unique<ModelCosts>(params);
+        e->chunks = (e->costs->frames() + kChunkFrames - 1) / kChunkFrames;
         m = e.get();
         models.push_back(std::move(e));
       }
@@ -78,7 +78,7 @@ struct CostCache::Impl {
     for (std::int32_t c = m->next_chunk.fetch_add(1); c < m->chunks; c = m->next_chunk.fetch_add(1)) {
       std::exception_ptr error;
       try {
-        m->builder->compute_frames(c * kChunkFrames, std::min(m->builder->frames(), (c + 1) * kChunkFrames));
+        m->costs->compute_bricks(c * kChunkFrames, std::min(m->costs->frames(), (c + 1) * kChunkFrames));
       } catch (...) {
         error = std::current_exception();
       }
@@ -231,12 +231,10 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     unheld_bytes = std::max(unheld_bytes, grid.device_bytes(BrickId(b), scene.voxel_bytes));
   }
 
-  // Costs: the model's trace (shared through the cache) or a recorded one.
+  // Costs: the model's (shared through the cache) or a recorded trace's.
   SplitLimits limits = config.policy.limits;
-  CostTable table;
-  const BoxIndex* index = nullptr;
+  std::unique_ptr<CostSource> source;
   const std::vector<CameraPose>* poses = nullptr;
-  std::string source_name;
   if (config.costs.source == CostSourceKind::model) {
     ModelTraceParams mp;
     mp.volume = scene.volume;
@@ -251,20 +249,15 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     mp.subsample = config.costs.subsample;
     mp.limits = limits;
     CostCache::Impl::Model& m = costs.model(mp);
-    table = m.builder->costs();
-    index = m.index.get();
-    poses = &m.builder->poses();
-    source_name = "model";
+    source = std::make_unique<ModelCostSource>(*m.costs);
+    poses = &m.costs->poses();
   } else {
     CostCache::Impl::Recorded& r = costs.recorded(config.costs.trace_path);
     check_trace_matches(r.trace, config, config.costs.trace_path);
-    table = cost_table(r.trace);
-    index = r.index.get();
+    source = std::make_unique<TraceCostSource>(cost_table(r.trace), *r.index, "trace " + config.costs.trace_path);
     poses = &r.poses;
-    source_name = "trace " + config.costs.trace_path;
     limits.max_depth = std::min(limits.max_depth, r.trace.header.max_depth);
   }
-  TraceCostSource source(table, *index, source_name);
 
   // Effects.
   FrameEngine engine(engine_params(config));
@@ -300,7 +293,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     const Camera camera =
         make_camera((*poses)[static_cast<std::size_t>(f)], scene.fov_y_deg, scene.image_width, scene.image_height);
     const double pixel_scale = camera.pixel_scale();  // one tan() per frame, not one per job's footprint
-    source.begin_frame(FrameIndex(f), camera);
+    source->begin_frame(FrameIndex(f), camera);
     JobForest::UpdateStats stats{};
     if (split) {
       const double a = split_threshold(forest.total_estimate(), devices, copies, config.policy.r_ms);
@@ -333,7 +326,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
 
     // True costs; device d renders plan.jobs[device_offset[d] ..) in the order above.
     cost.resize(n);
-    for (std::size_t j = 0; j < n; ++j) cost[j] = source.job_cost_ms(jobs[j].box);
+    for (std::size_t j = 0; j < n; ++j) cost[j] = source->job_cost_ms(jobs[j].box);
     std::fill(plan.device_offset.begin(), plan.device_offset.end(), 0);
     for (std::size_t k = 0; k < n; ++k) ++plan.device_offset[sched.device_of_job[k].index() + 1];
     for (std::size_t d = 0; d < device_count; ++d) plan.device_offset[d + 1] += plan.device_offset[d];
