@@ -406,7 +406,44 @@ Trace model_trace(const ModelTraceParams& params) {
   return builder.trace();
 }
 
-ModelCosts::ModelCosts(const ModelTraceParams& params) : params_(params), poses_(checked_poses(params)) {
+FrameTables::FrameTables(std::size_t frames)
+    : published_(std::make_unique<std::atomic<const float*>[]>(frames)), owned_(frames), computing_(frames, 0) {}
+
+template <class Compute>
+const float* FrameTables::get(std::size_t frame, Compute&& compute) {
+  if (const float* done = find(frame)) return done;
+  std::unique_lock lock(mutex_);
+  done_.wait(lock, [&] { return computing_[frame] == 0; });
+  if (const float* done = published_[frame].load(std::memory_order_relaxed)) return done;
+  computing_[frame] = 1;
+  lock.unlock();
+  std::unique_ptr<float[]> table;
+  try {
+    table = compute();
+  } catch (...) {
+    lock.lock();
+    computing_[frame] = 0;
+    done_.notify_all();
+    throw;
+  }
+  lock.lock();
+  const float* done = table.get();
+  owned_[frame] = std::move(table);
+  published_[frame].store(done, std::memory_order_release);
+  computing_[frame] = 0;
+  done_.notify_all();
+  return done;
+}
+
+std::int32_t FrameTables::computed() const {
+  const std::lock_guard lock(mutex_);
+  std::int32_t n = 0;
+  for (const auto& t : owned_) n += t != nullptr;
+  return n;
+}
+
+ModelCosts::ModelCosts(const ModelTraceParams& params)
+    : params_(params), poses_(checked_poses(params)), brick_tables_(poses_.size()) {
   const BrickGrid grid(params.volume, params.brick_size);
   bricks_ = grid.brick_count();
   std::array<std::vector<std::int64_t>, 3> cuts;
@@ -415,35 +452,30 @@ ModelCosts::ModelCosts(const ModelTraceParams& params) : params_(params), poses_
     cuts[a].push_back(params.volume[static_cast<int>(a)]);
   }
   brick_grid_ = cell_grid(cuts);
-  brick_costs_ = allocate_costs(static_cast<std::size_t>(bricks_) * poses_.size());
 }
 
-void ModelCosts::compute_bricks(std::int32_t begin, std::int32_t end) {
-  const std::array<std::int32_t, 3>& n = brick_grid_.cells;
-  std::vector<std::int64_t> samples(static_cast<std::size_t>(bricks_)), entries(static_cast<std::size_t>(bricks_));
-  const WalkCounts counts{{1, n[0], static_cast<std::int64_t>(n[0]) * n[1]}, samples.data(), entries.data(), {}};
-  for (std::int32_t f = begin; f < end; ++f) {
-    const Camera cam = make_camera(poses_[static_cast<std::size_t>(f)], params_.fov_y_deg, params_.image_width,
+const float* ModelCosts::brick_costs(std::int32_t frame) {
+  return brick_tables_.get(static_cast<std::size_t>(frame), [&] {
+    const auto n = static_cast<std::size_t>(bricks_);
+    std::vector<std::int64_t> samples(n), entries(n);
+    const std::array<std::int32_t, 3>& cells = brick_grid_.cells;
+    const Camera cam = make_camera(poses_[static_cast<std::size_t>(frame)], params_.fov_y_deg, params_.image_width,
                                    params_.image_height);
-    std::fill(samples.begin(), samples.end(), 0);
-    std::fill(entries.begin(), entries.end(), 0);
-    walk_frame<false>(brick_grid_, cam, params_.subsample, params_.step, counts);
-    float* out = brick_costs_.get() + static_cast<std::size_t>(f) * static_cast<std::size_t>(bricks_);
-    for (std::size_t b = 0; b < static_cast<std::size_t>(bricks_); ++b) {
-      out[b] = model_cost(params_.coefficients, entries[b], samples[b]);
-    }
-  }
+    walk_frame<false>(brick_grid_, cam, params_.subsample, params_.step,
+                      WalkCounts{{1, cells[0], static_cast<std::int64_t>(cells[0]) * cells[1]}, samples.data(),
+                                 entries.data(), {}});
+    auto out = std::make_unique_for_overwrite<float[]>(n);
+    for (std::size_t b = 0; b < n; ++b) out[b] = model_cost(params_.coefficients, entries[b], samples[b]);
+    return out;
+  });
 }
 
 void ModelCosts::build_boxes() {
   std::call_once(boxes_once_, [this] {
-    auto tracer = std::make_unique<ModelBoxTracer>(params_);
-    index_ = std::make_unique<BoxIndex>(tracer->shape());
-    published_ = std::make_unique<std::atomic<const float*>[]>(poses_.size());  // value-initialised: all null
-    const std::lock_guard lock(mutex_);
-    frame_costs_.resize(poses_.size());
-    computing_.assign(poses_.size(), 0);
-    tracer_ = std::move(tracer);
+    tracer_ = std::make_unique<ModelBoxTracer>(params_);
+    index_ = std::make_unique<BoxIndex>(tracer_->shape());
+    box_tables_ = std::make_unique<FrameTables>(poses_.size());
+    boxes_built_.store(true, std::memory_order_release);
   });
 }
 
@@ -459,37 +491,20 @@ const BoxIndex& ModelCosts::box_index() {
 
 const float* ModelCosts::box_costs(std::int32_t frame, ModelBoxTracer::Scratch& scratch) {
   build_boxes();
-  const auto f = static_cast<std::size_t>(frame);
-  if (const float* done = published_[f].load(std::memory_order_acquire)) return done;
-  std::unique_lock lock(mutex_);
-  computed_.wait(lock, [&] { return computing_[f] == 0; });
-  if (const float* done = published_[f].load(std::memory_order_relaxed)) return done;
-  computing_[f] = 1;
-  lock.unlock();
-  std::unique_ptr<float[]> costs;
-  try {
-    costs = std::make_unique_for_overwrite<float[]>(tracer_->shape().boxes.size());
-    tracer_->compute_frame(frame, scratch, costs.get());
-  } catch (...) {
-    lock.lock();
-    computing_[f] = 0;
-    computed_.notify_all();
-    throw;
-  }
-  lock.lock();
-  const float* done = costs.get();
-  frame_costs_[f] = std::move(costs);
-  published_[f].store(done, std::memory_order_release);
-  computing_[f] = 0;
-  computed_.notify_all();
-  return done;
+  return box_tables_->get(static_cast<std::size_t>(frame), [&] {
+    auto out = std::make_unique_for_overwrite<float[]>(tracer_->shape().boxes.size());
+    tracer_->compute_frame(frame, scratch, out.get());
+    return out;
+  });
 }
 
-std::int32_t ModelCosts::box_frames_computed() {
-  const std::lock_guard lock(mutex_);
-  std::int32_t n = 0;
-  for (const auto& c : frame_costs_) n += c != nullptr;
-  return n;
+const float* ModelCosts::computed_box_costs(std::int32_t frame) const {
+  if (!boxes_built_.load(std::memory_order_acquire)) return nullptr;
+  return box_tables_->find(static_cast<std::size_t>(frame));
+}
+
+std::int32_t ModelCosts::box_frames_computed() const {
+  return boxes_built_.load(std::memory_order_acquire) ? box_tables_->computed() : 0;
 }
 
 void ModelCostSource::begin_frame(FrameIndex frame, const Camera&) {
@@ -498,25 +513,37 @@ void ModelCostSource::begin_frame(FrameIndex frame, const Camera&) {
                                 std::to_string(costs_->frames()) + " frames");
   }
   frame_ = frame.value();
-  brick_costs_ = costs_->brick_costs(frame_);
+  deeper_ = false;
+  brick_costs_ = nullptr;
   box_costs_ = nullptr;
+}
+
+const float* ModelCostSource::frame_box_costs() {
+  if (box_costs_ == nullptr) {
+    if (!scratch_) scratch_ = std::make_unique<ModelBoxTracer::Scratch>(costs_->boxes());
+    box_costs_ = costs_->box_costs(frame_, *scratch_);
+  }
+  return box_costs_;
 }
 
 double ModelCostSource::job_cost_ms(const JobBox& job) {
   const bool whole = job.level == std::array<std::uint8_t, 3>{0, 0, 0} && job.index == std::array<std::uint32_t, 3>{};
   if (whole && job.brick.value() >= 0 && job.brick.value() < costs_->bricks()) {
-    return static_cast<double>(brick_costs_[job.brick.index()]);
+    if (brick_costs_ == nullptr && box_costs_ == nullptr) {
+      box_costs_ = costs_->computed_box_costs(frame_);
+      if (box_costs_ == nullptr && !deeper_) brick_costs_ = costs_->brick_costs(frame_);
+    }
+    if (brick_costs_ != nullptr) return static_cast<double>(brick_costs_[job.brick.index()]);
+    // The root is its brick's first box (sim/model_trace.hpp ModelBoxTracer, core's reachable_boxes).
+    const Trace& shape = costs_->boxes().shape();
+    return static_cast<double>(frame_box_costs()[static_cast<std::size_t>(shape.brick_offset[job.brick.index()])]);
   }
   const std::int32_t i = costs_->box_index().find(job);
   if (i < 0) {
     throw std::invalid_argument("model: no cost for job box " + describe(job) +
                                 " (deeper than the trace's depth or not reachable by the split rule)");
   }
-  if (box_costs_ == nullptr) {
-    if (!scratch_) scratch_ = std::make_unique<ModelBoxTracer::Scratch>(costs_->boxes());
-    box_costs_ = costs_->box_costs(frame_, *scratch_);
-  }
-  return static_cast<double>(box_costs_[static_cast<std::size_t>(i)]);
+  return static_cast<double>(frame_box_costs()[static_cast<std::size_t>(i)]);
 }
 
 }  // namespace brickyard

@@ -126,11 +126,32 @@ class ModelTraceBuilder {
   CostStorage costs_;
 };
 
-// The model's costs as the simulator needs them, computed no sooner than needed. Whole bricks are all most points
-// ask for (every no-split point, and every brick whose estimate stays below the split threshold, e.g. every brick of
-// the 128³-brick experiments), so they are one table of frames × bricks, filled up front by compute_bricks from a
-// walk of the rays through the brick grid alone. The deeper boxes come from the full ModelBoxTracer, built on the
-// first call that needs one, and are computed frame by frame on first use, then kept and shared.
+// Per frame, a table of costs computed by the first caller that asks for it, then kept and shared; a caller that
+// finds the frame being computed waits for it. Thread-safe.
+class FrameTables {
+ public:
+  explicit FrameTables(std::size_t frames);
+  // The frame's table, from compute() (returning std::unique_ptr<float[]>) when nobody computed it yet.
+  template <class Compute>
+  const float* get(std::size_t frame, Compute&& compute);
+  // The frame's table if it was computed, else null.
+  [[nodiscard]] const float* find(std::size_t frame) const { return published_[frame].load(std::memory_order_acquire); }
+  [[nodiscard]] std::int32_t computed() const;
+
+ private:
+  std::unique_ptr<std::atomic<const float*>[]> published_;  // value-initialised: null
+  mutable std::mutex mutex_;
+  std::condition_variable done_;
+  std::vector<std::unique_ptr<float[]>> owned_;  // under mutex_: what published_ points at
+  std::vector<std::uint8_t> computing_;          // under mutex_
+};
+
+// The model's costs as the simulator needs them, each frame computed only when a point first needs it and only as
+// deep as it needs. Whole bricks are all most frames ask for (every frame of a no-split point, and every frame
+// where all estimates stay below the split threshold, e.g. every frame of the 128³-brick experiments): those
+// come from a walk of the rays through the brick grid alone, bricks floats per frame. A frame that needs deeper
+// boxes gets every reachable box from the full ModelBoxTracer (built on the first such frame), boxes floats; whole
+// bricks are then read from there too.
 //
 // Bit-identical to ModelTraceBuilder for every box: a brick's counts from the brick-grid walk are the same integers
 // as the sums over its cells. The fine walk crosses the brick planes at the very t the coarse one does (same planes,
@@ -147,23 +168,19 @@ class ModelCosts {
   [[nodiscard]] std::int32_t bricks() const { return bricks_; }
   [[nodiscard]] const std::vector<CameraPose>& poses() const { return poses_; }
 
-  // Fills the whole-brick costs of frames [begin, end); concurrent calls on disjoint ranges are safe. Every frame
-  // must be filled before brick_costs is read.
-  void compute_bricks(std::int32_t begin, std::int32_t end);
-  // The frame's cost of every brick, by brick id.
-  [[nodiscard]] const float* brick_costs(std::int32_t frame) const {
-    return brick_costs_.get() + static_cast<std::size_t>(frame) * static_cast<std::size_t>(bricks_);
-  }
-
+  // The frame's cost of every brick, by brick id. Thread-safe.
+  const float* brick_costs(std::int32_t frame);
   // The tracer of every reachable box and the index of its boxes, built on the first call. Thread-safe.
   const ModelBoxTracer& boxes();
   const BoxIndex& box_index();
-  // The frame's cost of every reachable box, in boxes().shape().boxes order: computed by the first caller (with
-  // its scratch, which must be sized for boxes()), then kept; a caller that finds the frame being computed waits.
-  // Thread-safe.
+  // The frame's cost of every reachable box, in boxes().shape().boxes order, computed with `scratch` (sized for
+  // boxes()) when nobody did yet. Thread-safe.
   const float* box_costs(std::int32_t frame, ModelBoxTracer::Scratch& scratch);
-  // Frames whose deeper boxes were computed so far.
-  [[nodiscard]] std::int32_t box_frames_computed();
+  // box_costs of the frame if some caller computed them, else null. Thread-safe.
+  [[nodiscard]] const float* computed_box_costs(std::int32_t frame) const;
+  // Frames computed so far, per kind.
+  [[nodiscard]] std::int32_t brick_frames_computed() const { return brick_tables_.computed(); }
+  [[nodiscard]] std::int32_t box_frames_computed() const;
 
  private:
   void build_boxes();
@@ -172,36 +189,38 @@ class ModelCosts {
   std::vector<CameraPose> poses_;
   std::int32_t bricks_{0};
   ModelCellGrid brick_grid_;
-  CostStorage brick_costs_;
-
+  FrameTables brick_tables_;
   std::once_flag boxes_once_;
+  std::atomic<bool> boxes_built_{false};
   std::unique_ptr<ModelBoxTracer> tracer_;
   std::unique_ptr<BoxIndex> index_;
-  std::unique_ptr<std::atomic<const float*>[]> published_;  // per frame: its box costs once computed, else null
-  std::mutex mutex_;
-  std::condition_variable computed_;
-  std::vector<std::unique_ptr<float[]>> frame_costs_;  // under mutex_: per frame, owns what published_ points at
-  std::vector<std::uint8_t> computing_;                // under mutex_: per frame
+  std::unique_ptr<FrameTables> box_tables_;
 };
 
-// The model's costs as a cost source: whole bricks from the brick table, deeper boxes from box_costs on the first
-// such job of a frame. One per simulation (it owns the scratch its box frames are computed with); the costs must
-// outlive it.
+// The model's costs as a cost source. One per simulation (it owns the scratch its box frames are computed with);
+// the costs must outlive it. A frame's whole bricks come from its box costs when the frame needs deeper boxes too
+// (say so with expect_deeper_boxes after begin_frame) or when another point computed them already; else from the
+// brick table.
 class ModelCostSource final : public CostSource {
  public:
   explicit ModelCostSource(ModelCosts& costs) : costs_(&costs) {}
   // Throws std::invalid_argument for a frame the model does not have.
   void begin_frame(FrameIndex frame, const Camera& camera) override;
+  // This frame will ask for a box below a whole brick: read whole bricks from the same box costs.
+  void expect_deeper_boxes() { deeper_ = true; }
   // Throws std::invalid_argument naming the box when the model does not have it (deeper than max_depth, or not
   // reachable by the split rule).
   double job_cost_ms(const JobBox& job) override;
   [[nodiscard]] std::string_view name() const override { return "model"; }
 
  private:
+  const float* frame_box_costs();
+
   ModelCosts* costs_;
   std::int32_t frame_{-1};
-  const float* brick_costs_{nullptr};
-  const float* box_costs_{nullptr};  // this frame's, once a deeper box was asked for
+  bool deeper_{false};
+  const float* brick_costs_{nullptr};  // this frame's, when whole bricks come from the brick table
+  const float* box_costs_{nullptr};    // this frame's, once fetched
   std::unique_ptr<ModelBoxTracer::Scratch> scratch_;
 };
 

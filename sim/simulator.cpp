@@ -1,11 +1,8 @@
 #include "sim/simulator.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <chrono>
-#include <condition_variable>
-#include <exception>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -24,27 +21,18 @@ namespace {
 
 // Stream ids of Rng::stream(config.seed, id); the distribution takes config.seed itself.
 constexpr std::uint64_t kNoiseStream = 1;
-// Frames per unit of work when several threads build one model trace together.
-constexpr std::int32_t kChunkFrames = 25;
 // The first frame's estimate of every brick ("the same, arbitrary value", Sec. 5.1).
 constexpr double kInitialEstimateMs = 1.0;
 
 
 }  // namespace
 
-// Costs shared by the points of an experiment. Entries are created under `mutex` and never removed; a model's
-// whole-brick costs are then filled chunk by chunk by every thread that asks for them, and read-only once complete
-// (its deeper boxes are computed as the points ask for them, sim/model_trace.hpp ModelCosts).
+// Costs shared by the points of an experiment. Entries are created under `mutex` and never removed; a model then
+// computes each frame's costs for the first point that needs them and shares them (sim/model_trace.hpp ModelCosts).
 struct CostCache::Impl {
   struct Model {
     ModelTraceParams params;
     std::unique_ptr<ModelCosts> costs;
-    std::int32_t chunks{0};
-    std::atomic<std::int32_t> next_chunk{0};
-    std::mutex mutex;
-    std::condition_variable finished;
-    std::int32_t done_chunks{0};  // under mutex
-    std::exception_ptr error;     // under mutex
   };
   struct Recorded {
     std::string path;
@@ -57,39 +45,17 @@ struct CostCache::Impl {
   std::vector<std::unique_ptr<Model>> models;
   std::vector<std::unique_ptr<Recorded>> traces;
 
-  // The model for `params`, its whole-brick costs complete: computes them (helped by any thread that asks meanwhile)
-  // or waits for them.
-  Model& model(const ModelTraceParams& params) {
-    Model* m = nullptr;
-    {
-      const std::lock_guard lock(mutex);
-      for (const auto& e : models) {
-        if (same_model(e->params, params)) m = e.get();
-      }
-      if (m == nullptr) {
-        auto e = std::make_unique<Model>();
-        e->params = params;
-        e->costs = std::make_unique<ModelCosts>(params);
-        e->chunks = (e->costs->frames() + kChunkFrames - 1) / kChunkFrames;
-        m = e.get();
-        models.push_back(std::move(e));
-      }
+  // The model for `params`: found, or made (its frames are computed as the points ask for them).
+  ModelCosts& model(const ModelTraceParams& params) {
+    const std::lock_guard lock(mutex);
+    for (const auto& e : models) {
+      if (same_model(e->params, params)) return *e->costs;
     }
-    for (std::int32_t c = m->next_chunk.fetch_add(1); c < m->chunks; c = m->next_chunk.fetch_add(1)) {
-      std::exception_ptr error;
-      try {
-        m->costs->compute_bricks(c * kChunkFrames, std::min(m->costs->frames(), (c + 1) * kChunkFrames));
-      } catch (...) {
-        error = std::current_exception();
-      }
-      const std::lock_guard lock(m->mutex);
-      if (error && !m->error) m->error = error;
-      if (++m->done_chunks == m->chunks) m->finished.notify_all();
-    }
-    std::unique_lock lock(m->mutex);
-    m->finished.wait(lock, [&] { return m->done_chunks == m->chunks; });
-    if (m->error) std::rethrow_exception(m->error);
-    return *m;
+    auto e = std::make_unique<Model>();
+    e->params = params;
+    e->costs = std::make_unique<ModelCosts>(params);
+    models.push_back(std::move(e));
+    return *models.back()->costs;
   }
 
   Recorded& recorded(const std::string& path) {
@@ -234,6 +200,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   // Costs: the model's (shared through the cache) or a recorded trace's.
   SplitLimits limits = config.policy.limits;
   std::unique_ptr<CostSource> source;
+  ModelCostSource* model = nullptr;  // source, when it is the model's
   const std::vector<CameraPose>* poses = nullptr;
   if (config.costs.source == CostSourceKind::model) {
     ModelTraceParams mp;
@@ -248,9 +215,11 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     mp.coefficients = config.costs.coefficients;
     mp.subsample = config.costs.subsample;
     mp.limits = limits;
-    CostCache::Impl::Model& m = costs.model(mp);
-    source = std::make_unique<ModelCostSource>(*m.costs);
-    poses = &m.costs->poses();
+    ModelCosts& m = costs.model(mp);
+    auto model_source = std::make_unique<ModelCostSource>(m);
+    model = model_source.get();
+    source = std::move(model_source);
+    poses = &m.poses();
   } else {
     CostCache::Impl::Recorded& r = costs.recorded(config.costs.trace_path);
     check_trace_matches(r.trace, config, config.costs.trace_path);
@@ -326,6 +295,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
 
     // True costs; device d renders plan.jobs[device_offset[d] ..) in the order above.
     cost.resize(n);
+    if (model != nullptr && n > static_cast<std::size_t>(bricks)) model->expect_deeper_boxes();  // a split brick
     for (std::size_t j = 0; j < n; ++j) cost[j] = source->job_cost_ms(jobs[j].box);
     std::fill(plan.device_offset.begin(), plan.device_offset.end(), 0);
     for (std::size_t k = 0; k < n; ++k) ++plan.device_offset[sched.device_of_job[k].index() + 1];
