@@ -406,46 +406,59 @@ Trace model_trace(const ModelTraceParams& params) {
   return builder.trace();
 }
 
-FrameTables::FrameTables(std::size_t frames)
-    : published_(std::make_unique<std::atomic<const float*>[]>(frames)), owned_(frames), computing_(frames, 0) {}
+FrameTables::FrameTables(std::size_t frames, std::size_t size, bool contiguous)
+    : size_(size),
+      block_(contiguous ? allocate_costs(frames * size) : nullptr),
+      published_(std::make_unique<std::atomic<const float*>[]>(frames)),
+      owned_(contiguous ? 0 : frames),
+      state_(frames, 0) {}
 
 template <class Compute>
 const float* FrameTables::get(std::size_t frame, Compute&& compute) {
   if (const float* done = find(frame)) return done;
   std::unique_lock lock(mutex_);
-  done_.wait(lock, [&] { return computing_[frame] == 0; });
-  if (const float* done = published_[frame].load(std::memory_order_relaxed)) return done;
-  computing_[frame] = 1;
+  done_.wait(lock, [&] { return state_[frame] != 1; });
+  if (state_[frame] == 2) return published_[frame].load(std::memory_order_relaxed);
+  state_[frame] = 1;
   lock.unlock();
-  std::unique_ptr<float[]> table;
+  std::unique_ptr<float[]> own;
+  float* table = nullptr;
   try {
-    table = compute();
+    if (block_) {
+      table = block_.get() + frame * size_;
+    } else {
+      own = std::make_unique_for_overwrite<float[]>(size_);
+      table = own.get();
+    }
+    compute(table);
   } catch (...) {
     lock.lock();
-    computing_[frame] = 0;
+    state_[frame] = 0;
     done_.notify_all();
     throw;
   }
   lock.lock();
-  const float* done = table.get();
-  owned_[frame] = std::move(table);
-  published_[frame].store(done, std::memory_order_release);
-  computing_[frame] = 0;
+  if (own) owned_[frame] = std::move(own);
+  published_[frame].store(table, std::memory_order_release);
+  state_[frame] = 2;
   done_.notify_all();
-  return done;
+  return table;
 }
 
 std::int32_t FrameTables::computed() const {
   const std::lock_guard lock(mutex_);
-  std::int32_t n = 0;
-  for (const auto& t : owned_) n += t != nullptr;
-  return n;
+  return static_cast<std::int32_t>(std::count(state_.begin(), state_.end(), 2));
 }
 
 ModelCosts::ModelCosts(const ModelTraceParams& params)
-    : params_(params), poses_(checked_poses(params)), brick_tables_(poses_.size()) {
+    : params_(params),
+      poses_(checked_poses(params)),
+      bricks_(BrickGrid(params.volume, params.brick_size).brick_count()),
+      brick_tables_(poses_.size(), static_cast<std::size_t>(bricks_), true) {
   const BrickGrid grid(params.volume, params.brick_size);
-  bricks_ = grid.brick_count();
+  const std::size_t boxes_estimate =
+      reachable_boxes(grid, BrickId(0), params.limits.max_depth, params.limits).size() * static_cast<std::size_t>(bricks_);
+  eager_ = boxes_estimate * poses_.size() * sizeof(float) <= kEagerBytes;
   std::array<std::vector<std::int64_t>, 3> cuts;
   for (std::size_t a = 0; a < 3; ++a) {
     for (std::int64_t v = 0; v < params.volume[static_cast<int>(a)]; v += params.brick_size) cuts[a].push_back(v);
@@ -454,8 +467,13 @@ ModelCosts::ModelCosts(const ModelTraceParams& params)
   brick_grid_ = cell_grid(cuts);
 }
 
+void ModelCosts::compute_box_frames(std::int32_t begin, std::int32_t end) {
+  ModelBoxTracer::Scratch scratch(boxes());
+  for (std::int32_t f = begin; f < end; ++f) (void)box_costs(f, scratch);
+}
+
 const float* ModelCosts::brick_costs(std::int32_t frame) {
-  return brick_tables_.get(static_cast<std::size_t>(frame), [&] {
+  return brick_tables_.get(static_cast<std::size_t>(frame), [&](float* out) {
     const auto n = static_cast<std::size_t>(bricks_);
     std::vector<std::int64_t> samples(n), entries(n);
     const std::array<std::int32_t, 3>& cells = brick_grid_.cells;
@@ -464,9 +482,7 @@ const float* ModelCosts::brick_costs(std::int32_t frame) {
     walk_frame<false>(brick_grid_, cam, params_.subsample, params_.step,
                       WalkCounts{{1, cells[0], static_cast<std::int64_t>(cells[0]) * cells[1]}, samples.data(),
                                  entries.data(), {}});
-    auto out = std::make_unique_for_overwrite<float[]>(n);
     for (std::size_t b = 0; b < n; ++b) out[b] = model_cost(params_.coefficients, entries[b], samples[b]);
-    return out;
   });
 }
 
@@ -474,7 +490,7 @@ void ModelCosts::build_boxes() {
   std::call_once(boxes_once_, [this] {
     tracer_ = std::make_unique<ModelBoxTracer>(params_);
     index_ = std::make_unique<BoxIndex>(tracer_->shape());
-    box_tables_ = std::make_unique<FrameTables>(poses_.size());
+    box_tables_ = std::make_unique<FrameTables>(poses_.size(), tracer_->shape().boxes.size(), eager_);
     boxes_built_.store(true, std::memory_order_release);
   });
 }
@@ -491,11 +507,8 @@ const BoxIndex& ModelCosts::box_index() {
 
 const float* ModelCosts::box_costs(std::int32_t frame, ModelBoxTracer::Scratch& scratch) {
   build_boxes();
-  return box_tables_->get(static_cast<std::size_t>(frame), [&] {
-    auto out = std::make_unique_for_overwrite<float[]>(tracer_->shape().boxes.size());
-    tracer_->compute_frame(frame, scratch, out.get());
-    return out;
-  });
+  return box_tables_->get(static_cast<std::size_t>(frame),
+                          [&](float* out) { tracer_->compute_frame(frame, scratch, out); });
 }
 
 const float* ModelCosts::computed_box_costs(std::int32_t frame) const {
@@ -534,11 +547,15 @@ double ModelCostSource::job_cost_ms(const JobBox& job) {
       if (box_costs_ == nullptr && !deeper_) brick_costs_ = costs_->brick_costs(frame_);
     }
     if (brick_costs_ != nullptr) return static_cast<double>(brick_costs_[job.brick.index()]);
-    // The root is its brick's first box (sim/model_trace.hpp ModelBoxTracer, core's reachable_boxes).
-    const Trace& shape = costs_->boxes().shape();
-    return static_cast<double>(frame_box_costs()[static_cast<std::size_t>(shape.brick_offset[job.brick.index()])]);
   }
-  const std::int32_t i = costs_->box_index().find(job);
+  if (index_ == nullptr) {
+    index_ = &costs_->box_index();
+    shape_ = &costs_->boxes().shape();
+  }
+  // A whole brick is its brick's first box (core's reachable_boxes lists the root first).
+  const std::int32_t i = whole && job.brick.value() >= 0 && job.brick.value() < costs_->bricks()
+                             ? shape_->brick_offset[job.brick.index()]
+                             : index_->find(job);
   if (i < 0) {
     throw std::invalid_argument("model: no cost for job box " + describe(job) +
                                 " (deeper than the trace's depth or not reachable by the split rule)");

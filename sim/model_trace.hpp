@@ -126,12 +126,14 @@ class ModelTraceBuilder {
   CostStorage costs_;
 };
 
-// Per frame, a table of costs computed by the first caller that asks for it, then kept and shared; a caller that
-// finds the frame being computed waits for it. Thread-safe.
+// Per frame, a table of `size` costs computed by the first caller that asks for it, then kept and shared; a caller
+// that finds the frame being computed waits for it. Thread-safe. Contiguous tables live in one block reserved up
+// front (in 2 MiB pages: only the pages of computed frames are ever touched), the others in one allocation per
+// computed frame.
 class FrameTables {
  public:
-  explicit FrameTables(std::size_t frames);
-  // The frame's table, from compute() (returning std::unique_ptr<float[]>) when nobody computed it yet.
+  FrameTables(std::size_t frames, std::size_t size, bool contiguous);
+  // The frame's table, filled by compute(float* out) when nobody computed it yet.
   template <class Compute>
   const float* get(std::size_t frame, Compute&& compute);
   // The frame's table if it was computed, else null.
@@ -139,11 +141,13 @@ class FrameTables {
   [[nodiscard]] std::int32_t computed() const;
 
  private:
+  std::size_t size_;
+  CostStorage block_;                                       // contiguous tables, else null
   std::unique_ptr<std::atomic<const float*>[]> published_;  // value-initialised: null
   mutable std::mutex mutex_;
   std::condition_variable done_;
-  std::vector<std::unique_ptr<float[]>> owned_;  // under mutex_: what published_ points at
-  std::vector<std::uint8_t> computing_;          // under mutex_
+  std::vector<std::unique_ptr<float[]>> owned_;  // under mutex_: the tables that are not contiguous
+  std::vector<std::uint8_t> state_;              // under mutex_: per frame 0 not computed, 1 computing, 2 computed
 };
 
 // The model's costs as the simulator needs them, each frame computed only when a point first needs it and only as
@@ -151,7 +155,9 @@ class FrameTables {
 // where all estimates stay below the split threshold, e.g. every frame of the 128³-brick experiments): those
 // come from a walk of the rays through the brick grid alone, bricks floats per frame. A frame that needs deeper
 // boxes gets every reachable box from the full ModelBoxTracer (built on the first such frame), boxes floats; whole
-// bricks are then read from there too.
+// bricks are then read from there too. A model whose every box of every frame fits kEagerBytes (Table 1's 127 MB:
+// 27 bricks of 235 boxes, 5000 frames) is small enough to compute whole, up front and on every thread that
+// asks (compute_box_frames): that costs less than walking frames twice, once for whole bricks and once deeper.
 //
 // Bit-identical to ModelTraceBuilder for every box: a brick's counts from the brick-grid walk are the same integers
 // as the sums over its cells. The fine walk crosses the brick planes at the very t the coarse one does (same planes,
@@ -160,10 +166,16 @@ class FrameTables {
 // stay, its rays are the walk's entries into it either way. Every cost is then the same float of the same integers.
 class ModelCosts {
  public:
+  static constexpr std::size_t kEagerBytes = std::size_t{256} << 20;
+
   // Throws as ModelBoxTracer.
   explicit ModelCosts(const ModelTraceParams& params);
 
   [[nodiscard]] const ModelTraceParams& params() const { return params_; }
+  // Whether every box of every frame fits kEagerBytes (estimated from brick 0's reachable boxes).
+  [[nodiscard]] bool eager() const { return eager_; }
+  // box_costs of frames [begin, end), on the calling thread with a scratch of its own. Thread-safe.
+  void compute_box_frames(std::int32_t begin, std::int32_t end);
   [[nodiscard]] std::int32_t frames() const { return static_cast<std::int32_t>(poses_.size()); }
   [[nodiscard]] std::int32_t bricks() const { return bricks_; }
   [[nodiscard]] const std::vector<CameraPose>& poses() const { return poses_; }
@@ -188,6 +200,7 @@ class ModelCosts {
   ModelTraceParams params_;
   std::vector<CameraPose> poses_;
   std::int32_t bricks_{0};
+  bool eager_{false};
   ModelCellGrid brick_grid_;
   FrameTables brick_tables_;
   std::once_flag boxes_once_;
@@ -221,6 +234,8 @@ class ModelCostSource final : public CostSource {
   bool deeper_{false};
   const float* brick_costs_{nullptr};  // this frame's, when whole bricks come from the brick table
   const float* box_costs_{nullptr};    // this frame's, once fetched
+  const BoxIndex* index_{nullptr};     // the model's, once a box needed it
+  const Trace* shape_{nullptr};
   std::unique_ptr<ModelBoxTracer::Scratch> scratch_;
 };
 

@@ -1,8 +1,11 @@
 #include "sim/simulator.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <chrono>
+#include <condition_variable>
+#include <exception>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -21,6 +24,8 @@ namespace {
 
 // Stream ids of Rng::stream(config.seed, id); the distribution takes config.seed itself.
 constexpr std::uint64_t kNoiseStream = 1;
+// Frames per unit of work when several threads compute an eager model together.
+constexpr std::int32_t kChunkFrames = 25;
 // The first frame's estimate of every brick ("the same, arbitrary value", Sec. 5.1).
 constexpr double kInitialEstimateMs = 1.0;
 
@@ -33,6 +38,13 @@ struct CostCache::Impl {
   struct Model {
     ModelTraceParams params;
     std::unique_ptr<ModelCosts> costs;
+    // An eager model's box frames, chunk by chunk.
+    std::int32_t chunks{0};
+    std::atomic<std::int32_t> next_chunk{0};
+    std::mutex mutex;
+    std::condition_variable finished;
+    std::int32_t done_chunks{0};  // under mutex
+    std::exception_ptr error;     // under mutex
   };
   struct Recorded {
     std::string path;
@@ -45,17 +57,39 @@ struct CostCache::Impl {
   std::vector<std::unique_ptr<Model>> models;
   std::vector<std::unique_ptr<Recorded>> traces;
 
-  // The model for `params`: found, or made (its frames are computed as the points ask for them).
+  // The model for `params`: found, or made. An eager model comes back with every box frame computed (by the threads
+  // that ask for it meanwhile, chunk by chunk); any other computes its frames as the points ask for them.
   ModelCosts& model(const ModelTraceParams& params) {
-    const std::lock_guard lock(mutex);
-    for (const auto& e : models) {
-      if (same_model(e->params, params)) return *e->costs;
+    Model* m = nullptr;
+    {
+      const std::lock_guard lock(mutex);
+      for (const auto& e : models) {
+        if (same_model(e->params, params)) m = e.get();
+      }
+      if (m == nullptr) {
+        auto e = std::make_unique<Model>();
+        e->params = params;
+        e->costs = std::make_unique<ModelCosts>(params);
+        e->chunks = e->costs->eager() ? (e->costs->frames() + kChunkFrames - 1) / kChunkFrames : 0;
+        m = e.get();
+        models.push_back(std::move(e));
+      }
     }
-    auto e = std::make_unique<Model>();
-    e->params = params;
-    e->costs = std::make_unique<ModelCosts>(params);
-    models.push_back(std::move(e));
-    return *models.back()->costs;
+    for (std::int32_t c = m->next_chunk.fetch_add(1); c < m->chunks; c = m->next_chunk.fetch_add(1)) {
+      std::exception_ptr error;
+      try {
+        m->costs->compute_box_frames(c * kChunkFrames, std::min(m->costs->frames(), (c + 1) * kChunkFrames));
+      } catch (...) {
+        error = std::current_exception();
+      }
+      const std::lock_guard lock(m->mutex);
+      if (error && !m->error) m->error = error;
+      if (++m->done_chunks == m->chunks) m->finished.notify_all();
+    }
+    std::unique_lock lock(m->mutex);
+    m->finished.wait(lock, [&] { return m->done_chunks == m->chunks; });
+    if (m->error) std::rethrow_exception(m->error);
+    return *m->costs;
   }
 
   Recorded& recorded(const std::string& path) {
