@@ -450,7 +450,7 @@ std::int32_t FrameTables::computed() const {
   return static_cast<std::int32_t>(std::count(state_.begin(), state_.end(), 2));
 }
 
-ModelCosts::ModelCosts(const ModelTraceParams& params)
+ModelCosts::ModelCosts(const ModelTraceParams& params, std::size_t eager_bytes)
     : params_(params),
       poses_(checked_poses(params)),
       bricks_(BrickGrid(params.volume, params.brick_size).brick_count()),
@@ -458,7 +458,7 @@ ModelCosts::ModelCosts(const ModelTraceParams& params)
   const BrickGrid grid(params.volume, params.brick_size);
   const std::size_t boxes_estimate =
       reachable_boxes(grid, BrickId(0), params.limits.max_depth, params.limits).size() * static_cast<std::size_t>(bricks_);
-  eager_ = boxes_estimate * poses_.size() * sizeof(float) <= kEagerBytes;
+  eager_ = boxes_estimate * (poses_.size() * sizeof(float) + kTracerBytesPerBox) <= eager_bytes;
   std::array<std::vector<std::int64_t>, 3> cuts;
   for (std::size_t a = 0; a < 3; ++a) {
     for (std::int64_t v = 0; v < params.volume[static_cast<int>(a)]; v += params.brick_size) cuts[a].push_back(v);

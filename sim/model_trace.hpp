@@ -155,8 +155,8 @@ class FrameTables {
 // where all estimates stay below the split threshold, e.g. every frame of the 128³-brick experiments): those
 // come from a walk of the rays through the brick grid alone, bricks floats per frame. A frame that needs deeper
 // boxes gets every reachable box from the full ModelBoxTracer (built on the first such frame), boxes floats; whole
-// bricks are then read from there too. A model whose every box of every frame fits kEagerBytes (Table 1's 127 MB:
-// 27 bricks of 235 boxes, 5000 frames) is small enough to compute whole, up front and on every thread that
+// bricks are then read from there too. A model whose tracer and every box of every frame fit kEagerBytes (Table 1's
+// 128 MB: 27 bricks of 235 boxes, 5000 frames) is small enough to compute whole, up front and on every thread that
 // asks (compute_box_frames): that costs less than walking frames twice, once for whole bricks and once deeper.
 //
 // Bit-identical to ModelTraceBuilder for every box: a brick's counts from the brick-grid walk are the same integers
@@ -167,12 +167,13 @@ class FrameTables {
 class ModelCosts {
  public:
   static constexpr std::size_t kEagerBytes = std::size_t{256} << 20;
+  static constexpr std::size_t kTracerBytesPerBox = 80;  // its JobBox, plan, index slot and scratch sums
 
-  // Throws as ModelBoxTracer.
-  explicit ModelCosts(const ModelTraceParams& params);
+  // Throws as ModelBoxTracer. eager_bytes: the budget eager() compares with.
+  explicit ModelCosts(const ModelTraceParams& params, std::size_t eager_bytes = kEagerBytes);
 
   [[nodiscard]] const ModelTraceParams& params() const { return params_; }
-  // Whether every box of every frame fits kEagerBytes (estimated from brick 0's reachable boxes).
+  // Whether the tracer and every box of every frame fit the budget (boxes estimated from brick 0's).
   [[nodiscard]] bool eager() const { return eager_; }
   // box_costs of frames [begin, end), on the calling thread with a scratch of its own. Thread-safe.
   void compute_box_frames(std::int32_t begin, std::int32_t end);
