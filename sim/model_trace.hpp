@@ -1,7 +1,8 @@
 #pragma once
-// The analytic cost model (core/cost_model.hpp) evaluated once for a whole camera path, as an in-memory Trace: for
+// The analytic cost model (core/cost_model.hpp) evaluated for a whole camera path, as an in-memory Trace: for
 // every frame, the cost of every job box the split rule can reach up to max_depth. The points of one experiment
-// share it (sim/simulator.hpp CostCache), so no point traces a ray.
+// share it (sim/simulator.hpp CostCache, through ModelCosts below, which computes each frame once, when a point first
+// needs it, and only as deep as that point needs).
 //
 // It gives what trace_box gives for each box (the same pixel blocks, ray directions, slab arithmetic and sample
 // lattice, so the same numbers except where a ray crosses two cell planes at exactly the same t and grazes a box
