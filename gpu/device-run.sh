@@ -7,8 +7,8 @@
 # with the frames done, so that everything fits one 10-minute call. Environment:
 #   BRICKS="352 256"   the brick sizes to capture (e.g. BRICKS=256 for a second call)
 #   SPEED=0            skip the GPU tests and the speed benchmark; then SHAPE and UNROLL say which kernel captures:
-#                      default the fastest that an earlier call's benchmark on the same (warm) machine found, else
-#                      8x16 and 4 (with SPEED=1 the benchmark's fastest shape and unroll capture)
+#                      default the one an earlier call's benchmark on the same (warm) machine chose, else 8x16 and 4
+#                      (with SPEED=1 the benchmark's fastest on the bricked frame with early ray termination captures)
 set -uo pipefail
 bricks="${BRICKS:-352 256}"
 run_speed="${SPEED:-1}"
@@ -73,8 +73,9 @@ if [ "$run_speed" = 1 ]; then
   "$tests" > "$out/gpu_tests.txt" 2>&1; echo "gpu tests rc=$?"
   grep -E "^\[  (PASSED|FAILED|SKIPPED) |GPU vs CPU|composited frame|Failure" "$out/gpu_tests.txt" | head -20
   "$speed" > "$top/speed.json" 2> "$out/speed.txt"; cat "$out/speed.txt"
-  unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['best_unroll'])" 2>/dev/null || echo 4)
-  shape=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['best_shape'])" 2>/dev/null || echo 8x16)
+  # The kernel that renders the bricked frame with early ray termination fastest: what a trace times.
+  unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_unroll'])" 2>/dev/null || echo 4)
+  shape=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_shape'])" 2>/dev/null || echo 8x16)
   # Kept on the machine for a second call (SPEED=0) while it stays warm: both traces then use the same kernel.
   echo "$shape $unroll" > /tmp/brickyard-kernel
 elif [ -z "${SHAPE:-}" ] && [ -s /tmp/brickyard-kernel ]; then

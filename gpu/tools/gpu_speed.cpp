@@ -203,6 +203,36 @@ int main(int argc, char** argv) {
       json += ",\"bricked\":{\"brick_size\":" + std::to_string(o.brick_size) +
               ",\"jobs\":" + std::to_string(grid.brick_count()) + ",\"samples\":" + std::to_string(samples) +
               ",\"ms\":" + std::to_string(ms) + ",\"gsps\":" + std::to_string(g) + "}";
+      // What a trace times: the bricks as jobs, early ray termination at 0.99. The fastest shape and unroll here
+      // (not the one-job view above) is the kernel to capture traces with: on an H100 (2026-12-14) the one-job
+      // winner, 32x8 with unroll 1, captured the 352^3 path at half the speed of 8x16 with unroll 4.
+      gpu::RenderSettings ert;
+      ert.ert_opacity = 0.99;
+      rc.set_settings(ert);
+      double best_ms = 0;
+      gpu::KernelShape trace_shape = gpu::kKernelShapes[0];
+      int trace_unroll = 4;
+      json += ",\"bricked_ert\":[";
+      bool first = true;
+      for (const gpu::KernelShape& shape : gpu::kKernelShapes) {
+        rc.set_kernel_shape(shape);
+        for (const int unroll : {1, 2, 4, 8}) {
+          rc.set_unroll(unroll);
+          const double e = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
+          json += std::string(first ? "" : ",") + "{\"shape\":\"" + gpu::to_string(shape) +
+                  "\",\"unroll\":" + std::to_string(unroll) + ",\"ms\":" + std::to_string(e) + "}";
+          first = false;
+          if (best_ms == 0 || e < best_ms) {
+            best_ms = e;
+            trace_shape = shape;
+            trace_unroll = unroll;
+          }
+        }
+      }
+      std::fprintf(stderr, "bricked, early ray termination at 0.99: fastest %s unroll %d, %.3f ms per frame\n",
+                   gpu::to_string(trace_shape).c_str(), trace_unroll, best_ms);
+      json += "],\"trace_shape\":\"" + gpu::to_string(trace_shape) +
+              "\",\"trace_unroll\":" + std::to_string(trace_unroll);
       // Launch overhead: jobs whose box lies behind the camera have an empty footprint and launch one block.
       const Vec3 back = pose.eye + (pose.eye - pose.focus);
       const Camera away = make_camera({pose.eye, back}, 30.0, o.image, o.image);

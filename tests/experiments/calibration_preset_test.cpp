@@ -55,7 +55,7 @@ TEST(FittedCostModel, DescribesTheGpuTheTraceWasMeasuredOn) {
 }
 
 TEST(FittedCostModel, ItsSplitThresholdIsFiftyTimesTheMeasuredJobOverhead) {
-  EXPECT_NEAR(cost_model_spec(CostModelPreset::fitted).r_ms, 50 * 3.97e-3, 1e-12);  // 3.97 µs on the H200
+  EXPECT_NEAR(cost_model_spec(CostModelPreset::fitted).r_ms, 50 * 4.06e-3, 1e-12);  // 4.06 µs on the H100
 }
 
 // Median per-job relative error of `c` on frames [first, last), computed here from the trace and core's model.

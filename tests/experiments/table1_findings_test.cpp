@@ -93,8 +93,8 @@ TEST(Table1Findings, WithoutPerJobAndPerRayOverheadsNoRedundancyIsFifteenPercent
   for (PolicyVariant v : kAll) EXPECT_LE(ratio(c, PolicyVariant::standard, 8), 1.02 * ratio(c, v, 8)) << to_string(v);
 }
 
-// The same findings with job costs measured by the CUDA raycaster (data/trace-352.bytrace, NVIDIA H200, the first
-// 3487 frames of the path): experiments/table1-trace.json as shipped.
+// The same findings with job costs measured by the CUDA raycaster (data/trace-352.bytrace, NVIDIA H100, the whole
+// 5000-frame path): experiments/table1-trace.json as shipped.
 const Cells& measured() {
   static const Cells cells = run_table1({}, "table1-trace.json");
   return cells;
