@@ -1,5 +1,8 @@
 #include <cuda_runtime.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "gpu/device_info.hpp"
 
 namespace brickyard::gpu {
@@ -31,7 +34,11 @@ DeviceInfo query_device() {
   cudaDriverGetVersion(&driver);
   info.available = true;
   info.name = prop.name;
-  info.driver_version = version_string(driver);
+  std::ifstream proc("/proc/driver/nvidia/version");
+  std::stringstream text;
+  text << proc.rdbuf();
+  const std::string kernel = nvidia_kernel_driver_version(text.str());
+  info.driver_version = (kernel.empty() ? "" : kernel + " (") + "CUDA " + version_string(driver) + (kernel.empty() ? "" : ")");
   info.sm_count = prop.multiProcessorCount;
   info.compute_major = prop.major;
   info.compute_minor = prop.minor;

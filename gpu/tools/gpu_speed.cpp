@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
     std::string json = "{\"gpu\":\"" + dev.name + "\",\"driver\":\"" + dev.driver_version + "\",\"cuda\":\"" +
                        dev.runtime_version + "\",\"volume\":" + std::to_string(o.volume) +
                        ",\"image\":" + std::to_string(o.image);
-    std::fprintf(stderr, "%s (driver %s, CUDA %s), %lld^3 uint16 shells, %d^2 image\n", dev.name.c_str(),
+    std::fprintf(stderr, "%s (driver %s, runtime CUDA %s), %lld^3 uint16 shells, %d^2 image\n", dev.name.c_str(),
                  dev.driver_version.c_str(), dev.runtime_version.c_str(), static_cast<long long>(o.volume), o.image);
 
     double sweep = 0, best_render = 0, best_fetch = 0;
