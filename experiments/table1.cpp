@@ -102,7 +102,8 @@ void print_table1(const Json& comparison, std::ostream& out) {
     if (!any) continue;
     // Three significant digits at least: a current GPU's times are fractions of a millisecond.
     const auto ours = [](double v) {
-      return fixed(v, std::isfinite(v) && v > 0 && v < 10 ? std::min(4, 2 - static_cast<int>(std::floor(std::log10(v)))) : 1);
+      return fixed(
+          v, std::isfinite(v) && v > 0 && v < 10 ? std::min(4, 2 - static_cast<int>(std::floor(std::log10(v)))) : 1);
     };
     table.add_row({entry.paper_name, ours(ms[0]), fixed(paper_ms[0], 1), ours(ms[1]), fixed(paper_ms[1], 1),
                    fixed(ratio[0], 3), fixed(paper_ratio[0], 3), fixed(ratio[1], 3), fixed(paper_ratio[1], 3)});

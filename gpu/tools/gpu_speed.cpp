@@ -68,6 +68,20 @@ double median_sum_ms(gpu::Raycaster& rc, const Camera& cam, const std::vector<gp
   return totals[totals.size() / 2];
 }
 
+// Every compiled kernel shape with every unroll, set on `rc` in turn before f(shape, unroll).
+template <class F>
+void for_each_kernel(gpu::Raycaster& rc, F&& f) {
+  for (const gpu::KernelShape& shape : gpu::kKernelShapes) {
+    rc.set_kernel_shape(shape);
+    for (const int unroll : {1, 2, 4, 8}) {
+      rc.set_unroll(unroll);
+      f(shape, unroll);
+    }
+  }
+}
+
+double gsps(std::int64_t samples, double ms) { return static_cast<double>(samples) / (ms * 1e-3) * 1e-9; }
+
 std::int64_t total(const std::vector<std::int64_t>& v) {
   std::int64_t s = 0;
   for (auto x : v) s += x;
@@ -122,34 +136,30 @@ int main(int argc, char** argv) {
       const std::int64_t samples = total(rc.count_samples(cam, jobs));
       std::fprintf(stderr, "reference (fastest sweep)            %7.1f G samples/s\n", sweep);
       std::fprintf(stderr, "samples of the view                  %7.3f G\n", static_cast<double>(samples) * 1e-9);
-      std::fprintf(stderr, "%-12s %6s %12s %12s %9s %9s\n", "shape", "unroll", "fetch G/s", "raycast G/s",
-                   "% fetch", "% sweep");
-      json += "],\"samples\":" + std::to_string(samples) + ",\"sweep_gsps\":" + std::to_string(sweep) +
-              ",\"variants\":[";
+      std::fprintf(stderr, "%-12s %6s %12s %12s %9s %9s\n", "shape", "unroll", "fetch G/s", "raycast G/s", "% fetch",
+                   "% sweep");
+      json +=
+          "],\"samples\":" + std::to_string(samples) + ",\"sweep_gsps\":" + std::to_string(sweep) + ",\"variants\":[";
       bool first = true;
-      for (const gpu::KernelShape& shape : gpu::kKernelShapes) {
-        rc.set_kernel_shape(shape);
-        for (const int unroll : {1, 2, 4, 8}) {
-          rc.set_unroll(unroll);
-          const double fetch_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::fetch_only);
-          const double render_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
-          const double f = static_cast<double>(samples) / (fetch_ms * 1e-3) * 1e-9;
-          const double r = static_cast<double>(samples) / (render_ms * 1e-3) * 1e-9;
-          std::fprintf(stderr, "%-12s %6d %12.1f %12.1f %8.1f%% %8.1f%%\n", gpu::to_string(shape).c_str(), unroll, f,
-                       r, 100 * r / f, 100 * r / sweep);
-          json += std::string(first ? "" : ",") + "{\"shape\":\"" + gpu::to_string(shape) +
-                  "\",\"unroll\":" + std::to_string(unroll) + ",\"fetch_ms\":" + std::to_string(fetch_ms) +
-                  ",\"render_ms\":" + std::to_string(render_ms) + ",\"fetch_gsps\":" + std::to_string(f) +
-                  ",\"render_gsps\":" + std::to_string(r) + "}";
-          first = false;
-          if (r > best_render) {
-            best_render = r;
-            best_fetch = f;
-            best_unroll = unroll;
-            best_shape = shape;
-          }
+      for_each_kernel(rc, [&](const gpu::KernelShape& shape, int unroll) {
+        const double fetch_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::fetch_only);
+        const double render_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
+        const double f = gsps(samples, fetch_ms);
+        const double r = gsps(samples, render_ms);
+        std::fprintf(stderr, "%-12s %6d %12.1f %12.1f %8.1f%% %8.1f%%\n", gpu::to_string(shape).c_str(), unroll, f, r,
+                     100 * r / f, 100 * r / sweep);
+        json += std::string(first ? "" : ",") + "{\"shape\":\"" + gpu::to_string(shape) +
+                "\",\"unroll\":" + std::to_string(unroll) + ",\"fetch_ms\":" + std::to_string(fetch_ms) +
+                ",\"render_ms\":" + std::to_string(render_ms) + ",\"fetch_gsps\":" + std::to_string(f) +
+                ",\"render_gsps\":" + std::to_string(r) + "}";
+        first = false;
+        if (r > best_render) {
+          best_render = r;
+          best_fetch = f;
+          best_unroll = unroll;
+          best_shape = shape;
         }
-      }
+      });
       json += "]";
       rc.set_unroll(best_unroll);
       rc.set_kernel_shape(best_shape);
@@ -166,7 +176,7 @@ int main(int argc, char** argv) {
         for (const gpu::KernelShape& shape : {gpu::kKernelShapes[0], best_shape}) {
           rc.set_kernel_shape(shape);
           const double ms = median_sum_ms(rc, view, one, o.repeats, gpu::KernelMode::render);
-          const double g = static_cast<double>(n) / (ms * 1e-3) * 1e-9;
+          const double g = gsps(n, ms);
           std::fprintf(stderr, "view from -(%.0f,%.0f,%.0f), %-12s raycast %7.1f G/s (%.3f ms)\n", axis.x, axis.y,
                        axis.z, gpu::to_string(shape).c_str(), g, ms);
           json += std::string(first ? "" : ",") + "{\"axis\":[" + std::to_string(axis.x) + "," +
@@ -183,10 +193,9 @@ int main(int argc, char** argv) {
       rc.set_settings(ert);
       const double ert_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
       std::fprintf(stderr, "early ray termination at 0.99: %.3f ms (lattice samples / time = %.1f G/s)\n", ert_ms,
-                   static_cast<double>(samples) / (ert_ms * 1e-3) * 1e-9);
-      json += ",\"best_unroll\":" + std::to_string(best_unroll) + ",\"best_shape\":\"" +
-              gpu::to_string(best_shape) + "\",\"best_render_gsps\":" + std::to_string(best_render) +
-              ",\"ert_ms\":" + std::to_string(ert_ms);
+                   gsps(samples, ert_ms));
+      json += ",\"best_unroll\":" + std::to_string(best_unroll) + ",\"best_shape\":\"" + gpu::to_string(best_shape) +
+              "\",\"best_render_gsps\":" + std::to_string(best_render) + ",\"ert_ms\":" + std::to_string(ert_ms);
     }
     {
       const BrickGrid grid(vol, o.brick_size);
@@ -197,7 +206,7 @@ int main(int argc, char** argv) {
       for (std::int32_t b = 0; b < grid.brick_count(); ++b) jobs.push_back({BrickId(b), grid.voxels(BrickId(b))});
       const std::int64_t samples = total(rc.count_samples(cam, jobs));
       const double ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
-      const double g = static_cast<double>(samples) / (ms * 1e-3) * 1e-9;
+      const double g = gsps(samples, ms);
       std::fprintf(stderr, "bricked %lld^3 (%d jobs): raycast %.1f G/s (%.3f ms)\n",
                    static_cast<long long>(o.brick_size), grid.brick_count(), g, ms);
       json += ",\"bricked\":{\"brick_size\":" + std::to_string(o.brick_size) +
@@ -214,25 +223,24 @@ int main(int argc, char** argv) {
       int trace_unroll = 4;
       json += ",\"bricked_ert\":[";
       bool first = true;
-      for (const gpu::KernelShape& shape : gpu::kKernelShapes) {
-        rc.set_kernel_shape(shape);
-        for (const int unroll : {1, 2, 4, 8}) {
-          rc.set_unroll(unroll);
-          const double e = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
-          json += std::string(first ? "" : ",") + "{\"shape\":\"" + gpu::to_string(shape) +
-                  "\",\"unroll\":" + std::to_string(unroll) + ",\"ms\":" + std::to_string(e) + "}";
-          first = false;
-          if (best_ms == 0 || e < best_ms) {
-            best_ms = e;
-            trace_shape = shape;
-            trace_unroll = unroll;
-          }
+      for_each_kernel(rc, [&](const gpu::KernelShape& shape, int unroll) {
+        const double e = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
+        json += std::string(first ? "" : ",") + "{\"shape\":\"" + gpu::to_string(shape) +
+                "\",\"unroll\":" + std::to_string(unroll) + ",\"ms\":" + std::to_string(e) + "}";
+        first = false;
+        if (best_ms == 0 || e < best_ms) {
+          best_ms = e;
+          trace_shape = shape;
+          trace_unroll = unroll;
         }
-      }
+      });
+      // The launch overhead below is measured with the kernel traces are captured with.
+      rc.set_kernel_shape(trace_shape);
+      rc.set_unroll(trace_unroll);
       std::fprintf(stderr, "bricked, early ray termination at 0.99: fastest %s unroll %d, %.3f ms per frame\n",
                    gpu::to_string(trace_shape).c_str(), trace_unroll, best_ms);
-      json += "],\"trace_shape\":\"" + gpu::to_string(trace_shape) +
-              "\",\"trace_unroll\":" + std::to_string(trace_unroll);
+      json +=
+          "],\"trace_shape\":\"" + gpu::to_string(trace_shape) + "\",\"trace_unroll\":" + std::to_string(trace_unroll);
       // Launch overhead: jobs whose box lies behind the camera have an empty footprint and launch one block.
       const Vec3 back = pose.eye + (pose.eye - pose.focus);
       const Camera away = make_camera({pose.eye, back}, 30.0, o.image, o.image);
