@@ -6,9 +6,10 @@
 # first FRAMES frames (default 5000) of the camera path, each stopping after LIMIT seconds (default 150 and 200)
 # with the frames done, so that everything fits one 10-minute call. Environment:
 #   BRICKS="352 256"   the brick sizes to capture (e.g. BRICKS=256 for a second call)
-#   SPEED=0            skip the GPU tests and the speed benchmark; then SHAPE and UNROLL say which kernel captures:
-#                      default the one an earlier call's benchmark on the same (warm) machine chose, else 8x16 and 4
-#                      (with SPEED=1 the benchmark's fastest on the bricked frame with early ray termination captures)
+#   SPEED=0            skip the GPU tests and the speed benchmark
+#   SHAPE=8x16 UNROLL=4  the kernel that captures. Default: with SPEED=1 the benchmark's fastest on the bricked frame
+#                      with early ray termination; with SPEED=0 the one an earlier call's benchmark on the same (warm)
+#                      machine chose, else 8x16 and 4
 set -uo pipefail
 bricks="${BRICKS:-352 256}"
 run_speed="${SPEED:-1}"
@@ -74,8 +75,10 @@ if [ "$run_speed" = 1 ]; then
   grep -E "^\[  (PASSED|FAILED|SKIPPED) |GPU vs CPU|composited frame|Failure" "$out/gpu_tests.txt" | head -20
   "$speed" > "$top/speed.json" 2> "$out/speed.txt"; cat "$out/speed.txt"
   # The kernel that renders the bricked frame with early ray termination fastest: what a trace times.
-  unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_unroll'])" 2>/dev/null || echo 4)
-  shape=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_shape'])" 2>/dev/null || echo 8x16)
+  if [ -z "${SHAPE:-}" ]; then
+    unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_unroll'])" 2>/dev/null || echo 4)
+    shape=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_shape'])" 2>/dev/null || echo 8x16)
+  fi
   # Kept on the machine for a second call (SPEED=0) while it stays warm: both traces then use the same kernel.
   echo "$shape $unroll" > /tmp/brickyard-kernel
 elif [ -z "${SHAPE:-}" ] && [ -s /tmp/brickyard-kernel ]; then
