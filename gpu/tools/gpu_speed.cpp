@@ -163,8 +163,8 @@ int main(int argc, char** argv) {
       json += "]";
       rc.set_unroll(best_unroll);
       rc.set_kernel_shape(best_shape);
-      // Other views of the same volume: along the z axis (rays cross the texture's slices, pixels follow its rows)
-      // and along x, with the best shape and the default one.
+      // Other views of the same volume: along the z axis (rays cross the texture's slices, pixels follow its rows),
+      // along x and along the diagonal, with every shape at the best unroll (which shape suits which view).
       json += ",\"views\":[";
       first = true;
       for (const Vec3 axis : {Vec3{0, 0, 1}, Vec3{1, 0, 0}, Vec3{1, 1, 1}}) {
@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
                                         30.0, o.image, o.image);
         const std::vector<gpu::JobSpec> one{{BrickId(0), whole.voxels(BrickId(0))}};
         const std::int64_t n = total(rc.count_samples(view, one));
-        for (const gpu::KernelShape& shape : {gpu::kKernelShapes[0], best_shape}) {
+        for (const gpu::KernelShape& shape : gpu::kKernelShapes) {
           rc.set_kernel_shape(shape);
           const double ms = median_sum_ms(rc, view, one, o.repeats, gpu::KernelMode::render);
           const double g = gsps(n, ms);
