@@ -11,16 +11,21 @@ bins=("$@")
 [ ${#bins[@]} = 0 ] && bins=(.prebuilt/brickyard_gpu_speed)
 ncu=$(command -v ncu || ls /usr/local/cuda/bin/ncu /opt/nvidia/nsight-compute/*/ncu 2>/dev/null | head -1)
 [ -n "$ncu" ] || { echo "no ncu on this machine"; exit 0; }
-# The first launch of each: the sweep with z at voxel centres, and the render of the oblique whole-volume view.
-kernels=("sweep_kernel" "job_kernel<0, 4, 8, 16, false>" "job_kernel<0, 1, 32, 8, false>")
+# label, kernel-name regex, launches of it to skip (with --repeats 1: one counting launch, then per kernel shape and
+# unroll a warm-up and a timed launch in fetch-only mode, then the same rendering; 8x16 is the first shape, 32x8 the
+# eighth), so: the sweep with z at voxel centres, and the renders of the oblique whole-volume view by 8x16/4 and 32x8/1.
+# (ncu names the anonymous namespace's templates its own way, so the job kernels are found by count.)
+kernels=("sweep|sweep_kernel|0" "8x16-u4|job_kernel|11" "32x8-u1|job_kernel|115")
 for b in "${bins[@]}"; do
-  for k in "${kernels[@]}"; do
-    name="ncu-$(basename "$b")-$(echo "$k" | tr -c 'a-z0-9\n' '_' | sed 's/_*$//')"
-    "$ncu" --clock-control none --kernel-name-base demangled -k "regex:$k" -c 1 \
+  for entry in "${kernels[@]}"; do
+    IFS='|' read -r label k skip <<< "$entry"
+    name="ncu-$(basename "$b")-$label"
+    "$ncu" --clock-control none -k "regex:$k" -s "$skip" -c 1 \
       --section SpeedOfLight --section MemoryWorkloadAnalysis --section MemoryWorkloadAnalysis_Tables \
       --section Occupancy --section WarpStateStats --section SchedulerStats --section LaunchStats \
-      --csv --page raw "$b" --repeats 1 > "$top/prof/$name.csv" 2> "$top/prof/$name.err" \
-      || { echo "ncu failed on $k:"; tail -5 "$top/prof/$name.err"; }
+      --csv --page raw --log-file "$top/prof/$name.log" "$b" --repeats 1 > "$top/prof/$name.out" 2> "$top/prof/$name.err" \
+      || { echo "ncu failed on $label:"; tail -5 "$top/prof/$name.err"; }
+    grep -a '^"' "$top/prof/$name.log" > "$top/prof/$name.csv" 2>/dev/null
   done
 done
 python3 - "$top/prof" <<'PY'
@@ -36,7 +41,7 @@ for f in sorted(glob.glob(os.path.join(sys.argv[1], "ncu-*.csv"))):
         print(os.path.basename(f), ": no data"); continue
     names, units, vals = rows[head], rows[head + 1], rows[head + 2]
     m = dict(zip(names, zip(vals, units)))
-    print("==", os.path.basename(f)[4:-4])
+    print("==", os.path.basename(f)[4:-4], m.get("Kernel Name", ("?",))[0][:90])
     for k in keys:
         if k in m: print(f"  {k:58s} {m[k][0]:>14s} {m[k][1]}")
     stalls = sorted(((float(v[0].replace(',', '')), n) for n, v in m.items()
