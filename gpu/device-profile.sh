@@ -13,7 +13,8 @@ ncu=$(command -v ncu || ls /usr/local/cuda/bin/ncu /opt/nvidia/nsight-compute/*/
 [ -n "$ncu" ] || { echo "no ncu on this machine"; exit 0; }
 # label, kernel-name regex, launches of it to skip (with --repeats 1: one counting launch, then per kernel shape and
 # unroll a warm-up and a timed launch in fetch-only mode, then the same rendering; 8x16 is the first shape, 32x8 the
-# eighth), so: the sweep with z at voxel centres, and the renders of the oblique whole-volume view by 8x16/4 and 32x8/1.
+# eighth), so: the sweep with z at voxel centres, and the renders of the oblique whole-volume view by 8x16/4 and
+# 32x8/1.
 # (ncu names the anonymous namespace's templates its own way, so the job kernels are found by count.)
 kernels=("sweep|sweep_kernel|0" "8x16-u4|job_kernel|11" "32x8-u1|job_kernel|115")
 for b in "${bins[@]}"; do
@@ -23,7 +24,8 @@ for b in "${bins[@]}"; do
     "$ncu" --clock-control none -k "regex:$k" -s "$skip" -c 1 \
       --section SpeedOfLight --section MemoryWorkloadAnalysis --section MemoryWorkloadAnalysis_Tables \
       --section Occupancy --section WarpStateStats --section SchedulerStats --section LaunchStats \
-      --csv --page raw --log-file "$top/prof/$name.log" "$b" --repeats 1 > "$top/prof/$name.out" 2> "$top/prof/$name.err" \
+      --csv --page raw --log-file "$top/prof/$name.log" \
+      "$b" --repeats 1 > "$top/prof/$name.out" 2> "$top/prof/$name.err" \
       || { echo "ncu failed on $label:"; tail -5 "$top/prof/$name.err"; }
     grep -a '^"' "$top/prof/$name.log" > "$top/prof/$name.csv" 2>/dev/null
   done
