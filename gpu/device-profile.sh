@@ -43,7 +43,9 @@ for f in sorted(glob.glob(os.path.join(sys.argv[1], "ncu-*.csv"))):
         print(os.path.basename(f), ": no data"); continue
     names, units, vals = rows[head], rows[head + 1], rows[head + 2]
     m = dict(zip(names, zip(vals, units)))
-    print("==", os.path.basename(f)[4:-4], m.get("Kernel Name", ("?",))[0][:90])
+    # The block size says which kernel shape was caught (8x16: 128 threads, 32x8: 256).
+    print("==", os.path.basename(f)[4:-4], m.get("Kernel Name", ("?",))[0][:90],
+          "block", m.get("Block Size", ("?",))[0], "grid", m.get("Grid Size", ("?",))[0])
     for k in keys:
         if k in m: print(f"  {k:58s} {m[k][0]:>14s} {m[k][1]}")
     stalls = sorted(((float(v[0].replace(',', '')), n) for n, v in m.items()
