@@ -14,6 +14,9 @@ if(BRICKYARD_CUDA)
   target_compile_options(brickyard_gpu PRIVATE
     $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo -fmad=false -Xptxas=-warn-spills>)
   set_target_properties(brickyard_gpu PROPERTIES CUDA_SEPARABLE_COMPILATION OFF POSITION_INDEPENDENT_CODE ON)
+  if(BRICKYARD_FORCE_OCCUPANCY)
+    target_compile_definitions(brickyard_gpu PRIVATE BRICKYARD_FORCE_OCCUPANCY=1)
+  endif()
 
   # The GPU speed benchmark (plain executable: the GPU machine may lack Google Benchmark).
   add_executable(brickyard_gpu_speed ${CMAKE_CURRENT_SOURCE_DIR}/tools/gpu_speed.cpp)

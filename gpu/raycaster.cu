@@ -79,8 +79,17 @@ __device__ __forceinline__ float march_fetch_only(const JobParams& p, V3f d, int
   return sum;
 }
 
+// BRICKYARD_FORCE_OCCUPANCY (a CMake option, off by default, an experiment): enough blocks per SM for 2048 threads,
+// so at most 32 registers. By default the render kernels take 40 at unroll 4 and 48 at unroll 8 (75% and 62.5% of
+// an SM's threads); forcing 32 gained nothing on an H100 (README, Speed).
+#if defined(BRICKYARD_FORCE_OCCUPANCY)
+#define BRICKYARD_JOB_BOUNDS(threads) __launch_bounds__((threads), 2048 / (threads))
+#else
+#define BRICKYARD_JOB_BOUNDS(threads) __launch_bounds__((threads))
+#endif
+
 template <int M, int Unroll, int BX, int BY, bool Morton>
-__global__ void __launch_bounds__(BX* BY) job_kernel(JobParams p) {
+__global__ void BRICKYARD_JOB_BOUNDS(BX* BY) job_kernel(JobParams p) {
   __shared__ float4 tf[kTfEntries];
   if constexpr (M == kRender) {
     for (int i = static_cast<int>(threadIdx.x); i < kTfEntries; i += BX * BY) tf[i] = p.tf[i];
