@@ -204,6 +204,15 @@ foreach(plot fig9:scaling fig10:variants table1:table1)
                                                  TIMEOUT 120)
 endforeach()
 
+# Fig. 8 from the committed trace, its statistics checked against `brickyard calibrate`'s.
+if(BRICKYARD_PYTHON3)
+  add_test(NAME plot.fig8 COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/fig8_check.sh $<TARGET_FILE:brickyard>
+                                  ${BRICKYARD_PYTHON3} ${PROJECT_SOURCE_DIR} ${_smoke_out}/plot-fig8.png)
+else()
+  add_test(NAME plot.fig8 COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
+endif()
+set_tests_properties(plot.fig8 PROPERTIES LABELS plot SKIP_RETURN_CODE 77 TIMEOUT 120)
+
 # The GPU half's commands (trace, calibrate, render-frame, and a trace replayed by run) on the CPU reference backend.
 add_test(NAME smoke.gpu_commands_cpu COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/gpu_commands_smoke.sh $<TARGET_FILE:brickyard>)
 set_tests_properties(smoke.gpu_commands_cpu PROPERTIES LABELS smoke TIMEOUT 120)
