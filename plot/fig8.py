@@ -25,7 +25,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("trace", help="a trace written by brickyard trace (e.g. data/trace-352.bytrace)")
     parser.add_argument("-o", "--output", help="image to write (default: fig8.png next to the trace)")
-    parser.add_argument("--frames", type=int, default=50, help="frames to draw, from the first (default 50, as the paper)")
+    parser.add_argument("--frames", type=int, default=50,
+                        help="frames to draw, from the first (default 50, as the paper)")
     args = parser.parse_args()
     if args.frames < 2:
         s.fail(f"--frames: expected at least 2 frames to draw, got {args.frames}")
@@ -78,7 +79,8 @@ def main():
     ax.legend(lines[0] + more[0], lines[1] + more[1], loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2,
               fontsize="small")
     h = t["header"]
-    ax.set_title(f"estimated against measured, {h.get('brick_size', '?')}³ bricks, {h.get('gpu', '?')}", fontsize="medium")
+    ax.set_title(f"estimated against measured, {h.get('brick_size', '?')}³ bricks, {h.get('gpu', '?')}",
+                 fontsize="medium")
     s.save(fig, output)
 
 
