@@ -38,7 +38,8 @@ DeviceInfo query_device() {
   std::stringstream text;
   text << proc.rdbuf();
   const std::string kernel = nvidia_kernel_driver_version(text.str());
-  info.driver_version = (kernel.empty() ? "" : kernel + " (") + "CUDA " + version_string(driver) + (kernel.empty() ? "" : ")");
+  const std::string cuda = "CUDA " + version_string(driver);
+  info.driver_version = kernel.empty() ? cuda : kernel + " (" + cuda + ")";
   info.sm_count = prop.multiProcessorCount;
   info.compute_major = prop.major;
   info.compute_minor = prop.minor;

@@ -171,11 +171,10 @@ int main(int argc, char** argv) {
         const Vec3 a = normalize(axis);
         const Camera view = make_camera({Vec3{c, c, c} - a * (2.0 * static_cast<double>(o.volume)), Vec3{c, c, c}},
                                         30.0, o.image, o.image);
-        const std::vector<gpu::JobSpec> one{{BrickId(0), whole.voxels(BrickId(0))}};
-        const std::int64_t n = total(rc.count_samples(view, one));
+        const std::int64_t n = total(rc.count_samples(view, jobs));
         for (const gpu::KernelShape& shape : gpu::kKernelShapes) {
           rc.set_kernel_shape(shape);
-          const double ms = median_sum_ms(rc, view, one, o.repeats, gpu::KernelMode::render);
+          const double ms = median_sum_ms(rc, view, jobs, o.repeats, gpu::KernelMode::render);
           const double g = gsps(n, ms);
           std::fprintf(stderr, "view from -(%.0f,%.0f,%.0f), %-12s raycast %7.1f G/s (%.3f ms)\n", axis.x, axis.y,
                        axis.z, gpu::to_string(shape).c_str(), g, ms);

@@ -6,6 +6,7 @@
 
 #include "sim/model_trace.hpp"
 #include "sim/trace_cost_source.hpp"
+#include "uneven_model_scene.hpp"
 
 namespace brickyard {
 namespace {
@@ -18,23 +19,8 @@ struct Scene {
   std::uint64_t camera_seed;
 };
 
-// Uneven on purpose: edge bricks, non-cubic boxes, an image that the blocks do not divide.
 ModelTraceParams params_of(const Scene& s, CostCoefficients k = {1e-3, 2e-2, 0.5}) {
-  ModelTraceParams p;
-  p.volume = {64, 48, 40};
-  p.brick_size = s.brick_size;
-  p.image_width = 40;
-  p.image_height = 30;
-  p.fov_y_deg = 40;
-  p.step = 0.75;
-  p.camera.volume = p.volume;
-  p.camera.frames = 8;
-  p.camera.seed = s.camera_seed;
-  p.camera.max_distance = 1.5;
-  p.coefficients = k;
-  p.subsample = s.subsample;
-  p.limits = {4, 3};
-  return p;
+  return uneven_model_params(s.brick_size, s.subsample, k, 8, s.camera_seed);
 }
 
 class ModelCostsMatchTheEagerTrace : public testing::TestWithParam<Scene> {};

@@ -5,27 +5,13 @@
 #include <thread>
 
 #include "sim/trace_cost_source.hpp"
+#include "uneven_model_scene.hpp"
 
 namespace brickyard {
 namespace {
 
-// Uneven on purpose: edge bricks of 16 voxels, non-cubic boxes, an image that the blocks do not divide.
-ModelTraceParams small_params(int subsample, CostCoefficients k) {
-  ModelTraceParams p;
-  p.volume = {64, 48, 40};
-  p.brick_size = 24;
-  p.image_width = 40;
-  p.image_height = 30;
-  p.fov_y_deg = 40;
-  p.step = 0.75;
-  p.camera.volume = p.volume;
-  p.camera.frames = 6;
-  p.camera.max_distance = 1.5;
-  p.coefficients = k;
-  p.subsample = subsample;
-  p.limits = {4, 3};
-  return p;
-}
+// Bricks of 24 voxels: edge bricks of 16.
+ModelTraceParams small_params(int subsample, CostCoefficients k) { return uneven_model_params(24, subsample, k, 6); }
 
 class ModelTraceMatchesTraceBox : public testing::TestWithParam<int> {};
 
