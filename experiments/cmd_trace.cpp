@@ -60,11 +60,13 @@ int cmd_trace(int argc, char** argv) {
   params.time_limit_s = option_number(vm, "time-limit", 0.0, false);
   char renderer[256];
   std::snprintf(renderer, sizeof renderer,
-                "%s; voxels %s; ert %g; unroll %d; kernel shape %s; jobs timed round robin over bricks, one CUDA event between "
+                "%s; voxels %s; ert %g; unroll %d; kernel shape %s; ray order %s; jobs timed round robin over bricks, "
+                "one CUDA event between "
                 "consecutive jobs, batch held until queued; warm-up %d renders of frame 0",
                 scene.use_gpu ? "cuda raycaster" : "cpu reference",
                 std::string(gpu::to_string(scene.voxel_type)).c_str(), scene.render.ert_opacity, scene.unroll,
-                gpu::to_string(scene.kernel_shape).c_str(), params.warmup_frames);
+                gpu::to_string(scene.kernel_shape).c_str(), gpu::to_string(scene.ray_order).c_str(),
+                params.warmup_frames);
   h.renderer = renderer;
   h.volume = scene.volume;
   h.voxel_bytes = gpu::voxel_bytes(scene.voxel_type);

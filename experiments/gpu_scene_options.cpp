@@ -35,6 +35,9 @@ void add_gpu_scene_options(po::options_description& options) {
       ("unroll", po::value<std::int64_t>()->default_value(4), "samples fetched per loop iteration: 1, 2, 4 or 8")
       ("kernel-shape", po::value<std::string>()->default_value(gpu::to_string(gpu::kKernelShapes[0])),
        "pixels per thread block, WxH, with -morton for interleaved thread order (brickyard_gpu_speed lists them)")
+      ("ray-order", po::value<std::string>()->default_value("tiles"),
+       "rays a warp marches together: tiles (of --kernel-shape), line-A (a screen line along texture axis A) or "
+       "line-A-sync-B (also stepping through B's planes together); A, B among x, y, z; the image is the same")
       ("backend", po::value<std::string>()->default_value("auto"), "gpu, cpu (the reference raycaster) or auto")
       ("frames", po::value<std::int64_t>()->default_value(cam.frames), "frames on the camera path")
       ("seed", po::value<std::int64_t>()->default_value(static_cast<std::int64_t>(cam.seed)), "camera path seed")
@@ -91,6 +94,11 @@ GpuScene read_gpu_scene(const po::variables_map& vm, const std::string& command)
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("--kernel-shape: ") + e.what());
   }
+  try {
+    s.ray_order = gpu::parse_ray_order(vm["ray-order"].as<std::string>());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--ray-order: ") + e.what());
+  }
   const std::string backend = vm["backend"].as<std::string>();
   if (backend != "gpu" && backend != "cpu" && backend != "auto") {
     throw InputError("--backend: expected gpu, cpu or auto, got '" + backend + "'");
@@ -142,6 +150,7 @@ SceneRaycaster make_scene_raycaster(const GpuScene& s) {
     r.gpu->set_settings(s.render);
     r.gpu->set_unroll(s.unroll);
     r.gpu->set_kernel_shape(s.kernel_shape);
+    r.gpu->set_ray_order(s.ray_order);
   }
   return r;
 }

@@ -26,6 +26,7 @@ struct GpuScene {
   gpu::RenderSettings render;
   int unroll{4};
   gpu::KernelShape kernel_shape{gpu::kKernelShapes[0]};
+  gpu::RayOrder ray_order;
   bool use_gpu{true};
   CameraPathParams camera;
   [[nodiscard]] std::string volume_source() const;

@@ -14,9 +14,15 @@ ncu=$(command -v ncu || ls /usr/local/cuda/bin/ncu /opt/nvidia/nsight-compute/*/
 # label, kernel-name regex, launches of it to skip (with --repeats 1: one counting launch, then per kernel shape and
 # unroll a warm-up and a timed launch in fetch-only mode, then the same rendering; 8x16 is the first shape, 32x8 the
 # eighth), so: the sweep with z at voxel centres, and the renders of the oblique whole-volume view by 8x16/4 and
-# 32x8/1.
+# 32x8/1; after those 145 launches come the other views, each a counting launch and per shape a warm-up and a timed
+# render at the best unroll: the views along x and along the diagonal by 32x8.
 # (ncu names the anonymous namespace's templates its own way, so the job kernels are found by count.)
-kernels=("sweep|sweep_kernel|0" "8x16-u4|job_kernel|11" "32x8-u1|job_kernel|115")
+kernels=("sweep|sweep_kernel|0" "8x16-u4|job_kernel|11" "32x8-u1|job_kernel|115" "x-32x8|job_kernel|179"
+         "diag-32x8|job_kernel|198")
+# PROFILE_KERNELS="label|regex|skip ..." replaces that list, e.g. the line orders of the benchmark's last section:
+# per order (line-x, line-x-sync-y, line-x-sync-z, line-y, …) and unroll (1, 4) on the oblique view a warm-up and
+# a timed render, then the same fetch-only, so order q (from 0) at unroll 1 is line_kernel launch 8·q.
+[ -n "${PROFILE_KERNELS:-}" ] && read -r -a kernels <<< "$PROFILE_KERNELS"
 for b in "${bins[@]}"; do
   for entry in "${kernels[@]}"; do
     IFS='|' read -r label k skip <<< "$entry"
@@ -35,7 +41,9 @@ import csv, glob, os, sys
 keys = ["gpu__time_duration.sum", "launch__registers_per_thread", "sm__warps_active.avg.pct_of_peak_sustained_active",
         "sm__throughput.avg.pct_of_peak_sustained_elapsed", "l1tex__throughput.avg.pct_of_peak_sustained_active",
         "lts__throughput.avg.pct_of_peak_sustained_elapsed", "dram__throughput.avg.pct_of_peak_sustained_elapsed",
-        "l1tex__t_sector_hit_rate.pct", "lts__t_sector_hit_rate.pct", "smsp__issue_active.avg.pct_of_peak_sustained_active"]
+        "l1tex__t_sector_hit_rate.pct", "lts__t_sector_hit_rate.pct", "smsp__issue_active.avg.pct_of_peak_sustained_active",
+        "l1tex__data_pipe_tex_wavefronts.avg.pct_of_peak_sustained_elapsed",
+        "l1tex__f_wavefronts.avg.pct_of_peak_sustained_elapsed", "smsp__inst_executed_op_texture.sum"]
 for f in sorted(glob.glob(os.path.join(sys.argv[1], "ncu-*.csv"))):
     rows = [r for r in csv.reader(open(f)) if r]
     head = next((i for i, r in enumerate(rows) if "Kernel Name" in r), None)
@@ -48,6 +56,19 @@ for f in sorted(glob.glob(os.path.join(sys.argv[1], "ncu-*.csv"))):
           "block", m.get("Block Size", ("?",))[0], "grid", m.get("Grid Size", ("?",))[0])
     for k in keys:
         if k in m: print(f"  {k:58s} {m[k][0]:>14s} {m[k][1]}")
+    # Per warp-wide texture instruction: data-stage wavefronts (the sweep needs about 16, one per quad and bilinear
+    # half) and sectors looked up.
+    def num(k):
+        return float(m[k][0].replace(',', '')) if k in m else float('nan')
+    inst = num("smsp__inst_executed_op_texture.sum")
+    if inst > 0:
+        print(f"  per texture instruction: {num('l1tex__t_output_wavefronts_pipe_tex_mem_texture.sum') / inst:.2f} "
+              f"wavefronts, {num('l1tex__t_sectors_pipe_tex_mem_texture.sum') / inst:.1f} sectors, "
+              f"{num('l1tex__t_sectors_pipe_tex_mem_texture_lookup_miss.sum') / inst:.2f} missed")
+    # The texture pipe's traffic: requests, sectors and wavefronts (how many passes the texture stage needs).
+    for n in sorted(m):
+        if ("pipe_tex" in n or n.startswith("l1tex__f_") or "texin" in n) and n.endswith(".sum"):
+            print(f"  {n:58s} {m[n][0]:>14s} {m[n][1]}")
     stalls = sorted(((float(v[0].replace(',', '')), n) for n, v in m.items()
                      if "issue_stalled" in n and n.endswith(".ratio") and v[0].replace(',', '').replace('.', '').isdigit()),
                     reverse=True)[:6]

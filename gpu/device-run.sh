@@ -5,13 +5,13 @@
 # builds, runs the GPU tests and the speed benchmark, then captures the traces of 352^3 and 256^3 bricks along the
 # first FRAMES frames (default 5000) of the camera path, each stopping after LIMIT seconds (default 150 and 200)
 # with the frames done, so that everything fits one 10-minute call. Environment:
-#   BRICKS="352 256"   the brick sizes to capture (e.g. BRICKS=256 for a second call)
+#   BRICKS="352 256"   the brick sizes to capture (e.g. BRICKS=256 for a second call; BRICKS= for none)
 #   SPEED=0            skip the GPU tests and the speed benchmark
 #   SHAPE=8x16 UNROLL=4  the kernel that captures. Default: with SPEED=1 the benchmark's fastest on the bricked frame
 #                      with early ray termination; with SPEED=0 the one an earlier call's benchmark on the same (warm)
 #                      machine chose, else 8x16 and 4
 set -uo pipefail
-bricks="${BRICKS:-352 256}"
+bricks="${BRICKS-352 256}"
 run_speed="${SPEED:-1}"
 
 frames="${1:-5000}"

@@ -1,8 +1,8 @@
 #include <algorithm>
 #include <cstddef>
-#include <utility>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "core/cost_model.hpp"
 #include "gpu/cuda_check.cuh"
@@ -31,6 +31,8 @@ struct JobParams {
   float step, inv_step, t_stop;
   const float4* tf;
   unsigned long long* counter;
+  LineLayout line;  // line order only
+  int sync_axis;    // line order: the axis whose planes a warp steps through together, or −1
 };
 
 __device__ __forceinline__ float fetch(const JobParams& p, V3f d, int k) {
@@ -88,23 +90,21 @@ __device__ __forceinline__ float march_fetch_only(const JobParams& p, V3f d, int
 #define BRICKYARD_JOB_BOUNDS(threads) __launch_bounds__((threads))
 #endif
 
-template <int M, int Unroll, int BX, int BY, bool Morton>
-__global__ void BRICKYARD_JOB_BOUNDS(BX* BY) job_kernel(JobParams p) {
-  __shared__ float4 tf[kTfEntries];
-  if constexpr (M == kRender) {
-    for (int i = static_cast<int>(threadIdx.x); i < kTfEntries; i += BX * BY) tf[i] = p.tf[i];
-    __syncthreads();
-  }
-  int tx, ty;
-  thread_pixel<BX, BY, Morton>(static_cast<int>(threadIdx.x), tx, ty);
-  const int x = static_cast<int>(blockIdx.x) * BX + tx;
-  const int y = static_cast<int>(blockIdx.y) * BY + ty;
-  if (x >= p.w || y >= p.h) return;
+// The ray through pixel (x, y) of the job's footprint and its lattice range [k0, k1) in the job's box (empty for a
+// miss).
+__device__ __forceinline__ V3f job_ray(const JobParams& p, int x, int y, int& k0, int& k1) {
   const V3f d = pixel_ray_dir(p.cam, p.x0 + x, p.y0 + y);
   float t_in, t_out;
-  const bool hit = ray_box(p.cam.eye, d, p.lo, p.hi, t_in, t_out);
-  int k0 = 0, k1 = 0;
-  if (hit) lattice_range(t_in, t_out, p.inv_step, k0, k1);
+  k0 = 0;
+  k1 = 0;
+  if (ray_box(p.cam.eye, d, p.lo, p.hi, t_in, t_out)) lattice_range(t_in, t_out, p.inv_step, k0, k1);
+  return d;
+}
+
+template <int M, int Unroll>
+__device__ __forceinline__ void shade(const JobParams& p, const float4* tf, int x, int y) {
+  int k0, k1;
+  const V3f d = job_ray(p, x, y, k0, k1);
   if constexpr (M == kCount) {
     if (k1 > k0) atomicAdd(p.counter, static_cast<unsigned long long>(k1 - k0));
   } else if constexpr (M == kFetch) {
@@ -114,6 +114,104 @@ __global__ void BRICKYARD_JOB_BOUNDS(BX* BY) job_kernel(JobParams p) {
     float trans = 1.f;
     march<Unroll>(p, tf, d, k0, k1, acc, trans);
     p.out[y * p.w + x] = make_float4(acc.r, acc.g, acc.b, 1.f - trans);
+  }
+}
+
+template <int M>
+__device__ __forceinline__ void load_tf(const JobParams& p, float4* tf, int threads) {
+  if constexpr (M == kRender) {
+    for (int i = static_cast<int>(threadIdx.x); i < kTfEntries; i += threads) tf[i] = p.tf[i];
+    __syncthreads();
+  }
+}
+
+template <int M, int Unroll, int BX, int BY, bool Morton>
+__global__ void BRICKYARD_JOB_BOUNDS(BX* BY) job_kernel(JobParams p) {
+  __shared__ float4 tf[kTfEntries];
+  load_tf<M>(p, tf, BX * BY);
+  int tx, ty;
+  thread_pixel<BX, BY, Morton>(static_cast<int>(threadIdx.x), tx, ty);
+  const int x = static_cast<int>(blockIdx.x) * BX + tx;
+  const int y = static_cast<int>(blockIdx.y) * BY + ty;
+  if (x >= p.w || y >= p.h) return;
+  shade<M, Unroll>(p, tf, x, y);
+}
+
+// A lane waits at most this many steps for the rest of its warp (a bound for rays nearly parallel to the planes).
+constexpr int kMaxLag = 512;
+
+__device__ __forceinline__ float axis_of(V3f v, int a) { return a == 0 ? v.x : (a == 1 ? v.y : v.z); }
+
+// Line order with plane synchronisation: the lane whose first sample lies on the earliest plane of p.sync_axis
+// (along the march) starts at step 0; each other lane starts `lag` steps later, its first sample's distance from
+// that plane over the step's advance along the axis, so that the warp's samples at one step lie near one plane.
+// Lanes take their own samples k0 … k0 + n − 1 in order, exactly as march() does, and the warp leaves the loop
+// when every lane is done (so no lane may return early: __shfl_xor_sync and __all_sync need the whole warp).
+template <int M, int Unroll>
+__device__ __forceinline__ void march_synced(const JobParams& p, const float4* tf, V3f d, int k0, int n,
+                                             Rgba<float>& acc, float& trans, float& sum) {
+  const float dn = axis_of(d, p.sync_axis);
+  const float u =
+      n > 0 ? copysignf(1.f, dn) * (axis_of(p.cam.eye, p.sync_axis) + static_cast<float>(k0) * p.step * dn) : 3.0e38f;
+  float umin = u;
+#pragma unroll
+  for (int o = 16; o > 0; o >>= 1) umin = fminf(umin, __shfl_xor_sync(0xffffffffu, umin, o));
+  const float lag = u - umin, advance = p.step * fabsf(dn);
+  int j0 = 0;
+  if (n > 0 && lag > 0.f) j0 = lag < kMaxLag * advance ? static_cast<int>(lag / advance + 0.5f) : kMaxLag;
+  bool done = n <= 0;
+  for (int j = 0;; j += Unroll) {
+    if (!done) {
+      float v[Unroll];
+#pragma unroll
+      for (int i = 0; i < Unroll; ++i) {
+        const int s = j + i - j0;
+        v[i] = 0.f;
+        if (s >= 0 && s < n) v[i] = fetch(p, d, k0 + s);
+      }
+      bool stop = false;
+#pragma unroll
+      for (int i = 0; i < Unroll; ++i) {
+        const int s = j + i - j0;
+        if (s >= 0 && s < n) {
+          if constexpr (M == kRender) {
+            if (!stop) {
+              composite_sample(acc, trans, tf_lookup<float>(tf, v[i]));
+              stop = trans <= p.t_stop;
+            }
+          } else {
+            sum += v[i];
+          }
+        }
+      }
+      done = stop || j + Unroll - j0 >= n;
+    }
+    if (__all_sync(0xffffffffu, done)) return;
+  }
+}
+
+template <int M, int Unroll, bool Sync>
+__global__ void BRICKYARD_JOB_BOUNDS(32 * kLineWarps) line_kernel(JobParams p) {
+  __shared__ float4 tf[kTfEntries];
+  load_tf<M>(p, tf, 32 * kLineWarps);
+  int x, y;
+  line_pixel(p.line, static_cast<int>(blockIdx.x), static_cast<int>(blockIdx.y), static_cast<int>(threadIdx.x), x, y);
+  const bool inside = x >= 0 && x < p.w && y >= 0 && y < p.h;
+  if constexpr (!Sync) {
+    if (inside) shade<M, Unroll>(p, tf, x, y);
+  } else {
+    int k0 = 0, k1 = 0;
+    V3f d{0.f, 0.f, 1.f};
+    if (inside) d = job_ray(p, x, y, k0, k1);
+    Rgba<float> acc{0.f, 0.f, 0.f, 0.f};
+    float trans = 1.f, sum = 0.f;
+    march_synced<M, Unroll>(p, tf, d, k0, k1 - k0, acc, trans, sum);
+    if (!inside) return;
+    if constexpr (M == kFetch) {
+      p.out[y * p.w + x] = make_float4(sum, 0.f, 0.f, 0.f);
+    } else {
+      p.out[y * p.w + x] = make_float4(acc.r, acc.g, acc.b, 1.f - trans);
+    }
   }
 }
 
@@ -140,8 +238,7 @@ __global__ void blend_kernel(float4* image, int image_w, const float4* sub, int 
   dst = make_float4(front.r, front.g, front.b, front.a);
 }
 
-__global__ void sweep_kernel(cudaTextureObject_t tex, int nx, int ny, int nz, int z_chunk, float z_offset,
-                             float* out) {
+__global__ void sweep_kernel(cudaTextureObject_t tex, int nx, int ny, int nz, int z_chunk, float z_offset, float* out) {
   const int x = blockIdx.x * blockDim.x + threadIdx.x;
   const int y = blockIdx.y * blockDim.y + threadIdx.y;
   if (x >= nx || y >= ny) return;
@@ -213,6 +310,7 @@ struct Raycaster::Impl {
   RenderSettings settings;
   int unroll{4};
   std::size_t shape{0};  // index into kKernelShapes
+  RayOrder order;
   cuda::Stream stream;
   cuda::DeviceBuffer<float4> scratch;
   cuda::DeviceBuffer<float4> image;
@@ -259,6 +357,11 @@ struct Raycaster::Impl {
     p.inv_step = 1.0f / p.step;
     p.t_stop = ert_transmittance(settings);
     p.tf = tf.get();
+    p.sync_axis = order.sync_axis;
+    if (order.line_axis >= 0) {
+      const V3f centre = (p.lo + p.hi) * 0.5f;
+      p.line = axis_line_layout(p.cam, centre, order.line_axis);
+    }
     return p;
   }
 
@@ -294,10 +397,42 @@ struct Raycaster::Impl {
     ((shape == S ? launch_shape<M, S>(p) : void()), ...);
   }
 
+  template <int M, int Unroll, bool Sync>
+  void launch_line_with(const JobParams& p) {
+    int along = 1, across = 1;
+    line_blocks(p.line, p.w, p.h, along, across);
+    line_kernel<M, Unroll, Sync>
+        <<<dim3(static_cast<unsigned>(along), static_cast<unsigned>(across)), 32 * kLineWarps, 0, stream.get()>>>(p);
+  }
+
+  template <int M, bool Sync>
+  void launch_line(const JobParams& p) {
+    switch (unroll) {
+      case 1:
+        launch_line_with<M, 1, Sync>(p);
+        break;
+      case 2:
+        launch_line_with<M, 2, Sync>(p);
+        break;
+      case 4:
+        launch_line_with<M, 4, Sync>(p);
+        break;
+      default:
+        launch_line_with<M, 8, Sync>(p);
+        break;
+    }
+  }
+
   template <int M>
   void launch(const JobParams& p) {
     if constexpr (M == kCount) {
       launch_with<kCount, 1, 0>(p);  // counting does not depend on the shape
+    } else if (order.line_axis >= 0) {
+      if (order.sync_axis >= 0) {
+        launch_line<M, true>(p);
+      } else {
+        launch_line<M, false>(p);
+      }
     } else {
       launch_any<M>(p, std::make_index_sequence<std::size(kKernelShapes)>{});
     }
@@ -409,6 +544,15 @@ void Raycaster::set_kernel_shape(const KernelShape& shape) {
     throw std::invalid_argument("Raycaster: kernel shape " + to_string(shape) + " is not compiled");
   }
   impl_->shape = static_cast<std::size_t>(it - std::begin(kKernelShapes));
+}
+
+void Raycaster::set_ray_order(const RayOrder& order) {
+  const auto bad = [](int a) { return a < -1 || a > 2; };
+  if (bad(order.line_axis) || bad(order.sync_axis) || (order.line_axis < 0 && order.sync_axis >= 0)) {
+    throw std::invalid_argument(
+        "Raycaster: ray order needs line and sync axes in -1..2 and a line axis for a sync axis");
+  }
+  impl_->order = order;
 }
 
 std::vector<SubImage> Raycaster::render_jobs(const Camera& cam, std::span<const JobSpec> jobs) {

@@ -36,6 +36,23 @@ std::string to_string(const KernelShape& s);
 // The compiled shape named `name` (as to_string writes it); throws std::invalid_argument listing them otherwise.
 KernelShape parse_kernel_shape(const std::string& name);
 
+// Which rays a warp marches together. By default (line_axis < 0) the kernel shape's screen tiles. With line_axis
+// 0, 1 or 2, each warp takes a 32-pixel screen line along which that texture axis (x, y, z) projects at the job's
+// centre, 8 warps a block, so that a warp's samples at one step lie along the texture's rows, columns or slices
+// rather than across them. With sync_axis 0, 1 or 2 as well, each lane of a warp waits before its first sample
+// until the warp's samples have reached that sample's plane of the axis, so that the warp steps through the
+// axis's planes together. Every order takes the same samples of every ray in the same order, so images are the
+// same bit for bit; only the speed differs (README, Speed).
+struct RayOrder {
+  int line_axis{-1};
+  int sync_axis{-1};
+  friend bool operator==(const RayOrder&, const RayOrder&) = default;
+};
+// "tiles", "line-x", "line-y-sync-x", …
+std::string to_string(const RayOrder& o);
+// The order named `name` (as to_string writes it); throws std::invalid_argument saying the forms otherwise.
+RayOrder parse_ray_order(const std::string& name);
+
 enum class KernelMode {
   render,      // transfer function and compositing: the raycaster
   fetch_only,  // the same rays and samples, only summing the texture fetches (the speed benchmark's reference)
@@ -60,6 +77,9 @@ class Raycaster {
   void set_unroll(int samples);
   // One of kKernelShapes (default the first); throws std::invalid_argument otherwise.
   void set_kernel_shape(const KernelShape& shape);
+  // Tiles of the kernel shape (the default) or lines; throws std::invalid_argument for an axis outside −1…2 or a
+  // sync axis without a line axis.
+  void set_ray_order(const RayOrder& order);
 
   // Each job into its own sub-image, downloaded.
   std::vector<SubImage> render_jobs(const Camera& cam, std::span<const JobSpec> jobs);

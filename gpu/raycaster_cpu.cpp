@@ -20,6 +20,7 @@ Raycaster& Raycaster::operator=(Raycaster&&) noexcept = default;
 void Raycaster::set_settings(const RenderSettings&) { unavailable(); }
 void Raycaster::set_unroll(int) { unavailable(); }
 void Raycaster::set_kernel_shape(const KernelShape&) { unavailable(); }
+void Raycaster::set_ray_order(const RayOrder&) { unavailable(); }
 std::vector<SubImage> Raycaster::render_jobs(const Camera&, std::span<const JobSpec>) { unavailable(); }
 Image Raycaster::render_frame(const Camera&, std::span<const JobSpec>) { unavailable(); }
 void Raycaster::time_jobs(const Camera&, std::span<const JobSpec>, std::span<float>, KernelMode) { unavailable(); }

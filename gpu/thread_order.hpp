@@ -3,6 +3,7 @@
 // Morton order the bits of t interleaved (x bit 0, y bit 0, x bit 1, …; the longer edge takes the remaining bits),
 // so that every warp and every quad of lanes covers a square where the block allows. Shared with the CPU tests.
 #include "gpu/hd.hpp"
+#include "gpu/ray_math.hpp"
 
 namespace brickyard::gpu {
 
@@ -24,6 +25,73 @@ BRICKYARD_HD void thread_pixel(int t, int& x, int& y) {
       if (i < kLy) y |= ((t >> bit++) & 1) << i;
     }
   }
+}
+
+// Line order (RayOrder in gpu/raycaster.hpp): each warp's 32 lanes take 32 consecutive pixels along the "lane axis"
+// of the screen (x, or y with along_y), climbing one pixel across it wherever lane·slope passes an integer
+// (|slope| ≤ 1), so that a warp follows a screen line of that slope; the kLineWarps warps of a block are parallel
+// lines one pixel apart. Block (bx, by), warp w, lane i takes a = 32·bx + i along and
+// b = kLineWarps·by + w + f_i − rise across, with f_i = floor(i·slope) − fmin ∈ [0, rise]: for each a,
+// (by, w) ↦ b is one to one onto [f_i − rise, ∞) ⊇ [0, ∞), so blocks by ∈ [0, ceil((extent + rise)/kLineWarps))
+// cover every pixel once.
+inline constexpr int kLineWarps = 8;
+
+struct LineLayout {
+  bool along_y{false};
+  float slope{0.f};
+  int fmin{0};  // min over lanes of floor(i·slope)
+  int rise{0};  // max − min of floor(i·slope)
+};
+
+BRICKYARD_HD int line_step(int lane, float slope) {
+  return static_cast<int>(floor_r(static_cast<float>(lane) * slope));
+}
+
+BRICKYARD_HD LineLayout make_line_layout(bool along_y, float slope) {
+  LineLayout l{along_y, slope, 0, 0};
+  int lo = 0, hi = 0;
+  for (int i = 0; i < 32; ++i) {
+    const int f = line_step(i, slope);
+    lo = f < lo ? f : lo;
+    hi = f > hi ? f : hi;
+  }
+  l.fmin = lo;
+  l.rise = hi - lo;
+  return l;
+}
+
+BRICKYARD_HD void line_pixel(const LineLayout& l, int bx, int by, int thread, int& x, int& y) {
+  const int lane = thread & 31, warp = thread >> 5;
+  const int a = 32 * bx + lane;
+  const int b = kLineWarps * by + warp + (line_step(lane, l.slope) - l.fmin) - l.rise;
+  x = l.along_y ? b : a;
+  y = l.along_y ? a : b;
+}
+
+// Blocks a line-order launch needs for a w × h footprint: along the lane axis and across it.
+BRICKYARD_HD void line_blocks(const LineLayout& l, int w, int h, int& blocks_along, int& blocks_across) {
+  const int along = l.along_y ? h : w, across = l.along_y ? w : h;
+  blocks_along = (along + 31) / 32;
+  blocks_across = (across + l.rise + kLineWarps - 1) / kLineWarps;
+  blocks_along = blocks_along < 1 ? 1 : blocks_along;
+  blocks_across = blocks_across < 1 ? 1 : blocks_across;
+}
+
+// The layout whose lanes follow the screen direction of texture axis `axis` at the point c (world): the derivative
+// of the pinhole projection (pixel_ray_dir's inverse) along that axis. An axis seen end on gives lanes along x.
+template <class R>
+BRICKYARD_HD LineLayout axis_line_layout(const RayCamera<R>& cam, V3<R> c, int axis) {
+  const V3<R> v = c - cam.eye;
+  const V3<R> e{axis == 0 ? R(1) : R(0), axis == 1 ? R(1) : R(0), axis == 2 ? R(1) : R(0)};
+  const auto dot = [](V3<R> a, V3<R> b) { return a.x * b.x + a.y * b.y + a.z * b.z; };
+  const R z = dot(v, cam.forward), ez = dot(e, cam.forward);
+  // d/dε of (v+εe)·right / ((v+εe)·forward), and minus that of up (pixel y grows downwards); the common positive
+  // factor 1/(z²·scale) does not change the direction.
+  const R dx = dot(e, cam.right) * z - dot(v, cam.right) * ez;
+  const R dy = -(dot(e, cam.up) * z - dot(v, cam.up) * ez);
+  const R ax = dx < R(0) ? -dx : dx, ay = dy < R(0) ? -dy : dy;
+  if (ax >= ay) return make_line_layout(false, ax > R(0) ? static_cast<float>(dy / dx) : 0.f);
+  return make_line_layout(true, static_cast<float>(dx / dy));
 }
 
 }  // namespace brickyard::gpu

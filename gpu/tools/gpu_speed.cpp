@@ -80,6 +80,17 @@ void for_each_kernel(gpu::Raycaster& rc, F&& f) {
   }
 }
 
+// Tiles (the kernel shape set on the raycaster) and every line order: a line axis with no sync axis or another one.
+std::vector<gpu::RayOrder> line_orders() {
+  std::vector<gpu::RayOrder> v{gpu::RayOrder{}};
+  for (int line = 0; line < 3; ++line) {
+    for (int sync = -1; sync < 3; ++sync) {
+      if (sync != line) v.push_back({line, sync});
+    }
+  }
+  return v;
+}
+
 double gsps(std::int64_t samples, double ms) { return static_cast<double>(samples) / (ms * 1e-3) * 1e-9; }
 
 std::int64_t total(const std::vector<std::int64_t>& v) {
@@ -195,6 +206,41 @@ int main(int argc, char** argv) {
                    gsps(samples, ert_ms));
       json += ",\"best_unroll\":" + std::to_string(best_unroll) + ",\"best_shape\":\"" + gpu::to_string(best_shape) +
               "\",\"best_render_gsps\":" + std::to_string(best_render) + ",\"ert_ms\":" + std::to_string(ert_ms);
+      // Line orders (gpu/raycaster.hpp RayOrder) on the oblique view and the three others, without early ray
+      // termination, at unroll 1 and 4; fetch-only too on the oblique view. (Last, so that the launches above keep
+      // the order gpu/device-profile.sh counts on.)
+      rc.set_settings(gpu::RenderSettings{});
+      json += ",\"orders\":[";
+      first = true;
+      const Vec3 order_views[] = {dir * -1.0, Vec3{0, 0, 1}, Vec3{1, 0, 0}, Vec3{1, 1, 1}};
+      for (const Vec3& axis : order_views) {
+        const Vec3 a = normalize(axis);
+        const bool oblique = &axis == &order_views[0];
+        const Camera view = make_camera({Vec3{c, c, c} - a * (2.0 * static_cast<double>(o.volume)), Vec3{c, c, c}},
+                                        30.0, o.image, o.image);
+        const std::int64_t n = total(rc.count_samples(view, jobs));
+        for (const gpu::RayOrder order : line_orders()) {
+          rc.set_ray_order(order);
+          for (const int unroll : {1, 4}) {
+            rc.set_unroll(unroll);
+            const double ms = median_sum_ms(rc, view, jobs, o.repeats, gpu::KernelMode::render);
+            const double g = gsps(n, ms);
+            double f = 0;
+            if (oblique) f = gsps(n, median_sum_ms(rc, view, jobs, o.repeats, gpu::KernelMode::fetch_only));
+            std::fprintf(stderr, "order view -(%.2f,%.2f,%.2f) %-14s unroll %d raycast %7.1f G/s (%5.1f%% sweep)%s\n",
+                         a.x, a.y, a.z, gpu::to_string(order).c_str(), unroll, g, 100 * g / sweep,
+                         oblique ? (" fetch " + std::to_string(static_cast<int>(f + 0.5)) + " G/s").c_str() : "");
+            json += std::string(first ? "" : ",") + "{\"axis\":[" + std::to_string(a.x) + "," + std::to_string(a.y) +
+                    "," + std::to_string(a.z) + "],\"order\":\"" + gpu::to_string(order) +
+                    "\",\"unroll\":" + std::to_string(unroll) + ",\"samples\":" + std::to_string(n) +
+                    ",\"ms\":" + std::to_string(ms) + ",\"gsps\":" + std::to_string(g) +
+                    (oblique ? ",\"fetch_gsps\":" + std::to_string(f) : std::string()) + "}";
+            first = false;
+          }
+        }
+      }
+      json += "]";
+      rc.set_ray_order({});
     }
     {
       const BrickGrid grid(vol, o.brick_size);
@@ -251,6 +297,21 @@ int main(int argc, char** argv) {
       const double launch_us = 1e3 * t[t.size() / 2];
       std::fprintf(stderr, "per-job overhead (empty job, median of %zu): %.2f us\n", empty.size(), launch_us);
       json += ",\"launch_overhead_us\":" + std::to_string(launch_us);
+      // The line orders on the bricked frame with early ray termination (what a trace times), with the trace
+      // kernel's unroll.
+      json += ",\"bricked_ert_orders\":[";
+      first = true;
+      for (const gpu::RayOrder order : line_orders()) {
+        rc.set_ray_order(order);
+        const double e = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
+        std::fprintf(stderr, "bricked, early ray termination, %-14s unroll %d: %.3f ms per frame\n",
+                     gpu::to_string(order).c_str(), trace_unroll, e);
+        json += std::string(first ? "" : ",") + "{\"order\":\"" + gpu::to_string(order) +
+                "\",\"ms\":" + std::to_string(e) + "}";
+        first = false;
+      }
+      json += "]";
+      rc.set_ray_order({});
     }
     std::fprintf(stderr,
                  "best: raycast %.1f G/s = %.1f%% of the fastest pure sweep, %.1f%% of fetch-only rays (shape %s, "

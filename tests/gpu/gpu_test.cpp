@@ -133,6 +133,57 @@ TEST(Gpu, EveryKernelShapeAndUnrollRendersTheSamePixelsBitForBit) {
   }
 }
 
+TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
+  REQUIRE_GPU();
+  // Lines and plane-synchronised lines change which rays a warp marches together and when a lane starts, never a
+  // ray's samples or their order: the pixels must equal the tiles' bit for bit, early ray termination included.
+  // Bricks of 16 (short rays, many partial warps) and the whole volume as one brick (long rays).
+  for (const int brick : {16, 64}) {
+    const BrickGrid grid(kVolume, brick);
+    Raycaster rc(grid, volume());
+    RenderSettings s = settings();
+    s.ert_opacity = 0.9;
+    rc.set_settings(s);
+    const std::vector<JobSpec> jobs = brick_jobs(grid);
+    for (const CameraPose& pose : poses()) {
+      const Camera cam = make_camera(pose, 45.0, 53, 37);
+      rc.set_ray_order({});
+      rc.set_unroll(4);
+      const std::vector<SubImage> want = rc.render_jobs(cam, jobs);
+      for (int line = 0; line < 3; ++line) {
+        for (int sync = -1; sync < 3; ++sync) {
+          for (const int unroll : {1, 4, 8}) {
+            const RayOrder order{line, sync};
+            rc.set_ray_order(order);
+            rc.set_unroll(unroll);
+            const std::vector<SubImage> got = rc.render_jobs(cam, jobs);
+            ASSERT_EQ(got.size(), want.size());
+            for (std::size_t j = 0; j < jobs.size(); ++j) {
+              ASSERT_EQ(got[j].rect, want[j].rect);
+              for (std::size_t i = 0; i < want[j].pixels.size(); ++i) {
+                const Pixel& a = got[j].pixels[i];
+                const Pixel& b = want[j].pixels[i];
+                ASSERT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a)
+                    << to_string(order) << " unroll " << unroll << " brick " << brick << " job " << j << " pixel " << i;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(Gpu, ABadRayOrderIsRefused) {
+  REQUIRE_GPU();
+  Raycaster rc(BrickGrid(kVolume, 16), volume());
+  EXPECT_THROW(rc.set_ray_order({3, -1}), std::invalid_argument);
+  EXPECT_THROW(rc.set_ray_order({-2, -1}), std::invalid_argument);
+  EXPECT_THROW(rc.set_ray_order({-1, 0}), std::invalid_argument);  // a sync axis needs lines
+  EXPECT_THROW(rc.set_ray_order({0, 3}), std::invalid_argument);
+  EXPECT_NO_THROW(rc.set_ray_order({2, 0}));
+}
+
 TEST(Gpu, AShapeThatIsNotCompiledIsRefused) {
   REQUIRE_GPU();
   Raycaster rc(BrickGrid(kVolume, 16), volume());

@@ -1,12 +1,15 @@
 // The job kernels' thread shapes: names, and that every shape's thread order covers its block exactly once.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "core/camera.hpp"
 #include "gpu/raycaster.hpp"
+#include "gpu/render.hpp"
 #include "gpu/thread_order.hpp"
 
 namespace brickyard::gpu {
@@ -86,6 +89,90 @@ TEST(ThreadPixel, MortonOrderGivesEveryWarpASquareOrTwoWhereTheBlockAllows) {
   thread_pixel<8, 16, false>(13, x, y);  // x fastest: thread 13 of an 8-wide block is (5, 1)
   EXPECT_EQ(x, 5);
   EXPECT_EQ(y, 1);
+}
+
+TEST(RayOrder, IsNamedForItsAxes) {
+  EXPECT_EQ(to_string(RayOrder{}), "tiles");
+  EXPECT_EQ(to_string(RayOrder{1, -1}), "line-y");
+  EXPECT_EQ(to_string(RayOrder{2, 0}), "line-z-sync-x");
+  for (int line = -1; line < 3; ++line) {
+    for (int sync = -1; sync < 3; ++sync) {
+      if (line < 0 && sync >= 0) continue;
+      const RayOrder o{line, sync};
+      EXPECT_EQ(parse_ray_order(to_string(o)), o) << to_string(o);
+    }
+  }
+  EXPECT_THROW(parse_ray_order("line-w"), std::invalid_argument);
+  EXPECT_THROW(parse_ray_order("line-x-sync-"), std::invalid_argument);
+  EXPECT_THROW(parse_ray_order("Tiles"), std::invalid_argument);
+  EXPECT_THROW(parse_ray_order(""), std::invalid_argument);
+}
+
+TEST(LinePixel, EveryLayoutCoversTheFootprintOnceWithTheBlocksItAsksFor) {
+  for (const bool along_y : {false, true}) {
+    for (const float slope : {0.f, 0.3f, -0.7f, 1.f, -1.f, 0.999f, 0.0625f}) {
+      const LineLayout l = make_line_layout(along_y, slope);
+      for (const auto& [w, h] : {std::pair{53, 37}, std::pair{1, 1}, std::pair{64, 8}, std::pair{5, 300}}) {
+        int bx_n = 0, by_n = 0;
+        line_blocks(l, w, h, bx_n, by_n);
+        std::vector<int> hits(static_cast<std::size_t>(w) * h, 0);
+        for (int bx = 0; bx < bx_n; ++bx) {
+          for (int by = 0; by < by_n; ++by) {
+            for (int t = 0; t < 32 * kLineWarps; ++t) {
+              int x, y;
+              line_pixel(l, bx, by, t, x, y);
+              if (x >= 0 && x < w && y >= 0 && y < h) ++hits[static_cast<std::size_t>(y) * w + x];
+            }
+          }
+        }
+        for (std::size_t i = 0; i < hits.size(); ++i) {
+          ASSERT_EQ(hits[i], 1) << "along_y " << along_y << " slope " << slope << " " << w << "x" << h << " pixel "
+                                << i;
+        }
+      }
+    }
+  }
+}
+
+TEST(LinePixel, AWarpFollowsItsSlopeOnePixelPerLaneAlong) {
+  const LineLayout l = make_line_layout(false, 0.25f);
+  for (int lane = 1; lane < 32; ++lane) {
+    int x0, y0, x1, y1;
+    line_pixel(l, 2, 3, lane - 1, x0, y0);
+    line_pixel(l, 2, 3, lane, x1, y1);
+    EXPECT_EQ(x1, x0 + 1);
+    EXPECT_EQ(y1 - y0, lane % 4 == 0 ? 1 : 0) << lane;  // floor(lane / 4) climbs every fourth lane
+  }
+}
+
+TEST(AxisLineLayout, FollowsTheProjectedTextureAxis) {
+  // Independently: project the point and the point moved a little along the axis with the pinhole convention of
+  // core/camera.hpp, and compare the screen direction with the layout's.
+  const Camera cam = make_camera({{900, 700, 500}, {100, 120, 140}}, 30.0, 1024, 1024);
+  const RayCamera<double> rc = to_ray_camera<double>(cam);
+  const Vec3 c{150, 90, 200};
+  const auto project = [&](Vec3 p, double& u, double& v) {
+    const Vec3 d = p - cam.eye;
+    const double z = dot(d, cam.forward);
+    u = 0.5 * cam.width + dot(d, cam.right) / (z * cam.pixel_scale());
+    v = 0.5 * cam.height - dot(d, cam.up) / (z * cam.pixel_scale());
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    const Vec3 e{axis == 0 ? 1e-3 : 0, axis == 1 ? 1e-3 : 0, axis == 2 ? 1e-3 : 0};
+    double u0, v0, u1, v1;
+    project(c, u0, v0);
+    project(c + e, u1, v1);
+    const double du = u1 - u0, dv = v1 - v0;
+    const LineLayout l = axis_line_layout(rc, V3<double>{c.x, c.y, c.z}, axis);
+    EXPECT_EQ(l.along_y, std::abs(dv) > std::abs(du)) << axis;
+    EXPECT_NEAR(l.slope, l.along_y ? du / dv : dv / du, 1e-4) << axis;
+    EXPECT_LE(std::abs(l.slope), 1.f);
+  }
+  // An axis seen end on: lanes along x, no slope.
+  const Camera down = make_camera({{50, 50, 400}, {50, 50, 0}}, 30.0, 64, 64);
+  const LineLayout end_on = axis_line_layout(to_ray_camera<double>(down), V3<double>{50, 50, 20}, 2);
+  EXPECT_FALSE(end_on.along_y);
+  EXPECT_EQ(end_on.slope, 0.f);
 }
 
 }  // namespace
