@@ -36,8 +36,9 @@ void add_gpu_scene_options(po::options_description& options) {
       ("kernel-shape", po::value<std::string>()->default_value(gpu::to_string(gpu::kKernelShapes[0])),
        "pixels per thread block, WxH, with -morton for interleaved thread order (brickyard_gpu_speed lists them)")
       ("ray-order", po::value<std::string>()->default_value("tiles"),
-       "rays a warp marches together: tiles (of --kernel-shape), line-A (a screen line along texture axis A) or "
-       "line-A-sync-B (also stepping through B's planes together); A, B among x, y, z; the image is the same")
+       "rays a warp marches together: tiles (of --kernel-shape), line-A (a screen line along texture axis A), "
+       "line-A-sync-B (also stepping through B's planes together; A, B among x, y, z) or auto (line-x-sync-z or "
+       "line-y-sync-z per job); the image is the same")
       ("backend", po::value<std::string>()->default_value("auto"), "gpu, cpu (the reference raycaster) or auto")
       ("frames", po::value<std::int64_t>()->default_value(cam.frames), "frames on the camera path")
       ("seed", po::value<std::int64_t>()->default_value(static_cast<std::int64_t>(cam.seed)), "camera path seed")

@@ -12,19 +12,21 @@ std::string to_string(const KernelShape& s) {
 
 std::string to_string(const RayOrder& o) {
   if (o.line_axis < 0) return "tiles";
+  if (o.line_axis == kAutoLine) return "auto";
   const auto axis = [](int a) { return std::string(1, static_cast<char>('x' + a)); };
   return "line-" + axis(o.line_axis) + (o.sync_axis >= 0 ? "-sync-" + axis(o.sync_axis) : "");
 }
 
 RayOrder parse_ray_order(const std::string& name) {
+  if (name == "auto") return RayOrder{kAutoLine, -1};
   for (int line = -1; line < 3; ++line) {
     for (int sync = -1; sync < 3; ++sync) {
       const RayOrder o{line, sync};
       if ((line >= 0 || sync < 0) && to_string(o) == name) return o;
     }
   }
-  throw std::invalid_argument("expected tiles, line-A or line-A-sync-B with axes A and B among x, y, z, got '" + name +
-                              "'");
+  throw std::invalid_argument("expected tiles, auto, line-A or line-A-sync-B with axes A and B among x, y, z, got '" +
+                              name + "'");
 }
 
 KernelShape parse_kernel_shape(const std::string& name) {

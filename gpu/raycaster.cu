@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -360,7 +361,13 @@ struct Raycaster::Impl {
     p.sync_axis = order.sync_axis;
     if (order.line_axis >= 0) {
       const V3f centre = (p.lo + p.hi) * 0.5f;
-      p.line = axis_line_layout(p.cam, centre, order.line_axis);
+      int line = order.line_axis;
+      if (line == kAutoLine) {
+        const V3f d = centre - p.cam.eye;
+        line = std::abs(d.x) <= std::abs(d.y) ? 0 : 1;
+        p.sync_axis = 2;
+      }
+      p.line = axis_line_layout(p.cam, centre, line);
     }
     return p;
   }
@@ -428,7 +435,7 @@ struct Raycaster::Impl {
     if constexpr (M == kCount) {
       launch_with<kCount, 1, 0>(p);  // counting does not depend on the shape
     } else if (order.line_axis >= 0) {
-      if (order.sync_axis >= 0) {
+      if (p.sync_axis >= 0) {
         launch_line<M, true>(p);
       } else {
         launch_line<M, false>(p);
@@ -547,10 +554,13 @@ void Raycaster::set_kernel_shape(const KernelShape& shape) {
 }
 
 void Raycaster::set_ray_order(const RayOrder& order) {
-  const auto bad = [](int a) { return a < -1 || a > 2; };
-  if (bad(order.line_axis) || bad(order.sync_axis) || (order.line_axis < 0 && order.sync_axis >= 0)) {
-    throw std::invalid_argument(
-        "Raycaster: ray order needs line and sync axes in -1..2 and a line axis for a sync axis");
+  const bool line_ok = order.line_axis >= -1 && order.line_axis <= kAutoLine;
+  const bool sync_ok = order.sync_axis >= -1 && order.sync_axis <= 2 &&
+                       (order.sync_axis < 0 || (order.line_axis >= 0 && order.line_axis != kAutoLine));
+  if (!line_ok || !sync_ok) {
+    throw std::invalid_argument("Raycaster: ray order " + std::to_string(order.line_axis) + "/" +
+                                std::to_string(order.sync_axis) +
+                                ": the line axis must be in -1..3, the sync axis in -1..2 and only with lines 0..2");
   }
   impl_->order = order;
 }

@@ -41,14 +41,17 @@ KernelShape parse_kernel_shape(const std::string& name);
 // centre, 8 warps a block, so that a warp's samples at one step lie along the texture's rows, columns or slices
 // rather than across them. With sync_axis 0, 1 or 2 as well, each lane of a warp waits before its first sample
 // until the warp's samples have reached that sample's plane of the axis, so that the warp steps through the
-// axis's planes together. Every order takes the same samples of every ray in the same order, so images are the
-// same bit for bit; only the speed differs (README, Speed).
+// axis's planes together. line_axis kAutoLine chooses per job: lanes along whichever of x and y lies more across
+// the ray from the eye to the job's centre (x on a tie), stepping through the planes of z, the texture's slices.
+// Every order takes the same samples of every ray in the same order, so images are the same bit for bit; only the
+// speed differs (README, Speed).
+inline constexpr int kAutoLine = 3;
 struct RayOrder {
   int line_axis{-1};
   int sync_axis{-1};
   friend bool operator==(const RayOrder&, const RayOrder&) = default;
 };
-// "tiles", "line-x", "line-y-sync-x", …
+// "tiles", "auto", "line-x", "line-y-sync-x", …
 std::string to_string(const RayOrder& o);
 // The order named `name` (as to_string writes it); throws std::invalid_argument saying the forms otherwise.
 RayOrder parse_ray_order(const std::string& name);
@@ -77,8 +80,8 @@ class Raycaster {
   void set_unroll(int samples);
   // One of kKernelShapes (default the first); throws std::invalid_argument otherwise.
   void set_kernel_shape(const KernelShape& shape);
-  // Tiles of the kernel shape (the default) or lines; throws std::invalid_argument for an axis outside −1…2 or a
-  // sync axis without a line axis.
+  // Tiles of the kernel shape (the default), lines or auto; throws std::invalid_argument for a line axis outside
+  // −1…3, a sync axis outside −1…2, or a sync axis with tiles or auto.
   void set_ray_order(const RayOrder& order);
 
   // Each job into its own sub-image, downloaded.

@@ -88,6 +88,7 @@ std::vector<gpu::RayOrder> line_orders() {
       if (sync != line) v.push_back({line, sync});
     }
   }
+  v.push_back({gpu::kAutoLine, -1});
   return v;
 }
 
@@ -207,7 +208,7 @@ int main(int argc, char** argv) {
       json += ",\"best_unroll\":" + std::to_string(best_unroll) + ",\"best_shape\":\"" + gpu::to_string(best_shape) +
               "\",\"best_render_gsps\":" + std::to_string(best_render) + ",\"ert_ms\":" + std::to_string(ert_ms);
       // Line orders (gpu/raycaster.hpp RayOrder) on the oblique view and the three others, without early ray
-      // termination, at unroll 1 and 4; fetch-only too on the oblique view. (Last, so that the launches above keep
+      // termination, at unroll 1, 2 and 4; fetch-only too on the oblique view. (Last, so that the launches above keep
       // the order gpu/device-profile.sh counts on.)
       rc.set_settings(gpu::RenderSettings{});
       json += ",\"orders\":[";
@@ -221,7 +222,7 @@ int main(int argc, char** argv) {
         const std::int64_t n = total(rc.count_samples(view, jobs));
         for (const gpu::RayOrder order : line_orders()) {
           rc.set_ray_order(order);
-          for (const int unroll : {1, 4}) {
+          for (const int unroll : {1, 2, 4}) {
             rc.set_unroll(unroll);
             const double ms = median_sum_ms(rc, view, jobs, o.repeats, gpu::KernelMode::render);
             const double g = gsps(n, ms);
@@ -240,7 +241,52 @@ int main(int argc, char** argv) {
         }
       }
       json += "]";
+      // Tiles against auto on frames spread over the camera path (one job for the whole volume, no early ray
+      // termination): whether auto's choice holds beyond the four views above.
+      {
+        CameraPathParams path;
+        path.volume = vol;
+        const std::vector<CameraPose> poses = camera_path(path);
+        std::vector<double> ratios, auto_share;
+        json += ",\"path\":[";
+        for (std::size_t f = 0; f < poses.size(); f += poses.size() / 16) {
+          const Camera view = make_camera(poses[f], 30.0, o.image, o.image);
+          const std::int64_t n = total(rc.count_samples(view, jobs));
+          if (n == 0) continue;
+          rc.set_ray_order({});
+          rc.set_unroll(best_unroll);
+          const double tiles = gsps(n, median_sum_ms(rc, view, jobs, o.repeats, gpu::KernelMode::render));
+          rc.set_ray_order({gpu::kAutoLine, -1});
+          double best_auto = 0;
+          int auto_unroll = 1;
+          for (const int unroll : {1, 2, 4}) {
+            rc.set_unroll(unroll);
+            const double g = gsps(n, median_sum_ms(rc, view, jobs, o.repeats, gpu::KernelMode::render));
+            if (g > best_auto) best_auto = g, auto_unroll = unroll;
+          }
+          std::fprintf(
+              stderr, "path frame %4zu (%.3f G samples): tiles %7.1f G/s, auto %7.1f G/s (unroll %d) = %5.1f%% sweep\n",
+              f, static_cast<double>(n) * 1e-9, tiles, best_auto, auto_unroll, 100 * best_auto / sweep);
+          json += std::string(ratios.empty() ? "" : ",") + "{\"frame\":" + std::to_string(f) +
+                  ",\"samples\":" + std::to_string(n) + ",\"tiles_gsps\":" + std::to_string(tiles) +
+                  ",\"auto_gsps\":" + std::to_string(best_auto) + ",\"auto_unroll\":" + std::to_string(auto_unroll) +
+                  "}";
+          ratios.push_back(best_auto / tiles);
+          auto_share.push_back(best_auto / sweep);
+        }
+        json += "]";
+        std::sort(ratios.begin(), ratios.end());
+        std::sort(auto_share.begin(), auto_share.end());
+        if (!ratios.empty()) {
+          std::fprintf(stderr,
+                       "path, %zu frames: auto / tiles median %.3f (min %.3f, max %.3f); auto %% sweep median %.1f%% "
+                       "(min %.1f%%)\n",
+                       ratios.size(), ratios[ratios.size() / 2], ratios.front(), ratios.back(),
+                       100 * auto_share[auto_share.size() / 2], 100 * auto_share.front());
+        }
+      }
       rc.set_ray_order({});
+      rc.set_unroll(best_unroll);
     }
     {
       const BrickGrid grid(vol, o.brick_size);

@@ -150,8 +150,8 @@ TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
       rc.set_ray_order({});
       rc.set_unroll(4);
       const std::vector<SubImage> want = rc.render_jobs(cam, jobs);
-      for (int line = 0; line < 3; ++line) {
-        for (int sync = -1; sync < 3; ++sync) {
+      for (int line = 0; line <= kAutoLine; ++line) {
+        for (int sync = -1; sync < (line == kAutoLine ? 0 : 3); ++sync) {
           for (const int unroll : {1, 4, 8}) {
             const RayOrder order{line, sync};
             rc.set_ray_order(order);
@@ -181,7 +181,10 @@ TEST(Gpu, ABadRayOrderIsRefused) {
   EXPECT_THROW(rc.set_ray_order({-2, -1}), std::invalid_argument);
   EXPECT_THROW(rc.set_ray_order({-1, 0}), std::invalid_argument);  // a sync axis needs lines
   EXPECT_THROW(rc.set_ray_order({0, 3}), std::invalid_argument);
+  EXPECT_THROW(rc.set_ray_order({kAutoLine, 2}), std::invalid_argument);  // auto chooses its own sync axis
+  EXPECT_THROW(rc.set_ray_order({4, -1}), std::invalid_argument);
   EXPECT_NO_THROW(rc.set_ray_order({2, 0}));
+  EXPECT_NO_THROW(rc.set_ray_order({kAutoLine, -1}));
 }
 
 TEST(Gpu, AShapeThatIsNotCompiledIsRefused) {

@@ -95,6 +95,8 @@ TEST(RayOrder, IsNamedForItsAxes) {
   EXPECT_EQ(to_string(RayOrder{}), "tiles");
   EXPECT_EQ(to_string(RayOrder{1, -1}), "line-y");
   EXPECT_EQ(to_string(RayOrder{2, 0}), "line-z-sync-x");
+  EXPECT_EQ(to_string(RayOrder{kAutoLine, -1}), "auto");
+  EXPECT_EQ(parse_ray_order("auto"), (RayOrder{kAutoLine, -1}));
   for (int line = -1; line < 3; ++line) {
     for (int sync = -1; sync < 3; ++sync) {
       if (line < 0 && sync >= 0) continue;
