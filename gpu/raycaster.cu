@@ -1,5 +1,4 @@
 #include <algorithm>
-#include <cmath>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -363,9 +362,8 @@ struct Raycaster::Impl {
       const V3f centre = (p.lo + p.hi) * 0.5f;
       int line = order.line_axis;
       if (line == kAutoLine) {
-        const V3f d = centre - p.cam.eye;
-        line = std::abs(d.x) <= std::abs(d.y) ? 0 : 1;
-        p.sync_axis = 2;
+        line = auto_line_axis(p.cam.eye, centre);
+        p.sync_axis = kAutoSyncAxis;
       }
       p.line = axis_line_layout(p.cam, centre, line);
     }

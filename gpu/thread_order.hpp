@@ -94,4 +94,15 @@ BRICKYARD_HD LineLayout axis_line_layout(const RayCamera<R>& cam, V3<R> c, int a
   return make_line_layout(true, static_cast<float>(dx / dy));
 }
 
+// RayOrder auto's choice for a job centred at c (gpu/raycaster.hpp): lanes along whichever of x and y lies more
+// across the ray from the eye to c (x on a tie), stepping through the planes of z, the texture's slices. Returns the
+// line axis; the sync axis is always 2.
+template <class R>
+BRICKYARD_HD int auto_line_axis(V3<R> eye, V3<R> c) {
+  const V3<R> d = c - eye;
+  const R ax = d.x < R(0) ? -d.x : d.x, ay = d.y < R(0) ? -d.y : d.y;
+  return ax <= ay ? 0 : 1;
+}
+inline constexpr int kAutoSyncAxis = 2;
+
 }  // namespace brickyard::gpu

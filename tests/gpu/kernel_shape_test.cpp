@@ -147,6 +147,22 @@ TEST(LinePixel, AWarpFollowsItsSlopeOnePixelPerLaneAlong) {
   }
 }
 
+TEST(AutoRayOrder, ChoosesTheOrdersTheReadmeReportsForTheSpeedBenchmarksViews) {
+  // brickyard_gpu_speed's views of a 1024^3 volume from 2·1024 away along each direction (README, Speed): auto
+  // takes lanes along the one of x and y more across the ray, synchronised on z.
+  const V3<double> c{512, 512, 512};
+  const auto from = [&](double x, double y, double z) {
+    const double n = std::sqrt(x * x + y * y + z * z);
+    return V3<double>{c.x + 2048 * x / n, c.y + 2048 * y / n, c.z + 2048 * z / n};
+  };
+  EXPECT_EQ(auto_line_axis(from(1.0, 0.8, 0.6), c), 1);  // oblique: line-y-sync-z
+  EXPECT_EQ(auto_line_axis(from(1, 1, 1), c), 0);        // diagonal, a tie: line-x-sync-z
+  EXPECT_EQ(auto_line_axis(from(0, 0, -1), c), 0);       // along z, a tie: line-x-sync-z
+  EXPECT_EQ(auto_line_axis(from(-1, 0, 0), c), 1);       // along x: line-y-sync-z
+  EXPECT_EQ(auto_line_axis(from(0.2, -0.9, 0.1), c), 0);
+  EXPECT_EQ(kAutoSyncAxis, 2);
+}
+
 TEST(AxisLineLayout, FollowsTheProjectedTextureAxis) {
   // Independently: project the point and the point moved a little along the axis with the pinhole convention of
   // core/camera.hpp, and compare the screen direction with the layout's.
