@@ -58,16 +58,15 @@ int cmd_trace(int argc, char** argv) {
   h.transfer_function = gpu::describe(scene.render.tf);
   params.warmup_frames = static_cast<int>(option_int(vm, "warmup", 0, 1000));
   params.time_limit_s = option_number(vm, "time-limit", 0.0, false);
-  char renderer[256];
-  std::snprintf(renderer, sizeof renderer,
-                "%s; voxels %s; ert %g; unroll %d; kernel shape %s; ray order %s; jobs timed round robin over bricks, "
-                "one CUDA event between "
-                "consecutive jobs, batch held until queued; warm-up %d renders of frame 0",
-                scene.use_gpu ? "cuda raycaster" : "cpu reference",
-                std::string(gpu::to_string(scene.voxel_type)).c_str(), scene.render.ert_opacity, scene.unroll,
-                gpu::to_string(scene.kernel_shape).c_str(), gpu::to_string(scene.ray_order).c_str(),
-                params.warmup_frames);
-  h.renderer = renderer;
+  char ert[32];
+  std::snprintf(ert, sizeof ert, "%g", scene.render.ert_opacity);
+  h.renderer = std::string(scene.use_gpu ? "cuda raycaster" : "cpu reference") + "; voxels " +
+               std::string(gpu::to_string(scene.voxel_type)) + "; ert " + ert + "; unroll " +
+               std::to_string(scene.unroll) + "; kernel shape " + gpu::to_string(scene.kernel_shape) + "; ray order " +
+               gpu::to_string(scene.ray_order) +
+               "; jobs timed round robin over bricks, one CUDA event between consecutive jobs, batch held until "
+               "queued; warm-up " +
+               std::to_string(params.warmup_frames) + " renders of frame 0";
   h.volume = scene.volume;
   h.voxel_bytes = gpu::voxel_bytes(scene.voxel_type);
   h.brick_size = scene.brick_size;

@@ -19,7 +19,8 @@ ncu=$(command -v ncu || ls /usr/local/cuda/bin/ncu /opt/nvidia/nsight-compute/*/
 # (ncu names the anonymous namespace's templates its own way, so the job kernels are found by count.)
 kernels=("sweep|sweep_kernel|0" "8x16-u4|job_kernel|11" "32x8-u1|job_kernel|115" "x-32x8|job_kernel|179"
          "diag-32x8|job_kernel|198")
-# PROFILE_KERNELS="label|regex|skip ..." replaces that list, e.g. the line orders of the benchmark's last section:
+# PROFILE_KERNELS="label|regex|skip ..." replaces that list, e.g. the line orders of the benchmark's "orders" section
+# (the first launches of line_kernel):
 # per order (line-x, line-x-sync-y, line-x-sync-z, line-y, …, auto) and unroll (1, 2, 4) on the oblique view a
 # warm-up and a timed render, then the same fetch-only, so order q (from 0) at unroll 1 is line_kernel launch 12·q.
 [ -n "${PROFILE_KERNELS:-}" ] && read -r -a kernels <<< "$PROFILE_KERNELS"

@@ -121,6 +121,7 @@ done
 "$by" render-frame --brick-size 352 --frame 0 --unroll "$unroll" --kernel-shape "$shape" --out "$top/frame0.png" 2>&1 | tail -1
 # The files that come back: at most 16 MB each, so a large trace travels in parts (cat them together here).
 for f in "$top"/trace-*.bytrace; do
+  [ -e "$f" ] || continue  # none captured (BRICKS=)
   if [ "$(stat -c %s "$f")" -gt 15000000 ]; then split -b 15000000 -d "$f" "$f.part"; rm "$f"; fi
 done
 echo "== done in $(( $(date +%s) - t0 )) s"; ls -la "$top"

@@ -17,16 +17,31 @@ std::string to_string(const RayOrder& o) {
   return "line-" + axis(o.line_axis) + (o.sync_axis >= 0 ? "-sync-" + axis(o.sync_axis) : "");
 }
 
+void check_ray_order(const RayOrder& o) {
+  const bool tiles_or_auto = (o.line_axis == -1 || o.line_axis == kAutoLine) && o.sync_axis == -1;
+  const bool line =
+      o.line_axis >= 0 && o.line_axis <= 2 && o.sync_axis >= -1 && o.sync_axis <= 2 && o.sync_axis != o.line_axis;
+  if (!tiles_or_auto && !line) {
+    throw std::invalid_argument("ray order (line axis " + std::to_string(o.line_axis) + ", sync axis " +
+                                std::to_string(o.sync_axis) +
+                                "): expected tiles (-1, -1), auto (3, -1), or a line axis 0..2 with no sync axis (-1) "
+                                "or another axis 0..2");
+  }
+}
+
 RayOrder parse_ray_order(const std::string& name) {
   if (name == "auto") return RayOrder{kAutoLine, -1};
   for (int line = -1; line < 3; ++line) {
     for (int sync = -1; sync < 3; ++sync) {
       const RayOrder o{line, sync};
-      if ((line >= 0 || sync < 0) && to_string(o) == name) return o;
+      const bool valid = line < 0 ? sync < 0 : sync != line;
+      if (valid && to_string(o) == name) return o;
     }
   }
-  throw std::invalid_argument("expected tiles, auto, line-A or line-A-sync-B with axes A and B among x, y, z, got '" +
-                              name + "'");
+  throw std::invalid_argument(
+      "expected tiles, auto, line-A or line-A-sync-B with axes A and B among x, y, z and B "
+      "other than A, got '" +
+      name + "'");
 }
 
 KernelShape parse_kernel_shape(const std::string& name) {

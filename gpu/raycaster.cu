@@ -441,7 +441,7 @@ struct Raycaster::Impl {
     } else {
       launch_any<M>(p, std::make_index_sequence<std::size(kKernelShapes)>{});
     }
-    BRICKYARD_CUDA_LAUNCHED("job_kernel");
+    BRICKYARD_CUDA_LAUNCHED(M != kCount && order.line_axis >= 0 ? "line_kernel" : "job_kernel");
   }
 
   void launch_mode(KernelMode mode, const JobParams& p) {
@@ -552,18 +552,11 @@ void Raycaster::set_kernel_shape(const KernelShape& shape) {
 }
 
 void Raycaster::set_ray_order(const RayOrder& order) {
-  const bool line_ok = order.line_axis >= -1 && order.line_axis <= kAutoLine;
-  const bool sync_ok = order.sync_axis >= -1 && order.sync_axis <= 2 &&
-                       (order.sync_axis < 0 || (order.line_axis >= 0 && order.line_axis != kAutoLine));
-  if (!line_ok || !sync_ok) {
-    throw std::invalid_argument("Raycaster: ray order " + std::to_string(order.line_axis) + "/" +
-                                std::to_string(order.sync_axis) +
-                                ": the line axis must be in -1..3, the sync axis in -1..2 and only with lines 0..2");
-  }
+  check_ray_order(order);
   impl_->order = order;
 }
 
-std::vector<SubImage> Raycaster::render_jobs(const Camera& cam, std::span<const JobSpec> jobs) {
+std::vector<SubImage> Raycaster::render_jobs(const Camera& cam, std::span<const JobSpec> jobs, KernelMode mode) {
   static_assert(sizeof(Pixel) == sizeof(float4));
   Impl& m = *impl_;
   std::vector<ScreenRect> rects;
@@ -571,7 +564,7 @@ std::vector<SubImage> Raycaster::render_jobs(const Camera& cam, std::span<const 
   std::vector<SubImage> out;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const JobParams p = m.params(cam, jobs[i], rects[i], m.scratch.get());
-    m.launch<kRender>(p);
+    m.launch_mode(mode, p);
     SubImage sub{rects[i], std::vector<Pixel>(static_cast<std::size_t>(p.w) * p.h)};
     BRICKYARD_CUDA(cudaMemcpyAsync(sub.pixels.data(), m.scratch.get(), sizeof(float4) * sub.pixels.size(),
                                    cudaMemcpyDeviceToHost, m.stream.get()));

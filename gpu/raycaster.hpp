@@ -53,6 +53,9 @@ struct RayOrder {
 };
 // "tiles", "auto", "line-x", "line-y-sync-x", …
 std::string to_string(const RayOrder& o);
+// Throws std::invalid_argument unless the order is tiles (−1, −1), auto (kAutoLine, −1), a line (0…2, −1) or a
+// line with a sync axis 0…2 other than its own (lanes spread along the line's axis, so they would wait on each other).
+void check_ray_order(const RayOrder& o);
 // The order named `name` (as to_string writes it); throws std::invalid_argument saying the forms otherwise.
 RayOrder parse_ray_order(const std::string& name);
 
@@ -80,12 +83,13 @@ class Raycaster {
   void set_unroll(int samples);
   // One of kKernelShapes (default the first); throws std::invalid_argument otherwise.
   void set_kernel_shape(const KernelShape& shape);
-  // Tiles of the kernel shape (the default), lines or auto; throws std::invalid_argument for a line axis outside
-  // −1…3, a sync axis outside −1…2, or a sync axis with tiles or auto.
+  // Tiles of the kernel shape (the default), lines or auto; throws std::invalid_argument where check_ray_order does.
   void set_ray_order(const RayOrder& order);
 
-  // Each job into its own sub-image, downloaded.
-  std::vector<SubImage> render_jobs(const Camera& cam, std::span<const JobSpec> jobs);
+  // Each job into its own sub-image, downloaded. With KernelMode::fetch_only a pixel's r holds the sum of its ray's
+  // fetched samples (g, b and a are 0): the reference of the speed benchmark, for tests.
+  std::vector<SubImage> render_jobs(const Camera& cam, std::span<const JobSpec> jobs,
+                                    KernelMode mode = KernelMode::render);
   // All jobs, composited on the GPU in visibility order, downloaded.
   Image render_frame(const Camera& cam, std::span<const JobSpec> jobs);
   // GPU time of every job in milliseconds (ms_out[i] for jobs[i]). The jobs run back to back in one stream with a

@@ -21,7 +21,7 @@ void Raycaster::set_settings(const RenderSettings&) { unavailable(); }
 void Raycaster::set_unroll(int) { unavailable(); }
 void Raycaster::set_kernel_shape(const KernelShape&) { unavailable(); }
 void Raycaster::set_ray_order(const RayOrder&) { unavailable(); }
-std::vector<SubImage> Raycaster::render_jobs(const Camera&, std::span<const JobSpec>) { unavailable(); }
+std::vector<SubImage> Raycaster::render_jobs(const Camera&, std::span<const JobSpec>, KernelMode) { unavailable(); }
 Image Raycaster::render_frame(const Camera&, std::span<const JobSpec>) { unavailable(); }
 void Raycaster::time_jobs(const Camera&, std::span<const JobSpec>, std::span<float>, KernelMode) { unavailable(); }
 std::vector<std::int64_t> Raycaster::count_samples(const Camera&, std::span<const JobSpec>) { unavailable(); }

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -90,6 +91,19 @@ std::vector<gpu::RayOrder> line_orders() {
   }
   v.push_back({gpu::kAutoLine, -1});
   return v;
+}
+
+// The fastest (smallest) median frame time over `unrolls` with the raycaster's current shape and order; the unroll
+// that gave it goes to *best_unroll.
+double fastest_ms(gpu::Raycaster& rc, const Camera& cam, const std::vector<gpu::JobSpec>& jobs, int repeats,
+                  std::initializer_list<int> unrolls, int* best_unroll) {
+  double best = 0;
+  for (const int unroll : unrolls) {
+    rc.set_unroll(unroll);
+    const double ms = median_sum_ms(rc, cam, jobs, repeats, gpu::KernelMode::render);
+    if (best == 0 || ms < best) best = ms, *best_unroll = unroll;
+  }
+  return best;
 }
 
 double gsps(std::int64_t samples, double ms) { return static_cast<double>(samples) / (ms * 1e-3) * 1e-9; }
@@ -228,7 +242,8 @@ int main(int argc, char** argv) {
             const double g = gsps(n, ms);
             double f = 0;
             if (oblique) f = gsps(n, median_sum_ms(rc, view, jobs, o.repeats, gpu::KernelMode::fetch_only));
-            std::fprintf(stderr, "order view -(%.2f,%.2f,%.2f) %-14s unroll %d raycast %7.1f G/s (%5.1f%% sweep)%s\n",
+            std::fprintf(stderr,
+                         "order, rays along (%.2f,%.2f,%.2f) %-14s unroll %d raycast %7.1f G/s (%5.1f%% sweep)%s\n",
                          a.x, a.y, a.z, gpu::to_string(order).c_str(), unroll, g, 100 * g / sweep,
                          oblique ? (" fetch " + std::to_string(static_cast<int>(f + 0.5)) + " G/s").c_str() : "");
             json += std::string(first ? "" : ",") + "{\"axis\":[" + std::to_string(a.x) + "," + std::to_string(a.y) +
@@ -249,28 +264,25 @@ int main(int argc, char** argv) {
         const std::vector<CameraPose> poses = camera_path(path);
         std::vector<double> ratios, auto_share;
         json += ",\"path\":[";
-        for (std::size_t f = 0; f < poses.size(); f += poses.size() / 16) {
+        // Both at the same unrolls, each at its fastest.
+        for (std::size_t f = 0; f < poses.size(); f += std::max<std::size_t>(1, poses.size() / 16)) {
           const Camera view = make_camera(poses[f], 30.0, o.image, o.image);
           const std::int64_t n = total(rc.count_samples(view, jobs));
           if (n == 0) continue;
+          int tiles_unroll = 1, auto_unroll = 1;
           rc.set_ray_order({});
-          rc.set_unroll(best_unroll);
-          const double tiles = gsps(n, median_sum_ms(rc, view, jobs, o.repeats, gpu::KernelMode::render));
+          const double tiles = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &tiles_unroll));
           rc.set_ray_order({gpu::kAutoLine, -1});
-          double best_auto = 0;
-          int auto_unroll = 1;
-          for (const int unroll : {1, 2, 4}) {
-            rc.set_unroll(unroll);
-            const double g = gsps(n, median_sum_ms(rc, view, jobs, o.repeats, gpu::KernelMode::render));
-            if (g > best_auto) best_auto = g, auto_unroll = unroll;
-          }
-          std::fprintf(
-              stderr, "path frame %4zu (%.3f G samples): tiles %7.1f G/s, auto %7.1f G/s (unroll %d) = %5.1f%% sweep\n",
-              f, static_cast<double>(n) * 1e-9, tiles, best_auto, auto_unroll, 100 * best_auto / sweep);
+          const double best_auto = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &auto_unroll));
+          std::fprintf(stderr,
+                       "path frame %4zu (%.3f G samples): tiles %7.1f G/s (unroll %d), auto %7.1f G/s (unroll %d) = "
+                       "%5.1f%% sweep\n",
+                       f, static_cast<double>(n) * 1e-9, tiles, tiles_unroll, best_auto, auto_unroll,
+                       100 * best_auto / sweep);
           json += std::string(ratios.empty() ? "" : ",") + "{\"frame\":" + std::to_string(f) +
                   ",\"samples\":" + std::to_string(n) + ",\"tiles_gsps\":" + std::to_string(tiles) +
-                  ",\"auto_gsps\":" + std::to_string(best_auto) + ",\"auto_unroll\":" + std::to_string(auto_unroll) +
-                  "}";
+                  ",\"tiles_unroll\":" + std::to_string(tiles_unroll) + ",\"auto_gsps\":" + std::to_string(best_auto) +
+                  ",\"auto_unroll\":" + std::to_string(auto_unroll) + "}";
           ratios.push_back(best_auto / tiles);
           auto_share.push_back(best_auto / sweep);
         }
@@ -343,21 +355,23 @@ int main(int argc, char** argv) {
       const double launch_us = 1e3 * t[t.size() / 2];
       std::fprintf(stderr, "per-job overhead (empty job, median of %zu): %.2f us\n", empty.size(), launch_us);
       json += ",\"launch_overhead_us\":" + std::to_string(launch_us);
-      // The line orders on the bricked frame with early ray termination (what a trace times), with the trace
-      // kernel's unroll.
+      // Every order on the bricked frame with early ray termination (what a trace times), each at its fastest unroll
+      // (tiles with the trace kernel's shape).
       json += ",\"bricked_ert_orders\":[";
       first = true;
       for (const gpu::RayOrder order : line_orders()) {
         rc.set_ray_order(order);
-        const double e = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render);
-        std::fprintf(stderr, "bricked, early ray termination, %-14s unroll %d: %.3f ms per frame\n",
-                     gpu::to_string(order).c_str(), trace_unroll, e);
+        int unroll = 1;
+        const double e = fastest_ms(rc, cam, jobs, o.repeats, {1, 2, 4, 8}, &unroll);
+        std::fprintf(stderr, "bricked, early ray termination, %-14s fastest at unroll %d: %.3f ms per frame\n",
+                     gpu::to_string(order).c_str(), unroll, e);
         json += std::string(first ? "" : ",") + "{\"order\":\"" + gpu::to_string(order) +
-                "\",\"ms\":" + std::to_string(e) + "}";
+                "\",\"unroll\":" + std::to_string(unroll) + ",\"ms\":" + std::to_string(e) + "}";
         first = false;
       }
       json += "]";
       rc.set_ray_order({});
+      rc.set_unroll(trace_unroll);
     }
     std::fprintf(stderr,
                  "best: raycast %.1f G/s = %.1f%% of the fastest pure sweep, %.1f%% of fetch-only rays (shape %s, "

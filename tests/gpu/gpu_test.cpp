@@ -44,6 +44,36 @@ const std::vector<CameraPose>& poses() {
   return p;
 }
 
+// Every sub-image of `got` equals `want`'s bit for bit.
+void expect_same_pixels(const std::vector<SubImage>& got, const std::vector<SubImage>& want, const std::string& what) {
+  ASSERT_EQ(got.size(), want.size()) << what;
+  for (std::size_t j = 0; j < want.size(); ++j) {
+    ASSERT_EQ(got[j].rect, want[j].rect) << what << " job " << j;
+    for (std::size_t i = 0; i < want[j].pixels.size(); ++i) {
+      const Pixel& a = got[j].pixels[i];
+      const Pixel& b = want[j].pixels[i];
+      ASSERT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a) << what << " job " << j << " pixel " << i;
+    }
+  }
+}
+
+// Early ray termination at opacity 0.2: the scene's pixels reach at most about 0.45, so at 0.9 no ray would stop.
+// Renders `jobs` with and without it and checks that it stops some rays, so the tests below compare stopped rays.
+RenderSettings stopping_settings(Raycaster& rc, const Camera& cam, const std::vector<JobSpec>& jobs) {
+  RenderSettings s = settings();
+  rc.set_settings(s);
+  const std::vector<SubImage> full = rc.render_jobs(cam, jobs);
+  s.ert_opacity = 0.2;
+  rc.set_settings(s);
+  const std::vector<SubImage> stopped = rc.render_jobs(cam, jobs);
+  std::size_t changed = 0;
+  for (std::size_t j = 0; j < full.size(); ++j) {
+    for (std::size_t i = 0; i < full[j].pixels.size(); ++i) changed += full[j].pixels[i].a != stopped[j].pixels[i].a;
+  }
+  EXPECT_GT(changed, 0u) << "early ray termination stopped no ray";
+  return s;
+}
+
 class GpuVoxels : public ::testing::TestWithParam<VoxelType> {};
 
 TEST_P(GpuVoxels, TheGpuGeneratorGivesTheCpuGeneratorsBricksBitForBit) {
@@ -104,30 +134,18 @@ TEST(Gpu, EveryKernelShapeAndUnrollRendersTheSamePixelsBitForBit) {
   // A pixel's ray does not depend on which thread computes it: only the mapping of threads to pixels changes.
   const BrickGrid grid(kVolume, 16);
   Raycaster rc(grid, volume());
-  RenderSettings s = settings();
-  s.ert_opacity = 0.9;  // the unrolled loop's early exit too
-  rc.set_settings(s);
   const std::vector<JobSpec> jobs = brick_jobs(grid);
   for (const CameraPose& pose : poses()) {
     const Camera cam = make_camera(pose, 45.0, 53, 37);  // not a multiple of any block edge
     rc.set_kernel_shape(kKernelShapes[0]);
     rc.set_unroll(1);
+    stopping_settings(rc, cam, jobs);  // the unrolled loop's early exit too
     const std::vector<SubImage> want = rc.render_jobs(cam, jobs);
     for (const KernelShape& shape : kKernelShapes) {
       for (const int unroll : {1, 2, 4, 8}) {
         rc.set_kernel_shape(shape);
         rc.set_unroll(unroll);
-        const std::vector<SubImage> got = rc.render_jobs(cam, jobs);
-        ASSERT_EQ(got.size(), want.size());
-        for (std::size_t j = 0; j < jobs.size(); ++j) {
-          ASSERT_EQ(got[j].rect, want[j].rect);
-          for (std::size_t i = 0; i < want[j].pixels.size(); ++i) {
-            const Pixel& a = got[j].pixels[i];
-            const Pixel& b = want[j].pixels[i];
-            ASSERT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a)
-                << to_string(shape) << " unroll " << unroll << " job " << j << " pixel " << i;
-          }
-        }
+        expect_same_pixels(rc.render_jobs(cam, jobs), want, to_string(shape) + " unroll " + std::to_string(unroll));
       }
     }
   }
@@ -136,37 +154,31 @@ TEST(Gpu, EveryKernelShapeAndUnrollRendersTheSamePixelsBitForBit) {
 TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
   REQUIRE_GPU();
   // Lines and plane-synchronised lines change which rays a warp marches together and when a lane starts, never a
-  // ray's samples or their order: the pixels must equal the tiles' bit for bit, early ray termination included.
+  // ray's samples or their order: the pixels must equal the tiles' bit for bit, rays stopped early included, and so
+  // must the fetch-only kernels' sums (the speed benchmark's reference).
   // Bricks of 16 (short rays, many partial warps) and the whole volume as one brick (long rays).
   for (const int brick : {16, 64}) {
     const BrickGrid grid(kVolume, brick);
     Raycaster rc(grid, volume());
-    RenderSettings s = settings();
-    s.ert_opacity = 0.9;
-    rc.set_settings(s);
     const std::vector<JobSpec> jobs = brick_jobs(grid);
     for (const CameraPose& pose : poses()) {
       const Camera cam = make_camera(pose, 45.0, 53, 37);
       rc.set_ray_order({});
       rc.set_unroll(4);
+      stopping_settings(rc, cam, jobs);
       const std::vector<SubImage> want = rc.render_jobs(cam, jobs);
+      const std::vector<SubImage> want_fetch = rc.render_jobs(cam, jobs, KernelMode::fetch_only);
       for (int line = 0; line <= kAutoLine; ++line) {
         for (int sync = -1; sync < (line == kAutoLine ? 0 : 3); ++sync) {
+          if (sync == line) continue;
           for (const int unroll : {1, 4, 8}) {
             const RayOrder order{line, sync};
             rc.set_ray_order(order);
             rc.set_unroll(unroll);
-            const std::vector<SubImage> got = rc.render_jobs(cam, jobs);
-            ASSERT_EQ(got.size(), want.size());
-            for (std::size_t j = 0; j < jobs.size(); ++j) {
-              ASSERT_EQ(got[j].rect, want[j].rect);
-              for (std::size_t i = 0; i < want[j].pixels.size(); ++i) {
-                const Pixel& a = got[j].pixels[i];
-                const Pixel& b = want[j].pixels[i];
-                ASSERT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a)
-                    << to_string(order) << " unroll " << unroll << " brick " << brick << " job " << j << " pixel " << i;
-              }
-            }
+            const std::string what =
+                to_string(order) + " unroll " + std::to_string(unroll) + " brick " + std::to_string(brick);
+            expect_same_pixels(rc.render_jobs(cam, jobs), want, what);
+            expect_same_pixels(rc.render_jobs(cam, jobs, KernelMode::fetch_only), want_fetch, what + " fetch-only");
           }
         }
       }
@@ -174,16 +186,10 @@ TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
   }
 }
 
-TEST(Gpu, ABadRayOrderIsRefused) {
+TEST(Gpu, ABadRayOrderIsRefusedByTheRaycaster) {
   REQUIRE_GPU();
   Raycaster rc(BrickGrid(kVolume, 16), volume());
-  EXPECT_THROW(rc.set_ray_order({3, -1}), std::invalid_argument);
-  EXPECT_THROW(rc.set_ray_order({-2, -1}), std::invalid_argument);
-  EXPECT_THROW(rc.set_ray_order({-1, 0}), std::invalid_argument);  // a sync axis needs lines
-  EXPECT_THROW(rc.set_ray_order({0, 3}), std::invalid_argument);
-  EXPECT_THROW(rc.set_ray_order({kAutoLine, 2}), std::invalid_argument);  // auto chooses its own sync axis
-  EXPECT_THROW(rc.set_ray_order({4, -1}), std::invalid_argument);
-  EXPECT_NO_THROW(rc.set_ray_order({2, 0}));
+  EXPECT_THROW(rc.set_ray_order({-1, 0}), std::invalid_argument);  // check_ray_order's cases: kernel_shape_test
   EXPECT_NO_THROW(rc.set_ray_order({kAutoLine, -1}));
 }
 

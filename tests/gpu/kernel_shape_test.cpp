@@ -99,15 +99,40 @@ TEST(RayOrder, IsNamedForItsAxes) {
   EXPECT_EQ(parse_ray_order("auto"), (RayOrder{kAutoLine, -1}));
   for (int line = -1; line < 3; ++line) {
     for (int sync = -1; sync < 3; ++sync) {
-      if (line < 0 && sync >= 0) continue;
+      if (line < 0 ? sync >= 0 : sync == line) continue;
       const RayOrder o{line, sync};
       EXPECT_EQ(parse_ray_order(to_string(o)), o) << to_string(o);
     }
   }
   EXPECT_THROW(parse_ray_order("line-w"), std::invalid_argument);
+  EXPECT_THROW(parse_ray_order("line-x-sync-x"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order("line-x-sync-"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order("Tiles"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order(""), std::invalid_argument);
+}
+
+TEST(RayOrder, OnlyTilesAutoAndLinesWithAnotherSyncAxisAreAccepted) {
+  EXPECT_NO_THROW(check_ray_order({}));
+  EXPECT_NO_THROW(check_ray_order({kAutoLine, -1}));
+  for (int line = 0; line < 3; ++line) {
+    for (int sync = -1; sync < 3; ++sync) {
+      if (sync == line) {
+        EXPECT_THROW(check_ray_order({line, sync}), std::invalid_argument) << line;
+      } else {
+        EXPECT_NO_THROW(check_ray_order({line, sync})) << line << " " << sync;
+      }
+    }
+  }
+  EXPECT_THROW(check_ray_order({-1, 0}), std::invalid_argument);         // a sync axis needs lines
+  EXPECT_THROW(check_ray_order({kAutoLine, 2}), std::invalid_argument);  // auto chooses its own
+  EXPECT_THROW(check_ray_order({4, -1}), std::invalid_argument);
+  EXPECT_THROW(check_ray_order({-2, -1}), std::invalid_argument);
+  EXPECT_THROW(check_ray_order({0, 3}), std::invalid_argument);
+  try {
+    check_ray_order({0, 0});
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("line axis 0, sync axis 0"), std::string::npos) << e.what();
+  }
 }
 
 TEST(LinePixel, EveryLayoutCoversTheFootprintOnceWithTheBlocksItAsksFor) {
@@ -156,7 +181,7 @@ TEST(AutoRayOrder, ChoosesTheOrdersTheReadmeReportsForTheSpeedBenchmarksViews) {
     return V3<double>{c.x + 2048 * x / n, c.y + 2048 * y / n, c.z + 2048 * z / n};
   };
   EXPECT_EQ(auto_line_axis(from(1.0, 0.8, 0.6), c), 1);  // oblique: line-y-sync-z
-  EXPECT_EQ(auto_line_axis(from(1, 1, 1), c), 0);        // diagonal, a tie: line-x-sync-z
+  EXPECT_EQ(auto_line_axis(from(-1, -1, -1), c), 0);     // diagonal, a tie: line-x-sync-z
   EXPECT_EQ(auto_line_axis(from(0, 0, -1), c), 0);       // along z, a tie: line-x-sync-z
   EXPECT_EQ(auto_line_axis(from(-1, 0, 0), c), 1);       // along x: line-y-sync-z
   EXPECT_EQ(auto_line_axis(from(0.2, -0.9, 0.1), c), 0);
