@@ -17,11 +17,16 @@ std::string to_string(const RayOrder& o) {
   return "line-" + axis(o.line_axis) + (o.sync_axis >= 0 ? "-sync-" + axis(o.sync_axis) : "");
 }
 
+namespace {
+// Tiles, auto, or a line axis with no sync axis or another one.
+bool valid(const RayOrder& o) {
+  if (o.line_axis == -1 || o.line_axis == kAutoLine) return o.sync_axis == -1;
+  return o.line_axis >= 0 && o.line_axis <= 2 && o.sync_axis >= -1 && o.sync_axis <= 2 && o.sync_axis != o.line_axis;
+}
+}  // namespace
+
 void check_ray_order(const RayOrder& o) {
-  const bool tiles_or_auto = (o.line_axis == -1 || o.line_axis == kAutoLine) && o.sync_axis == -1;
-  const bool line =
-      o.line_axis >= 0 && o.line_axis <= 2 && o.sync_axis >= -1 && o.sync_axis <= 2 && o.sync_axis != o.line_axis;
-  if (!tiles_or_auto && !line) {
+  if (!valid(o)) {
     throw std::invalid_argument("ray order (line axis " + std::to_string(o.line_axis) + ", sync axis " +
                                 std::to_string(o.sync_axis) +
                                 "): expected tiles (-1, -1), auto (3, -1), or a line axis 0..2 with no sync axis (-1) "
@@ -30,12 +35,10 @@ void check_ray_order(const RayOrder& o) {
 }
 
 RayOrder parse_ray_order(const std::string& name) {
-  if (name == "auto") return RayOrder{kAutoLine, -1};
-  for (int line = -1; line < 3; ++line) {
+  for (int line = -1; line <= kAutoLine; ++line) {
     for (int sync = -1; sync < 3; ++sync) {
       const RayOrder o{line, sync};
-      const bool valid = line < 0 ? sync < 0 : sync != line;
-      if (valid && to_string(o) == name) return o;
+      if (valid(o) && to_string(o) == name) return o;
     }
   }
   throw std::invalid_argument(

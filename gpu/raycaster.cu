@@ -2,6 +2,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "core/cost_model.hpp"
@@ -379,22 +380,28 @@ struct Raycaster::Impl {
         <<<blocks, static_cast<unsigned>(kS.block_x * kS.block_y), 0, stream.get()>>>(p);
   }
 
-  template <int M, std::size_t S>
-  void launch_shape(const JobParams& p) {
+  // f(std::integral_constant<int, U>{}) for the set unroll U.
+  template <class F>
+  void with_unroll(F&& f) const {
     switch (unroll) {
       case 1:
-        launch_with<M, 1, S>(p);
+        f(std::integral_constant<int, 1>{});
         break;
       case 2:
-        launch_with<M, 2, S>(p);
+        f(std::integral_constant<int, 2>{});
         break;
       case 4:
-        launch_with<M, 4, S>(p);
+        f(std::integral_constant<int, 4>{});
         break;
       default:
-        launch_with<M, 8, S>(p);
+        f(std::integral_constant<int, 8>{});
         break;
     }
+  }
+
+  template <int M, std::size_t S>
+  void launch_shape(const JobParams& p) {
+    with_unroll([&](auto u) { launch_with<M, decltype(u)::value, S>(p); });
   }
 
   template <int M, std::size_t... S>
@@ -412,20 +419,7 @@ struct Raycaster::Impl {
 
   template <int M, bool Sync>
   void launch_line(const JobParams& p) {
-    switch (unroll) {
-      case 1:
-        launch_line_with<M, 1, Sync>(p);
-        break;
-      case 2:
-        launch_line_with<M, 2, Sync>(p);
-        break;
-      case 4:
-        launch_line_with<M, 4, Sync>(p);
-        break;
-      default:
-        launch_line_with<M, 8, Sync>(p);
-        break;
-    }
+    with_unroll([&](auto u) { launch_line_with<M, decltype(u)::value, Sync>(p); });
   }
 
   template <int M>

@@ -127,6 +127,11 @@ int main(int argc, char** argv) {
     const Vec3 dir = normalize(Vec3{1.0, 0.8, 0.6});
     const CameraPose pose{Vec3{c, c, c} + dir * (2.0 * static_cast<double>(o.volume)), Vec3{c, c, c}};
     const Camera cam = make_camera(pose, 30.0, o.image, o.image);
+    // The whole volume from 2·N away, rays running along the unit vector a.
+    const auto view_along = [&](Vec3 a) {
+      return make_camera({Vec3{c, c, c} - a * (2.0 * static_cast<double>(o.volume)), Vec3{c, c, c}}, 30.0, o.image,
+                         o.image);
+    };
     const gpu::ProceduralSpec spec{gpu::ProceduralKind::shells, 1};
 
     std::string json = "{\"gpu\":\"" + dev.name + "\",\"driver\":\"" + dev.driver_version + "\",\"cuda\":\"" +
@@ -195,8 +200,7 @@ int main(int argc, char** argv) {
       first = true;
       for (const Vec3 axis : {Vec3{0, 0, 1}, Vec3{1, 0, 0}, Vec3{1, 1, 1}}) {
         const Vec3 a = normalize(axis);
-        const Camera view = make_camera({Vec3{c, c, c} - a * (2.0 * static_cast<double>(o.volume)), Vec3{c, c, c}},
-                                        30.0, o.image, o.image);
+        const Camera view = view_along(a);
         const std::int64_t n = total(rc.count_samples(view, jobs));
         for (const gpu::KernelShape& shape : gpu::kKernelShapes) {
           rc.set_kernel_shape(shape);
@@ -231,8 +235,7 @@ int main(int argc, char** argv) {
       for (const Vec3& axis : order_views) {
         const Vec3 a = normalize(axis);
         const bool oblique = &axis == &order_views[0];
-        const Camera view = make_camera({Vec3{c, c, c} - a * (2.0 * static_cast<double>(o.volume)), Vec3{c, c, c}},
-                                        30.0, o.image, o.image);
+        const Camera view = view_along(a);
         const std::int64_t n = total(rc.count_samples(view, jobs));
         for (const gpu::RayOrder order : line_orders()) {
           rc.set_ray_order(order);
