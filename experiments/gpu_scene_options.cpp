@@ -37,8 +37,8 @@ void add_gpu_scene_options(po::options_description& options) {
        "pixels per thread block, WxH, with -morton for interleaved thread order (brickyard_gpu_speed lists them)")
       ("ray-order", po::value<std::string>()->default_value("tiles"),
        "rays a warp marches together: tiles (of --kernel-shape), line-A (a screen line along texture axis A), "
-       "line-A-sync-B (also stepping through B's planes together; A, B among x, y, z) or auto (line-x-sync-z or "
-       "line-y-sync-z per job); the image is the same")
+       "line-A-sync-B (starting in step through B's planes; A, B among x, y, z), line-A-track-B (keeping in step "
+       "all along), auto (line-x-sync-z or line-y-sync-z per job) or auto-track; the image is the same")
       ("backend", po::value<std::string>()->default_value("auto"), "gpu, cpu (the reference raycaster) or auto")
       ("frames", po::value<std::int64_t>()->default_value(cam.frames), "frames on the camera path")
       ("seed", po::value<std::int64_t>()->default_value(static_cast<std::int64_t>(cam.seed)), "camera path seed")

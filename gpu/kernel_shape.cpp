@@ -12,38 +12,43 @@ std::string to_string(const KernelShape& s) {
 
 std::string to_string(const RayOrder& o) {
   if (o.line_axis < 0) return "tiles";
-  if (o.line_axis == kAutoLine) return "auto";
+  if (o.line_axis == kAutoLine) return o.track ? "auto-track" : "auto";
   const auto axis = [](int a) { return std::string(1, static_cast<char>('x' + a)); };
-  return "line-" + axis(o.line_axis) + (o.sync_axis >= 0 ? "-sync-" + axis(o.sync_axis) : "");
+  return "line-" + axis(o.line_axis) +
+         (o.sync_axis >= 0 ? (o.track ? "-track-" : "-sync-") + axis(o.sync_axis) : std::string());
 }
 
 namespace {
-// Tiles, auto, or a line axis with no sync axis or another one.
+// Tiles, auto (tracking or not), or a line axis with no sync axis or another one (tracking or not).
 bool valid(const RayOrder& o) {
-  if (o.line_axis == -1 || o.line_axis == kAutoLine) return o.sync_axis == -1;
-  return o.line_axis >= 0 && o.line_axis <= 2 && o.sync_axis >= -1 && o.sync_axis <= 2 && o.sync_axis != o.line_axis;
+  if (o.line_axis == -1) return o.sync_axis == -1 && !o.track;
+  if (o.line_axis == kAutoLine) return o.sync_axis == -1;
+  return o.line_axis >= 0 && o.line_axis <= 2 && o.sync_axis >= -1 && o.sync_axis <= 2 && o.sync_axis != o.line_axis &&
+         (o.sync_axis >= 0 || !o.track);
 }
 }  // namespace
 
 void check_ray_order(const RayOrder& o) {
   if (!valid(o)) {
     throw std::invalid_argument("ray order (line axis " + std::to_string(o.line_axis) + ", sync axis " +
-                                std::to_string(o.sync_axis) +
+                                std::to_string(o.sync_axis) + (o.track ? ", track" : "") +
                                 "): expected tiles (-1, -1), auto (3, -1), or a line axis 0..2 with no sync axis (-1) "
-                                "or another axis 0..2");
+                                "or another axis 0..2; track only with auto or a sync axis");
   }
 }
 
 RayOrder parse_ray_order(const std::string& name) {
   for (int line = -1; line <= kAutoLine; ++line) {
     for (int sync = -1; sync < 3; ++sync) {
-      const RayOrder o{line, sync};
-      if (valid(o) && to_string(o) == name) return o;
+      for (const bool track : {false, true}) {
+        const RayOrder o{line, sync, track};
+        if (valid(o) && to_string(o) == name) return o;
+      }
     }
   }
   throw std::invalid_argument(
-      "expected tiles, auto, line-A or line-A-sync-B with axes A and B among x, y, z and B "
-      "other than A, got '" +
+      "expected tiles, auto, auto-track, line-A, line-A-sync-B or line-A-track-B with axes A and B among x, y, z and "
+      "B other than A, got '" +
       name + "'");
 }
 

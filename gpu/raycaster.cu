@@ -34,6 +34,7 @@ struct JobParams {
   unsigned long long* counter;
   LineLayout line;  // line order only
   int sync_axis;    // line order: the axis whose planes a warp steps through together, or −1
+  bool track;       // line order with a sync axis: march_tracked rather than march_synced
 };
 
 __device__ __forceinline__ float fetch(const JobParams& p, V3f d, int k) {
@@ -191,14 +192,67 @@ __device__ __forceinline__ void march_synced(const JobParams& p, const float4* t
   }
 }
 
-template <int M, int Unroll, bool Sync>
+// Line order with plane tracking (RayOrder::track): the lanes of a warp advance through the planes of p.sync_axis
+// together for the whole march, not only at its start, since the rays of a warp diverge (march_synced's lanes
+// drift apart by up to the rays' length times their angle). Each iteration the warp finds its front (the nearest
+// next sample of any lane along the axis) and each lane takes those of its next Unroll samples that track_take
+// (gpu/thread_order.hpp) allows: those within Unroll of its own steps of the front, or all where the lane would
+// otherwise not finish within the warp's budget (track_budget: its longest ray at full pace and an eighth). Lanes
+// take their samples k0 … k0 + n − 1 in order, exactly as march() does.
+template <int M, int Unroll>
+__device__ __forceinline__ void march_tracked(const JobParams& p, const float4* tf, V3f d, int k0, int n,
+                                              Rgba<float>& acc, float& trans, float& sum) {
+  const float dn = axis_of(d, p.sync_axis);
+  const float advance = p.step * fabsf(dn);
+  const float inv_advance = advance > 0.f ? 1.f / advance : __int_as_float(0x7f800000);
+  const float u0 = copysignf(1.f, dn) * (axis_of(p.cam.eye, p.sync_axis) + static_cast<float>(k0) * p.step * dn);
+  int longest = n;
+#pragma unroll
+  for (int o = 16; o > 0; o >>= 1) longest = max(longest, __shfl_xor_sync(0xffffffffu, longest, o));
+  const int budget = track_budget(longest, Unroll);
+  int s = 0;  // samples taken
+  bool done = n <= 0;
+  for (int it = 0;; ++it) {
+    const float u = done ? 3.0e38f : u0 + static_cast<float>(s) * advance;
+    float front = u;
+#pragma unroll
+    for (int o = 16; o > 0; o >>= 1) front = fminf(front, __shfl_xor_sync(0xffffffffu, front, o));
+    if (front >= 1.0e38f) return;  // every lane is done (the same for the whole warp)
+    const int take = done ? 0 : track_take(u - front, inv_advance, n - s, budget - it, Unroll);
+    float v[Unroll];
+#pragma unroll
+    for (int i = 0; i < Unroll; ++i) {
+      v[i] = 0.f;
+      if (i < take) v[i] = fetch(p, d, k0 + s + i);
+    }
+    bool stop = false;
+#pragma unroll
+    for (int i = 0; i < Unroll; ++i) {
+      if (i < take) {
+        if constexpr (M == kRender) {
+          if (!stop) {
+            composite_sample(acc, trans, tf_lookup<float>(tf, v[i]));
+            stop = trans <= p.t_stop;
+          }
+        } else {
+          sum += v[i];
+        }
+      }
+    }
+    s += take;
+    done = done || stop || s >= n;
+  }
+}
+
+// Sync: 0 none, 1 march_synced (lags at the start), 2 march_tracked.
+template <int M, int Unroll, int Sync>
 __global__ void BRICKYARD_JOB_BOUNDS(32 * kLineWarps) line_kernel(JobParams p) {
   __shared__ float4 tf[kTfEntries];
   load_tf<M>(p, tf, 32 * kLineWarps);
   int x, y;
   line_pixel(p.line, static_cast<int>(blockIdx.x), static_cast<int>(blockIdx.y), static_cast<int>(threadIdx.x), x, y);
   const bool inside = x >= 0 && x < p.w && y >= 0 && y < p.h;
-  if constexpr (!Sync) {
+  if constexpr (Sync == 0) {
     if (inside) shade<M, Unroll>(p, tf, x, y);
   } else {
     int k0 = 0, k1 = 0;
@@ -206,7 +260,11 @@ __global__ void BRICKYARD_JOB_BOUNDS(32 * kLineWarps) line_kernel(JobParams p) {
     if (inside) d = job_ray(p, x, y, k0, k1);
     Rgba<float> acc{0.f, 0.f, 0.f, 0.f};
     float trans = 1.f, sum = 0.f;
-    march_synced<M, Unroll>(p, tf, d, k0, k1 - k0, acc, trans, sum);
+    if constexpr (Sync == 1) {
+      march_synced<M, Unroll>(p, tf, d, k0, k1 - k0, acc, trans, sum);
+    } else {
+      march_tracked<M, Unroll>(p, tf, d, k0, k1 - k0, acc, trans, sum);
+    }
     if (!inside) return;
     if constexpr (M == kFetch) {
       p.out[y * p.w + x] = make_float4(sum, 0.f, 0.f, 0.f);
@@ -359,6 +417,7 @@ struct Raycaster::Impl {
     p.t_stop = ert_transmittance(settings);
     p.tf = tf.get();
     p.sync_axis = order.sync_axis;
+    p.track = order.track;
     if (order.line_axis >= 0) {
       const V3f centre = (p.lo + p.hi) * 0.5f;
       int line = order.line_axis;
@@ -409,7 +468,7 @@ struct Raycaster::Impl {
     ((shape == S ? launch_shape<M, S>(p) : void()), ...);
   }
 
-  template <int M, int Unroll, bool Sync>
+  template <int M, int Unroll, int Sync>
   void launch_line_with(const JobParams& p) {
     int along = 1, across = 1;
     line_blocks(p.line, p.w, p.h, along, across);
@@ -417,7 +476,7 @@ struct Raycaster::Impl {
         <<<dim3(static_cast<unsigned>(along), static_cast<unsigned>(across)), 32 * kLineWarps, 0, stream.get()>>>(p);
   }
 
-  template <int M, bool Sync>
+  template <int M, int Sync>
   void launch_line(const JobParams& p) {
     with_unroll([&](auto u) { launch_line_with<M, decltype(u)::value, Sync>(p); });
   }
@@ -427,10 +486,12 @@ struct Raycaster::Impl {
     if constexpr (M == kCount) {
       launch_with<kCount, 1, 0>(p);  // counting does not depend on the shape
     } else if (order.line_axis >= 0) {
-      if (p.sync_axis >= 0) {
-        launch_line<M, true>(p);
+      if (p.sync_axis < 0) {
+        launch_line<M, 0>(p);
+      } else if (p.track) {
+        launch_line<M, 2>(p);
       } else {
-        launch_line<M, false>(p);
+        launch_line<M, 1>(p);
       }
     } else {
       launch_any<M>(p, std::make_index_sequence<std::size(kKernelShapes)>{});

@@ -41,20 +41,24 @@ KernelShape parse_kernel_shape(const std::string& name);
 // centre, 8 warps a block, so that a warp's samples at one step lie along the texture's rows, columns or slices
 // rather than across them. With sync_axis 0, 1 or 2 as well, each lane of a warp waits before its first sample
 // until the warp's samples have reached that sample's plane of the axis, so that the warp steps through the
-// axis's planes together. line_axis kAutoLine chooses per job: lanes along whichever of x and y lies more across
-// the ray from the eye to the job's centre (x on a tie), stepping through the planes of z, the texture's slices.
+// axis's planes together ("sync"). With track as well, the lanes keep to the warp's plane for the whole march,
+// waiting whenever they get ahead ("track"; the rays of a warp diverge, so a start in step drifts apart). line_axis
+// kAutoLine chooses per job: lanes along whichever of x and y lies more across the ray from the eye to the job's
+// centre (x on a tie), stepping through the planes of z, the texture's slices (tracking them with track).
 // Every order takes the same samples of every ray in the same order, so images are the same bit for bit; only the
 // speed differs (README, Speed).
 inline constexpr int kAutoLine = 3;
 struct RayOrder {
   int line_axis{-1};
   int sync_axis{-1};
+  bool track{false};
   friend bool operator==(const RayOrder&, const RayOrder&) = default;
 };
-// "tiles", "auto", "line-x", "line-y-sync-x", …
+// "tiles", "auto", "auto-track", "line-x", "line-y-sync-x", "line-y-track-z", …
 std::string to_string(const RayOrder& o);
-// Throws std::invalid_argument unless the order is tiles (−1, −1), auto (kAutoLine, −1), a line (0…2, −1) or a
-// line with a sync axis 0…2 other than its own (lanes spread along the line's axis, so they would wait on each other).
+// Throws std::invalid_argument unless the order is tiles (−1, −1), auto (kAutoLine, −1, with or without track), a
+// line (0…2, −1) or a line with a sync axis 0…2 other than its own (lanes spread along the line's axis, so they would
+// wait on each other), with or without track. Track needs a sync axis or auto.
 void check_ray_order(const RayOrder& o);
 // The order named `name` (as to_string writes it); throws std::invalid_argument saying the forms otherwise.
 RayOrder parse_ray_order(const std::string& name);

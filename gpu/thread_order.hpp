@@ -105,4 +105,27 @@ BRICKYARD_HD int auto_line_axis(V3<R> eye, V3<R> c) {
 }
 inline constexpr int kAutoSyncAxis = 2;
 
+// Plane tracking (RayOrder::track; gpu/raycaster.cu march_tracked). Each loop iteration, a lane takes those of its
+// next `unroll` samples that lie less than `unroll` of its own steps beyond the warp's front (the nearest next sample
+// of any lane, measured along the sync axis), so that the warp's samples of one iteration stay within about a
+// step of one plane however the rays diverge; the lane at the front always takes all. A lane that could otherwise
+// not finish within the warp's iteration budget takes all too, so a warp never runs longer than its budget.
+// `ahead` = (lane's next plane − the front's) ≥ 0, `inv_advance` = 1 / (the lane's advance per step along the axis),
+// infinite for a ray parallel to the planes. Returns how many samples the lane takes, 0 … min(unroll, left).
+BRICKYARD_HD int track_take(float ahead, float inv_advance, int left, int iterations_left, int unroll) {
+  if (left <= 0) return 0;
+  int take = unroll;
+  if (left <= (iterations_left - 1) * unroll && ahead > 0.f) {
+    const float steps = ahead * inv_advance;  // +inf for a parallel ray that is not at the front
+    take = steps >= static_cast<float>(unroll) ? 0 : unroll - static_cast<int>(steps);
+  }
+  return take < left ? take : left;
+}
+
+// A tracking warp's iteration budget: its longest ray's iterations at full pace, plus an eighth and 2 for waiting.
+BRICKYARD_HD int track_budget(int longest, int unroll) {
+  const int full = (longest + unroll - 1) / unroll;
+  return full + full / 8 + 2;
+}
+
 }  // namespace brickyard::gpu

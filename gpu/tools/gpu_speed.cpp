@@ -81,7 +81,9 @@ void for_each_kernel(gpu::Raycaster& rc, F&& f) {
   }
 }
 
-// Tiles (the kernel shape set on the raycaster) and every line order: a line axis with no sync axis or another one.
+// Tiles (the kernel shape set on the raycaster) and every line order: a line axis with no sync axis or another one,
+// auto, then the tracking orders and auto-track (last, so that gpu/device-profile.sh's launch numbers of the others
+// stay).
 std::vector<gpu::RayOrder> line_orders() {
   std::vector<gpu::RayOrder> v{gpu::RayOrder{}};
   for (int line = 0; line < 3; ++line) {
@@ -90,6 +92,12 @@ std::vector<gpu::RayOrder> line_orders() {
     }
   }
   v.push_back({gpu::kAutoLine, -1});
+  for (int line = 0; line < 3; ++line) {
+    for (int sync = 0; sync < 3; ++sync) {
+      if (sync != line) v.push_back({line, sync, true});
+    }
+  }
+  v.push_back({gpu::kAutoLine, -1, true});
   return v;
 }
 
@@ -259,45 +267,55 @@ int main(int argc, char** argv) {
         }
       }
       json += "]";
-      // Tiles against auto on frames spread over the camera path (one job for the whole volume, no early ray
-      // termination): whether auto's choice holds beyond the four views above.
+      // Tiles against auto and auto-track on frames spread over the camera path (one job for the whole volume, no
+      // early ray termination): whether auto's choice holds beyond the four views above.
       {
         CameraPathParams path;
         path.volume = vol;
         const std::vector<CameraPose> poses = camera_path(path);
-        std::vector<double> ratios, auto_share;
+        std::vector<double> ratios, auto_share, track_ratios, track_share;
         json += ",\"path\":[";
         // Both at the same unrolls, each at its fastest.
         for (std::size_t f = 0; f < poses.size(); f += std::max<std::size_t>(1, poses.size() / 16)) {
           const Camera view = make_camera(poses[f], 30.0, o.image, o.image);
           const std::int64_t n = total(rc.count_samples(view, jobs));
           if (n == 0) continue;
-          int tiles_unroll = 1, auto_unroll = 1;
+          int tiles_unroll = 1, auto_unroll = 1, track_unroll = 1;
           rc.set_ray_order({});
           const double tiles = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &tiles_unroll));
           rc.set_ray_order({gpu::kAutoLine, -1});
           const double best_auto = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &auto_unroll));
+          rc.set_ray_order({gpu::kAutoLine, -1, true});
+          const double best_track = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &track_unroll));
           std::fprintf(stderr,
                        "path frame %4zu (%.3f G samples): tiles %7.1f G/s (unroll %d), auto %7.1f G/s (unroll %d) = "
-                       "%5.1f%% sweep\n",
+                       "%5.1f%% sweep, auto-track %7.1f G/s (unroll %d) = %5.1f%% sweep\n",
                        f, static_cast<double>(n) * 1e-9, tiles, tiles_unroll, best_auto, auto_unroll,
-                       100 * best_auto / sweep);
+                       100 * best_auto / sweep, best_track, track_unroll, 100 * best_track / sweep);
           json += std::string(ratios.empty() ? "" : ",") + "{\"frame\":" + std::to_string(f) +
                   ",\"samples\":" + std::to_string(n) + ",\"tiles_gsps\":" + std::to_string(tiles) +
                   ",\"tiles_unroll\":" + std::to_string(tiles_unroll) + ",\"auto_gsps\":" + std::to_string(best_auto) +
-                  ",\"auto_unroll\":" + std::to_string(auto_unroll) + "}";
+                  ",\"auto_unroll\":" + std::to_string(auto_unroll) +
+                  ",\"auto_track_gsps\":" + std::to_string(best_track) +
+                  ",\"auto_track_unroll\":" + std::to_string(track_unroll) + "}";
+          track_ratios.push_back(best_track / tiles);
+          track_share.push_back(best_track / sweep);
           ratios.push_back(best_auto / tiles);
           auto_share.push_back(best_auto / sweep);
         }
         json += "]";
-        std::sort(ratios.begin(), ratios.end());
-        std::sort(auto_share.begin(), auto_share.end());
+        for (auto* v : {&ratios, &auto_share, &track_ratios, &track_share}) std::sort(v->begin(), v->end());
         if (!ratios.empty()) {
           std::fprintf(stderr,
                        "path, %zu frames: auto / tiles median %.3f (min %.3f, max %.3f); auto %% sweep median %.1f%% "
                        "(min %.1f%%)\n",
                        ratios.size(), ratios[ratios.size() / 2], ratios.front(), ratios.back(),
                        100 * auto_share[auto_share.size() / 2], 100 * auto_share.front());
+          std::fprintf(stderr,
+                       "path, %zu frames: auto-track / tiles median %.3f (min %.3f, max %.3f); auto-track %% sweep "
+                       "median %.1f%% (min %.1f%%)\n",
+                       track_ratios.size(), track_ratios[track_ratios.size() / 2], track_ratios.front(),
+                       track_ratios.back(), 100 * track_share[track_share.size() / 2], 100 * track_share.front());
         }
       }
       rc.set_ray_order({});

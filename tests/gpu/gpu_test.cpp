@@ -153,9 +153,9 @@ TEST(Gpu, EveryKernelShapeAndUnrollRendersTheSamePixelsBitForBit) {
 
 TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
   REQUIRE_GPU();
-  // Lines and plane-synchronised lines change which rays a warp marches together and when a lane starts, never a
-  // ray's samples or their order: the pixels must equal the tiles' bit for bit, rays stopped early included, and so
-  // must the fetch-only kernels' sums (the speed benchmark's reference).
+  // Lines and plane-synchronised or plane-tracking lines change which rays a warp marches together and when a lane
+  // takes a sample, never a ray's samples or their order: the pixels must equal the tiles' bit for bit, rays stopped
+  // early included, and so must the fetch-only kernels' sums (the speed benchmark's reference).
   // Bricks of 16 (short rays, many partial warps) and the whole volume as one brick (long rays).
   for (const int brick : {16, 64}) {
     const BrickGrid grid(kVolume, brick);
@@ -170,15 +170,17 @@ TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
       const std::vector<SubImage> want_fetch = rc.render_jobs(cam, jobs, KernelMode::fetch_only);
       for (int line = 0; line <= kAutoLine; ++line) {
         for (int sync = -1; sync < (line == kAutoLine ? 0 : 3); ++sync) {
-          if (sync == line) continue;
-          for (const int unroll : {1, 4, 8}) {
-            const RayOrder order{line, sync};
-            rc.set_ray_order(order);
-            rc.set_unroll(unroll);
-            const std::string what =
-                to_string(order) + " unroll " + std::to_string(unroll) + " brick " + std::to_string(brick);
-            expect_same_pixels(rc.render_jobs(cam, jobs), want, what);
-            expect_same_pixels(rc.render_jobs(cam, jobs, KernelMode::fetch_only), want_fetch, what + " fetch-only");
+          for (const bool track : {false, true}) {
+            if (sync == line || (track && sync < 0 && line != kAutoLine)) continue;
+            for (const int unroll : {1, 4, 8}) {
+              const RayOrder order{line, sync, track};
+              rc.set_ray_order(order);
+              rc.set_unroll(unroll);
+              const std::string what =
+                  to_string(order) + " unroll " + std::to_string(unroll) + " brick " + std::to_string(brick);
+              expect_same_pixels(rc.render_jobs(cam, jobs), want, what);
+              expect_same_pixels(rc.render_jobs(cam, jobs, KernelMode::fetch_only), want_fetch, what + " fetch-only");
+            }
           }
         }
       }

@@ -1,13 +1,17 @@
 // The job kernels' thread shapes: names, and that every shape's thread order covers its block exactly once.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/camera.hpp"
+#include "core/rng.hpp"
 #include "gpu/raycaster.hpp"
 #include "gpu/render.hpp"
 #include "gpu/thread_order.hpp"
@@ -95,17 +99,29 @@ TEST(RayOrder, IsNamedForItsAxes) {
   EXPECT_EQ(to_string(RayOrder{}), "tiles");
   EXPECT_EQ(to_string(RayOrder{1, -1}), "line-y");
   EXPECT_EQ(to_string(RayOrder{2, 0}), "line-z-sync-x");
+  EXPECT_EQ(to_string(RayOrder{0, 2, true}), "line-x-track-z");
   EXPECT_EQ(to_string(RayOrder{kAutoLine, -1}), "auto");
+  EXPECT_EQ(to_string(RayOrder{kAutoLine, -1, true}), "auto-track");
   EXPECT_EQ(parse_ray_order("auto"), (RayOrder{kAutoLine, -1}));
+  EXPECT_EQ(parse_ray_order("auto-track"), (RayOrder{kAutoLine, -1, true}));
+  EXPECT_EQ(parse_ray_order("line-y-track-z"), (RayOrder{1, 2, true}));
+  int named = 0;
   for (int line = -1; line < 3; ++line) {
     for (int sync = -1; sync < 3; ++sync) {
-      if (line < 0 ? sync >= 0 : sync == line) continue;
-      const RayOrder o{line, sync};
-      EXPECT_EQ(parse_ray_order(to_string(o)), o) << to_string(o);
+      for (const bool track : {false, true}) {
+        if (line < 0 ? sync >= 0 || track : sync == line || (track && sync < 0)) continue;
+        const RayOrder o{line, sync, track};
+        EXPECT_EQ(parse_ray_order(to_string(o)), o) << to_string(o);
+        ++named;
+      }
     }
   }
+  EXPECT_EQ(named, 1 + 3 * (1 + 2 + 2));  // tiles; per line axis: alone, 2 syncs, 2 tracks
   EXPECT_THROW(parse_ray_order("line-w"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order("line-x-sync-x"), std::invalid_argument);
+  EXPECT_THROW(parse_ray_order("line-x-track-x"), std::invalid_argument);
+  EXPECT_THROW(parse_ray_order("line-x-track"), std::invalid_argument);
+  EXPECT_THROW(parse_ray_order("tiles-track"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order("line-x-sync-"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order("Tiles"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order(""), std::invalid_argument);
@@ -123,6 +139,17 @@ TEST(RayOrder, OnlyTilesAutoAndLinesWithAnotherSyncAxisAreAccepted) {
       }
     }
   }
+  for (int line = 0; line < 3; ++line) {
+    for (int sync = 0; sync < 3; ++sync) {
+      if (sync != line) {
+        EXPECT_NO_THROW(check_ray_order({line, sync, true})) << line << " " << sync;
+      }
+    }
+    EXPECT_THROW(check_ray_order({line, -1, true}), std::invalid_argument) << line;  // tracking needs a sync axis
+    EXPECT_THROW(check_ray_order({line, line, true}), std::invalid_argument) << line;
+  }
+  EXPECT_NO_THROW(check_ray_order({kAutoLine, -1, true}));
+  EXPECT_THROW(check_ray_order({-1, -1, true}), std::invalid_argument);  // tiles do not track
   EXPECT_THROW(check_ray_order({-1, 0}), std::invalid_argument);         // a sync axis needs lines
   EXPECT_THROW(check_ray_order({kAutoLine, 2}), std::invalid_argument);  // auto chooses its own
   EXPECT_THROW(check_ray_order({4, -1}), std::invalid_argument);
@@ -216,6 +243,140 @@ TEST(AxisLineLayout, FollowsTheProjectedTextureAxis) {
   const LineLayout end_on = axis_line_layout(to_ray_camera<double>(down), V3<double>{50, 50, 20}, 2);
   EXPECT_FALSE(end_on.along_y);
   EXPECT_EQ(end_on.slope, 0.f);
+}
+
+// A warp of lanes under plane tracking, as gpu/raycaster.cu march_tracked runs it: lane i's next sample lies on
+// plane u0[i] + s·advance[i] after s samples; it has n[i] samples.
+struct TrackedWarp {
+  std::vector<float> u0, advance;
+  std::vector<int> n;
+};
+struct TrackRun {
+  int iterations{0};
+  int budget{0};
+  std::vector<int> taken;                    // per lane, samples taken in all
+  std::vector<std::vector<int>> first_take;  // per iteration, per lane: index of the first sample taken, or −1
+  std::vector<std::vector<int>> count;       // per iteration, per lane: samples taken
+  std::vector<int> forced;                   // per lane: iterations it took more than ahead-of-front allowed
+};
+TrackRun run_tracking(const TrackedWarp& w, int unroll) {
+  const std::size_t lanes = w.n.size();
+  TrackRun r;
+  r.taken.assign(lanes, 0);
+  r.forced.assign(lanes, 0);
+  r.budget = track_budget(*std::max_element(w.n.begin(), w.n.end()), unroll);
+  for (int it = 0; it < 1000000; ++it) {
+    std::vector<float> u(lanes, std::numeric_limits<float>::infinity());
+    float front = std::numeric_limits<float>::infinity();
+    for (std::size_t i = 0; i < lanes; ++i) {
+      if (r.taken[i] < w.n[i]) u[i] = w.u0[i] + static_cast<float>(r.taken[i]) * w.advance[i];
+      front = std::min(front, u[i]);
+    }
+    if (std::isinf(front)) break;
+    r.first_take.emplace_back(lanes, -1);
+    r.count.emplace_back(lanes, 0);
+    for (std::size_t i = 0; i < lanes; ++i) {
+      if (std::isinf(u[i])) continue;
+      const float inv = w.advance[i] > 0 ? 1.f / w.advance[i] : std::numeric_limits<float>::infinity();
+      const int left = w.n[i] - r.taken[i];
+      const int c = track_take(u[i] - front, inv, left, r.budget - it, unroll);
+      // Without the budget: the samples within `unroll` of the lane's own steps of the front.
+      const int free =
+          u[i] == front
+              ? unroll
+              : (w.advance[i] > 0 ? std::max(0, unroll - static_cast<int>((u[i] - front) / w.advance[i])) : 0);
+      if (c > std::min(free, left)) ++r.forced[i];
+      if (c > 0) r.first_take.back()[i] = r.taken[i];
+      r.count.back()[i] = c;
+      r.taken[i] += c;
+    }
+    ++r.iterations;
+  }
+  return r;
+}
+
+TEST(PlaneTracking, EveryLaneTakesAllItsSamplesInOrderWithinTheWarpsBudget) {
+  Rng rng(7);
+  for (const int unroll : {1, 2, 4, 8}) {
+    for (int trial = 0; trial < 200; ++trial) {
+      TrackedWarp w;
+      for (int i = 0; i < 32; ++i) {
+        const double kind = rng.uniform01();
+        // Mostly rays of one direction entering at different planes; some parallel to the planes (advance 0), some
+        // empty, some that start far behind or end early.
+        w.u0.push_back(static_cast<float>(200 * rng.uniform01()));
+        w.advance.push_back(kind < 0.1 ? 0.f : static_cast<float>(0.05 + 0.9 * rng.uniform01()));
+        w.n.push_back(kind > 0.95 ? 0 : 1 + static_cast<int>(600 * rng.uniform01()));
+      }
+      const TrackRun r = run_tracking(w, unroll);
+      ASSERT_LE(r.iterations, r.budget) << "unroll " << unroll << " trial " << trial;
+      for (int i = 0; i < 32; ++i) {
+        ASSERT_EQ(r.taken[static_cast<std::size_t>(i)], w.n[static_cast<std::size_t>(i)]) << "lane " << i;
+      }
+      for (const auto& c : r.count) {
+        for (const int k : c) ASSERT_TRUE(k >= 0 && k <= unroll);
+      }
+    }
+  }
+}
+
+TEST(PlaneTracking, KeepsDivergingRaysOnOnePlaneWhereAStartInStepDriftsApart) {
+  // 32 rays whose advance per step along the axis spreads by 10% (a warp's perspective spread over a long march),
+  // all starting on plane 0 and crossing 400 planes: tracking keeps every iteration's samples within `unroll` steps
+  // of the front; marching each lane at full pace from a common start spreads them over 36 planes by the end.
+  for (const int unroll : {1, 4}) {
+    TrackedWarp w;
+    for (int i = 0; i < 32; ++i) {
+      w.u0.push_back(0.f);
+      w.advance.push_back(0.40f + 0.04f * static_cast<float>(i) / 31.f);
+      w.n.push_back(static_cast<int>(400 / w.advance.back()));
+    }
+    const TrackRun r = run_tracking(w, unroll);
+    float worst = 0;
+    for (std::size_t it = 0; it < r.first_take.size(); ++it) {
+      float lo = 1e30f, hi = -1e30f;
+      for (std::size_t i = 0; i < 32; ++i) {
+        if (r.first_take[it][i] < 0) continue;
+        const float first = w.u0[i] + static_cast<float>(r.first_take[it][i]) * w.advance[i];
+        const float last = first + static_cast<float>(r.count[it][i] - 1) * w.advance[i];
+        lo = std::min(lo, first);
+        hi = std::max(hi, last);
+      }
+      worst = std::max(worst, hi - lo);
+    }
+    EXPECT_LT(worst, static_cast<float>(unroll) * 0.44f + 1e-3f) << "unroll " << unroll;
+    const float untracked = static_cast<float>(w.n[0] - 1) * (w.advance[31] - w.advance[0]);
+    EXPECT_GT(untracked, 30.f);
+    // The steep lanes wait, and the warp still needs no more than its budget.
+    EXPECT_LE(r.iterations, r.budget);
+    EXPECT_GE(r.iterations, (w.n[0] + unroll - 1) / unroll);
+    for (const int f : r.forced) EXPECT_EQ(f, 0);
+  }
+}
+
+TEST(PlaneTracking, ALaneBehindWaitsForTheFrontAndALaneParallelToThePlanesCannotHoldTheWarp) {
+  // Lane 1 starts 100 steps' worth of planes behind lane 0 (same advance): it waits until the front is within a
+  // step of its plane.
+  {
+    const TrackedWarp w{{0.f, 50.f}, {0.5f, 0.5f}, {300, 100}};
+    const TrackRun r = run_tracking(w, 1);
+    int start = -1;
+    for (std::size_t it = 0; it < r.count.size() && start < 0; ++it) {
+      if (r.count[it][1] > 0) start = static_cast<int>(it);
+    }
+    EXPECT_EQ(start, 100);
+    EXPECT_EQ(r.iterations, 300);
+  }
+  // Lane 0 lies on the front's plane and never leaves it (a ray parallel to the planes): the others take nothing
+  // until they must to finish within the budget, which then holds.
+  {
+    const TrackedWarp w{{0.f, 1.f, 2.f}, {0.f, 0.5f, 0.5f}, {400, 400, 40}};
+    const TrackRun r = run_tracking(w, 2);
+    EXPECT_LE(r.iterations, r.budget);
+    EXPECT_EQ(r.taken[1], 400);
+    EXPECT_GT(r.forced[1], 0);
+    EXPECT_EQ(r.count[0][1], 0);  // lane 1 waited at first
+  }
 }
 
 }  // namespace
