@@ -25,3 +25,8 @@ if(BRICKYARD_CUDA)
 else()
   target_compile_definitions(brickyard_gpu PUBLIC BRICKYARD_HAVE_CUDA=0)
 endif()
+
+# A CPU model of which samples the line orders' warps fetch together (README, Speed); no CUDA needed.
+add_executable(brickyard_line_model ${CMAKE_CURRENT_SOURCE_DIR}/tools/line_model.cpp)
+target_link_libraries(brickyard_line_model PRIVATE brickyard_gpu brickyard_warnings)
+set_target_properties(brickyard_line_model PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

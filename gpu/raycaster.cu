@@ -139,9 +139,6 @@ __global__ void BRICKYARD_JOB_BOUNDS(BX* BY) job_kernel(JobParams p) {
   shade<M, Unroll>(p, tf, x, y);
 }
 
-// A lane waits at most this many steps for the rest of its warp (a bound for rays nearly parallel to the planes).
-constexpr int kMaxLag = 512;
-
 __device__ __forceinline__ float axis_of(V3f v, int a) { return a == 0 ? v.x : (a == 1 ? v.y : v.z); }
 
 // Line order with plane synchronisation: the lane whose first sample lies on the earliest plane of p.sync_axis
@@ -159,8 +156,7 @@ __device__ __forceinline__ void march_synced(const JobParams& p, const float4* t
 #pragma unroll
   for (int o = 16; o > 0; o >>= 1) umin = fminf(umin, __shfl_xor_sync(0xffffffffu, umin, o));
   const float lag = u - umin, advance = p.step * fabsf(dn);
-  int j0 = 0;
-  if (n > 0 && lag > 0.f) j0 = lag < kMaxLag * advance ? static_cast<int>(lag / advance + 0.5f) : kMaxLag;
+  const int j0 = n > 0 ? sync_wait(lag, advance) : 0;
   bool done = n <= 0;
   for (int j = 0;; j += Unroll) {
     if (!done) {

@@ -105,6 +105,15 @@ BRICKYARD_HD int auto_line_axis(V3<R> eye, V3<R> c) {
 }
 inline constexpr int kAutoSyncAxis = 2;
 
+// Plane synchronisation at the start (RayOrder with a sync axis; gpu/raycaster.cu march_synced): the steps a lane
+// waits before its first sample, `lag` ≥ 0 being how far that sample lies beyond the warp's earliest first plane
+// along the sync axis and `advance` its step's advance along it; at most kMaxLag (rays nearly parallel to the planes).
+inline constexpr int kMaxLag = 512;
+BRICKYARD_HD int sync_wait(float lag, float advance) {
+  if (!(lag > 0.f)) return 0;
+  return lag < static_cast<float>(kMaxLag) * advance ? static_cast<int>(lag / advance + 0.5f) : kMaxLag;
+}
+
 // Plane tracking (RayOrder::track; gpu/raycaster.cu march_tracked). Each loop iteration, a lane takes those of its
 // next `unroll` samples that lie less than `unroll` of its own steps beyond the warp's front (the nearest next sample
 // of any lane, measured along the sync axis), so that the warp's samples of one iteration stay within about a
