@@ -21,8 +21,10 @@ kernels=("sweep|sweep_kernel|0" "8x16-u4|job_kernel|11" "32x8-u1|job_kernel|115"
          "diag-32x8|job_kernel|198")
 # PROFILE_KERNELS="label|regex|skip ..." replaces that list, e.g. the line orders of the benchmark's "orders" section
 # (the first launches of line_kernel):
-# per order (line-x, line-x-sync-y, line-x-sync-z, line-y, …, auto) and unroll (1, 2, 4) on the oblique view a
-# warm-up and a timed render, then the same fetch-only, so order q (from 0) at unroll 1 is line_kernel launch 12·q.
+# per order (line-x, line-x-sync-y, line-x-sync-z, line-y, …, line-z-sync-y, auto, then line-x-track-y,
+# line-x-track-z, line-y-track-x, …, line-z-track-y, auto-track) and unroll (1, 2, 4) on the oblique view a warm-up
+# and a timed render, then the same fetch-only, so order q (from 0) at unroll 1 is line_kernel launch 12·q
+# (line-y-sync-z: q = 5; line-x-track-z: 11; line-y-track-z: 13).
 [ -n "${PROFILE_KERNELS:-}" ] && read -r -a kernels <<< "$PROFILE_KERNELS"
 for b in "${bins[@]}"; do
   for entry in "${kernels[@]}"; do
