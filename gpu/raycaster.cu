@@ -35,6 +35,7 @@ struct JobParams {
   LineLayout line;  // line order only
   int sync_axis;    // line order: the axis whose planes a warp steps through together, or −1
   bool track;       // line order with a sync axis: march_tracked rather than march_synced
+  float sync_sign;  // tracking: march_sign, the way the job's rays head along sync_axis
 };
 
 __device__ __forceinline__ float fetch(const JobParams& p, V3f d, int k) {
@@ -193,15 +194,18 @@ __device__ __forceinline__ void march_synced(const JobParams& p, const float4* t
 // drift apart by up to the rays' length times their angle). Each iteration the warp finds its front (the nearest
 // next sample of any lane along the axis) and each lane takes those of its next Unroll samples that track_take
 // (gpu/thread_order.hpp) allows: those within Unroll of its own steps of the front, or all where the lane would
-// otherwise not finish within the warp's budget (track_budget: its longest ray at full pace and an eighth). Lanes
-// take their samples k0 … k0 + n − 1 in order, exactly as march() does.
+// otherwise not finish within the warp's budget (track_budget: its longest ray's iterations at full pace, an eighth
+// and 2 more). Lanes whose rays do not head the job's way along the axis (p.sync_sign: rays near the planes'
+// direction, where a warp holds both ways) are not tracked: they take Unroll samples every iteration. Lanes take
+// their samples k0 … k0 + n − 1 in order, exactly as march() does.
 template <int M, int Unroll>
 __device__ __forceinline__ void march_tracked(const JobParams& p, const float4* tf, V3f d, int k0, int n,
                                               Rgba<float>& acc, float& trans, float& sum) {
   const float dn = axis_of(d, p.sync_axis);
+  const bool tracked = dn * p.sync_sign > 0.f;
   const float advance = p.step * fabsf(dn);
-  const float inv_advance = advance > 0.f ? 1.f / advance : __int_as_float(0x7f800000);
-  const float u0 = copysignf(1.f, dn) * (axis_of(p.cam.eye, p.sync_axis) + static_cast<float>(k0) * p.step * dn);
+  const float inv_advance = tracked ? 1.f / advance : 0.f;
+  const float u0 = p.sync_sign * (axis_of(p.cam.eye, p.sync_axis) + static_cast<float>(k0) * p.step * dn);
   int longest = n;
 #pragma unroll
   for (int o = 16; o > 0; o >>= 1) longest = max(longest, __shfl_xor_sync(0xffffffffu, longest, o));
@@ -209,12 +213,13 @@ __device__ __forceinline__ void march_tracked(const JobParams& p, const float4* 
   int s = 0;  // samples taken
   bool done = n <= 0;
   for (int it = 0;; ++it) {
-    const float u = done ? 3.0e38f : u0 + static_cast<float>(s) * advance;
+    if (__all_sync(0xffffffffu, done)) return;
+    const float u = done || !tracked ? 3.0e38f : u0 + static_cast<float>(s) * advance;
     float front = u;
 #pragma unroll
     for (int o = 16; o > 0; o >>= 1) front = fminf(front, __shfl_xor_sync(0xffffffffu, front, o));
-    if (front >= 1.0e38f) return;  // every lane is done (the same for the whole warp)
-    const int take = done ? 0 : track_take(u - front, inv_advance, n - s, budget - it, Unroll);
+    int take = 0;
+    if (!done) take = tracked ? track_take(u - front, inv_advance, n - s, budget - it, Unroll) : min(Unroll, n - s);
     float v[Unroll];
 #pragma unroll
     for (int i = 0; i < Unroll; ++i) {
@@ -422,6 +427,7 @@ struct Raycaster::Impl {
         p.sync_axis = kAutoSyncAxis;
       }
       p.line = axis_line_layout(p.cam, centre, line);
+      if (p.sync_axis >= 0) p.sync_sign = march_sign(p.cam.eye, centre, p.sync_axis);
     }
     return p;
   }

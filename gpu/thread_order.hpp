@@ -131,6 +131,14 @@ BRICKYARD_HD int track_take(float ahead, float inv_advance, int left, int iterat
   return take < left ? take : left;
 }
 
+// The way (+1 or −1) a job's rays head along `axis`: that of the ray from the eye to the job's centre c (+1 when it
+// runs along the planes). Tracking measures every lane's planes this way and tracks only the lanes that head so.
+template <class R>
+BRICKYARD_HD float march_sign(V3<R> eye, V3<R> c, int axis) {
+  const R d = axis == 0 ? c.x - eye.x : (axis == 1 ? c.y - eye.y : c.z - eye.z);
+  return d < R(0) ? -1.f : 1.f;
+}
+
 // A tracking warp's iteration budget: its longest ray's iterations at full pace, plus an eighth and 2 for waiting.
 BRICKYARD_HD int track_budget(int longest, int unroll) {
   const int full = (longest + unroll - 1) / unroll;

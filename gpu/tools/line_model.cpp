@@ -3,7 +3,9 @@
 // with the kernels' own layout (gpu/thread_order.hpp), ray setup (gpu/ray_math.hpp) and start or tracking rule,
 // one texture instruction at a time, and reports per instruction how many lanes and quads of lanes are busy and how
 // many distinct slices (z) and rows (y, z) of voxels its trilinear footprints touch. It says nothing about time: it
-// is the account of why an order may need fewer texture wavefronts.
+// is the account of why an order may need fewer texture wavefronts. It follows the kernels' schedules lane for lane in
+// exact arithmetic terms; the GPU may fuse a multiply-add that the CPU does not, so a decision right at a threshold
+// can differ, and at unroll > 1 plain lines' last partial group is merged rather than run by march()'s remainder loop.
 //   brickyard_line_model [--volume N] [--image W] [--unroll U] [--sample S]
 // --sample S replays every S-th block along and 4·S-th across (1: all, slow at 1024).
 #include <algorithm>
@@ -165,37 +167,52 @@ int main(int argc, char** argv) {
                 for (int i = 0; i < 32; ++i) {
                   if (lanes[i].n > 0) iterations = std::max(iterations, (wait[i] + lanes[i].n + unroll - 1) / unroll);
                 }
+                // Tracking: march_tracked's way along the axis, and which lanes head that way (the others march at
+                // full pace).
+                const float sign = sync >= 0 ? march_sign(rc.eye, centre, sync) : 1.f;
+                bool tracked[32] = {};
+                for (int i = 0; i < 32; ++i) tracked[i] = track && sync >= 0 && axis_of(lanes[i].d, sync) * sign > 0.f;
                 for (int it = 0; track || it < iterations; ++it) {
-                  int first[32] = {}, take[32] = {};
+                  int slot[32][8];  // per lane and slot of the iteration: the lane's sample index, or −1
+                  bool any = false;
                   if (track) {
                     // march_tracked's next plane: the first sample's plane plus the samples taken times the advance.
                     float u[32], front = std::numeric_limits<float>::max();
                     for (int i = 0; i < 32; ++i) {
-                      u[i] = plane(lanes[i], 0) + static_cast<float>(taken[i]) * advance(lanes[i]);
-                      if (taken[i] < lanes[i].n) front = std::min(front, u[i]);
+                      const float dn = axis_of(lanes[i].d, sync);
+                      u[i] = sign * (axis_of(rc.eye, sync) + static_cast<float>(lanes[i].k0) * step * dn) +
+                             static_cast<float>(taken[i]) * advance(lanes[i]);
+                      if (taken[i] < lanes[i].n && tracked[i]) front = std::min(front, u[i]);
+                      any = any || taken[i] < lanes[i].n;
                     }
-                    if (front == std::numeric_limits<float>::max()) break;
+                    if (!any) break;
                     for (int i = 0; i < 32; ++i) {
-                      if (taken[i] >= lanes[i].n) continue;
-                      const float a = advance(lanes[i]);
-                      first[i] = taken[i];
-                      take[i] = track_take(u[i] - front, a > 0.f ? 1.f / a : std::numeric_limits<float>::infinity(),
-                                           lanes[i].n - taken[i], budget - it, unroll);
-                      taken[i] += take[i];
+                      const int left = lanes[i].n - taken[i];
+                      int take = 0;
+                      if (left > 0) {
+                        take = tracked[i] ? track_take(u[i] - front, 1.f / advance(lanes[i]), left, budget - it, unroll)
+                                          : std::min(unroll, left);
+                      }
+                      for (int k = 0; k < unroll; ++k) slot[i][k] = k < take ? taken[i] + k : -1;
+                      taken[i] += take;
                     }
                   } else {
+                    // march_synced's slot k of iteration it holds the lane's sample unroll·it + k − wait while in
+                    // [0, n); plain lines (wait 0) likewise, which merges march()'s remainder loop into the last
+                    // iteration at unroll > 1.
                     for (int i = 0; i < 32; ++i) {
-                      // Steps j … j + unroll − 1 of the warp hold the lane's samples j − wait … while in [0, n).
-                      first[i] = std::max(0, unroll * it - wait[i]);
-                      take[i] = std::max(0, std::min(lanes[i].n, unroll * (it + 1) - wait[i]) - first[i]);
+                      for (int k = 0; k < unroll; ++k) {
+                        const int j = unroll * it + k - wait[i];
+                        slot[i][k] = j >= 0 && j < lanes[i].n ? j : -1;
+                      }
                     }
                   }
-                  for (int u = 0; u < unroll; ++u) {
+                  for (int k = 0; k < unroll; ++k) {
                     std::vector<std::pair<const Lane*, int>> active;
                     bool on[32] = {};
                     for (int i = 0; i < 32; ++i) {
-                      if (u < take[i]) {
-                        active.push_back({&lanes[i], lanes[i].k0 + first[i] + u});
+                      if (slot[i][k] >= 0) {
+                        active.push_back({&lanes[i], lanes[i].k0 + slot[i][k]});
                         on[i] = true;
                       }
                     }

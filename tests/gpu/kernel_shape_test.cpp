@@ -245,8 +245,10 @@ TEST(AxisLineLayout, FollowsTheProjectedTextureAxis) {
   EXPECT_EQ(end_on.slope, 0.f);
 }
 
-// A warp of lanes under plane tracking, as gpu/raycaster.cu march_tracked runs it: lane i's next sample lies on
-// plane u0[i] + s·advance[i] after s samples; it has n[i] samples.
+// A warp of lanes under plane tracking, a replay of gpu/raycaster.cu march_tracked's loop for lanes that head the
+// job's way (the others take `unroll` samples every iteration): lane i's next sample lies on plane
+// u0[i] + s·advance[i] after s samples; it has n[i] samples. It tests the rule, track_take and track_budget, which the
+// kernel shares; the kernel's own loop is tested on the GPU (gpu_test.cpp, every ray order bit for bit).
 struct TrackedWarp {
   std::vector<float> u0, advance;
   std::vector<int> n;
@@ -344,9 +346,9 @@ TEST(PlaneTracking, KeepsDivergingRaysOnOnePlaneWhereAStartInStepDriftsApart) {
       }
       worst = std::max(worst, hi - lo);
     }
+    // (At full pace from the common start, lane 31's last sample, step 908, lies 908 · 0.04 = 36 planes past lane
+    // 0's at the same step.)
     EXPECT_LT(worst, static_cast<float>(unroll) * 0.44f + 1e-3f) << "unroll " << unroll;
-    const float untracked = static_cast<float>(w.n[0] - 1) * (w.advance[31] - w.advance[0]);
-    EXPECT_GT(untracked, 30.f);
     // The steep lanes wait, and the warp still needs no more than its budget.
     EXPECT_LE(r.iterations, r.budget);
     EXPECT_GE(r.iterations, (w.n[0] + unroll - 1) / unroll);
@@ -354,9 +356,9 @@ TEST(PlaneTracking, KeepsDivergingRaysOnOnePlaneWhereAStartInStepDriftsApart) {
   }
 }
 
-TEST(PlaneTracking, ALaneBehindWaitsForTheFrontAndALaneParallelToThePlanesCannotHoldTheWarp) {
-  // Lane 1 starts 100 steps' worth of planes behind lane 0 (same advance): it waits until the front is within a
-  // step of its plane.
+TEST(PlaneTracking, ALaneAheadWaitsForTheFrontAndALaneParallelToThePlanesCannotHoldTheWarp) {
+  // Lane 1's first sample lies 100 steps' worth of planes further along the march than lane 0's (same advance): it
+  // waits until the front is within a step of its plane.
   {
     const TrackedWarp w{{0.f, 50.f}, {0.5f, 0.5f}, {300, 100}};
     const TrackRun r = run_tracking(w, 1);
