@@ -297,6 +297,13 @@ TrackRun run_tracking(const TrackedWarp& w, int unroll) {
   return r;
 }
 
+TEST(PlaneTracking, MeasuresPlanesTheWayTheJobsRaysHead) {
+  const V3<double> eye{10, 50, 90}, c{40, 50, 20};
+  EXPECT_EQ(march_sign(eye, c, 0), 1.f);   // x grows from the eye to the centre
+  EXPECT_EQ(march_sign(eye, c, 1), 1.f);   // along the planes of y: +1
+  EXPECT_EQ(march_sign(eye, c, 2), -1.f);  // z falls
+}
+
 TEST(PlaneTracking, EveryLaneTakesAllItsSamplesInOrderWithinTheWarpsBudget) {
   Rng rng(7);
   for (const int unroll : {1, 2, 4, 8}) {
