@@ -142,6 +142,34 @@ __global__ void BRICKYARD_JOB_BOUNDS(BX* BY) job_kernel(JobParams p) {
 
 __device__ __forceinline__ float axis_of(V3f v, int a) { return a == 0 ? v.x : (a == 1 ? v.y : v.z); }
 
+// One iteration of a synchronised or tracking march: slot i ∈ [lo, hi) of the Unroll slots fetches lattice sample
+// k + i, all before any is composited (render) or summed (fetch-only), in slot order. Returns whether the ray stopped.
+template <int M, int Unroll>
+__device__ __forceinline__ bool march_slots(const JobParams& p, const float4* tf, V3f d, int k, int lo, int hi,
+                                            Rgba<float>& acc, float& trans, float& sum) {
+  float v[Unroll];
+#pragma unroll
+  for (int i = 0; i < Unroll; ++i) {
+    v[i] = 0.f;
+    if (i >= lo && i < hi) v[i] = fetch(p, d, k + i);
+  }
+  bool stop = false;
+#pragma unroll
+  for (int i = 0; i < Unroll; ++i) {
+    if (i >= lo && i < hi) {
+      if constexpr (M == kRender) {
+        if (!stop) {
+          composite_sample(acc, trans, tf_lookup<float>(tf, v[i]));
+          stop = trans <= p.t_stop;
+        }
+      } else {
+        sum += v[i];
+      }
+    }
+  }
+  return stop;
+}
+
 // Line order with plane synchronisation: the lane whose first sample lies on the earliest plane of p.sync_axis
 // (along the march) starts at step 0; each other lane starts `lag` steps later, its first sample's distance from
 // that plane over the step's advance along the axis, so that the warp's samples at one step lie near one plane.
@@ -161,28 +189,8 @@ __device__ __forceinline__ void march_synced(const JobParams& p, const float4* t
   bool done = n <= 0;
   for (int j = 0;; j += Unroll) {
     if (!done) {
-      float v[Unroll];
-#pragma unroll
-      for (int i = 0; i < Unroll; ++i) {
-        const int s = j + i - j0;
-        v[i] = 0.f;
-        if (s >= 0 && s < n) v[i] = fetch(p, d, k0 + s);
-      }
-      bool stop = false;
-#pragma unroll
-      for (int i = 0; i < Unroll; ++i) {
-        const int s = j + i - j0;
-        if (s >= 0 && s < n) {
-          if constexpr (M == kRender) {
-            if (!stop) {
-              composite_sample(acc, trans, tf_lookup<float>(tf, v[i]));
-              stop = trans <= p.t_stop;
-            }
-          } else {
-            sum += v[i];
-          }
-        }
-      }
+      // Slot i holds the lane's sample j + i − j0 while in [0, n).
+      const bool stop = march_slots<M, Unroll>(p, tf, d, k0 + j - j0, j0 - j, j0 - j + n, acc, trans, sum);
       done = stop || j + Unroll - j0 >= n;
     }
     if (__all_sync(0xffffffffu, done)) return;
@@ -220,26 +228,7 @@ __device__ __forceinline__ void march_tracked(const JobParams& p, const float4* 
     for (int o = 16; o > 0; o >>= 1) front = fminf(front, __shfl_xor_sync(0xffffffffu, front, o));
     int take = 0;
     if (!done) take = tracked ? track_take(u - front, inv_advance, n - s, budget - it, Unroll) : min(Unroll, n - s);
-    float v[Unroll];
-#pragma unroll
-    for (int i = 0; i < Unroll; ++i) {
-      v[i] = 0.f;
-      if (i < take) v[i] = fetch(p, d, k0 + s + i);
-    }
-    bool stop = false;
-#pragma unroll
-    for (int i = 0; i < Unroll; ++i) {
-      if (i < take) {
-        if constexpr (M == kRender) {
-          if (!stop) {
-            composite_sample(acc, trans, tf_lookup<float>(tf, v[i]));
-            stop = trans <= p.t_stop;
-          }
-        } else {
-          sum += v[i];
-        }
-      }
-    }
+    const bool stop = march_slots<M, Unroll>(p, tf, d, k0 + s, 0, take, acc, trans, sum);
     s += take;
     done = done || stop || s >= n;
   }
