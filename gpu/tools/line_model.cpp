@@ -145,20 +145,22 @@ int main(int argc, char** argv) {
                 }
                 if (longest == 0) continue;
                 // Per lane: the first lattice index of each iteration's samples and how many (the kernels' rules).
-                const auto plane = [&](const Lane& l, int s) {  // march_synced's u
-                  const float dn = axis_of(l.d, sync);
-                  return std::copysign(1.f, dn) * (axis_of(rc.eye, sync) + static_cast<float>(l.k0 + s) * step * dn);
+                // The first sample's plane, measured the way `sg` along the axis (the kernels' u0).
+                const auto first_plane = [&](const Lane& l, float sg) {
+                  return sg * (axis_of(rc.eye, sync) + static_cast<float>(l.k0) * step * axis_of(l.d, sync));
                 };
+                // march_synced measures each lane its own ray's way.
+                const auto own_way = [&](const Lane& l) { return std::copysign(1.f, axis_of(l.d, sync)); };
                 const auto advance = [&](const Lane& l) { return step * std::fabs(axis_of(l.d, sync)); };
                 int taken[32] = {}, wait[32] = {};  // tracking: samples taken; sync: steps waited at the start
                 if (sync >= 0 && !track) {
                   float front = std::numeric_limits<float>::max();
                   for (const Lane& l : lanes) {
-                    if (l.n > 0) front = std::min(front, plane(l, 0));
+                    if (l.n > 0) front = std::min(front, first_plane(l, own_way(l)));
                   }
                   for (int i = 0; i < 32; ++i) {
                     if (lanes[i].n > 0) {
-                      wait[i] = sync_wait(plane(lanes[i], 0) - front, advance(lanes[i]));
+                      wait[i] = sync_wait(first_plane(lanes[i], own_way(lanes[i])) - front, advance(lanes[i]));
                     }
                   }
                 }
@@ -179,9 +181,7 @@ int main(int argc, char** argv) {
                     // march_tracked's next plane: the first sample's plane plus the samples taken times the advance.
                     float u[32], front = std::numeric_limits<float>::max();
                     for (int i = 0; i < 32; ++i) {
-                      const float dn = axis_of(lanes[i].d, sync);
-                      u[i] = sign * (axis_of(rc.eye, sync) + static_cast<float>(lanes[i].k0) * step * dn) +
-                             static_cast<float>(taken[i]) * advance(lanes[i]);
+                      u[i] = first_plane(lanes[i], sign) + static_cast<float>(taken[i]) * advance(lanes[i]);
                       if (taken[i] < lanes[i].n && tracked[i]) front = std::min(front, u[i]);
                       any = any || taken[i] < lanes[i].n;
                     }
