@@ -31,6 +31,11 @@ template <class R>
 BRICKYARD_HD V3<R> operator*(V3<R> a, R s) {
   return {a.x * s, a.y * s, a.z * s};
 }
+// Component `axis` (0 x, 1 y, 2 z).
+template <class R>
+BRICKYARD_HD R axis_of(V3<R> v, int axis) {
+  return axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
+}
 
 template <class R>
 struct Rgba {

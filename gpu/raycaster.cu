@@ -34,7 +34,6 @@ struct JobParams {
   unsigned long long* counter;
   LineLayout line;  // line order only
   int sync_axis;    // line order: the axis whose planes a warp steps through together, or −1
-  bool track;       // line order with a sync axis: march_tracked rather than march_synced
   float sync_sign;  // tracking: march_sign, the way the job's rays head along sync_axis
 };
 
@@ -139,8 +138,6 @@ __global__ void BRICKYARD_JOB_BOUNDS(BX* BY) job_kernel(JobParams p) {
   if (x >= p.w || y >= p.h) return;
   shade<M, Unroll>(p, tf, x, y);
 }
-
-__device__ __forceinline__ float axis_of(V3f v, int a) { return a == 0 ? v.x : (a == 1 ? v.y : v.z); }
 
 // One iteration of a synchronised or tracking march: slot i ∈ [lo, hi) of the Unroll slots fetches lattice sample
 // k + i, all before any is composited (render) or summed (fetch-only), in slot order. Returns whether the ray stopped.
@@ -407,7 +404,6 @@ struct Raycaster::Impl {
     p.t_stop = ert_transmittance(settings);
     p.tf = tf.get();
     p.sync_axis = order.sync_axis;
-    p.track = order.track;
     if (order.line_axis >= 0) {
       const V3f centre = (p.lo + p.hi) * 0.5f;
       int line = order.line_axis;
@@ -479,7 +475,7 @@ struct Raycaster::Impl {
     } else if (order.line_axis >= 0) {
       if (p.sync_axis < 0) {
         launch_line<M, 0>(p);
-      } else if (p.track) {
+      } else if (order.track) {
         launch_line<M, 2>(p);
       } else {
         launch_line<M, 1>(p);

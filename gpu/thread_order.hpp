@@ -135,8 +135,7 @@ BRICKYARD_HD int track_take(float ahead, float inv_advance, int left, int iterat
 // runs along the planes). Tracking measures every lane's planes this way and tracks only the lanes that head so.
 template <class R>
 BRICKYARD_HD float march_sign(V3<R> eye, V3<R> c, int axis) {
-  const R d = axis == 0 ? c.x - eye.x : (axis == 1 ? c.y - eye.y : c.z - eye.z);
-  return d < R(0) ? -1.f : 1.f;
+  return axis_of(c - eye, axis) < R(0) ? -1.f : 1.f;
 }
 
 // A tracking warp's iteration budget: its longest ray's iterations at full pace, plus an eighth and 2 for waiting.

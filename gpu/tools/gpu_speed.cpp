@@ -273,49 +273,60 @@ int main(int argc, char** argv) {
         CameraPathParams path;
         path.volume = vol;
         const std::vector<CameraPose> poses = camera_path(path);
-        std::vector<double> ratios, auto_share, track_ratios, track_share;
+        // auto and auto-track, each against the tiles and the sweep: its name (its JSON key with _ for -), order,
+        // and per frame its speed over the tiles' and its share of the sweep.
+        struct Contender {
+          std::string name;
+          gpu::RayOrder order;
+          std::vector<double> ratios, shares;
+        };
+        Contender contenders[] = {{"auto", {gpu::kAutoLine, -1}, {}, {}},
+                                  {"auto-track", {gpu::kAutoLine, -1, true}, {}, {}}};
+        const auto key = [](std::string name) {
+          std::replace(name.begin(), name.end(), '-', '_');
+          return name;
+        };
         json += ",\"path\":[";
-        // Both at the same unrolls, each at its fastest.
+        bool first_frame = true;
+        // All at the same unrolls, each at its fastest.
         for (std::size_t f = 0; f < poses.size(); f += std::max<std::size_t>(1, poses.size() / 16)) {
           const Camera view = make_camera(poses[f], 30.0, o.image, o.image);
           const std::int64_t n = total(rc.count_samples(view, jobs));
           if (n == 0) continue;
-          int tiles_unroll = 1, auto_unroll = 1, track_unroll = 1;
+          int tiles_unroll = 1;
           rc.set_ray_order({});
           const double tiles = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &tiles_unroll));
-          rc.set_ray_order({gpu::kAutoLine, -1});
-          const double best_auto = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &auto_unroll));
-          rc.set_ray_order({gpu::kAutoLine, -1, true});
-          const double best_track = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &track_unroll));
-          std::fprintf(stderr,
-                       "path frame %4zu (%.3f G samples): tiles %7.1f G/s (unroll %d), auto %7.1f G/s (unroll %d) = "
-                       "%5.1f%% sweep, auto-track %7.1f G/s (unroll %d) = %5.1f%% sweep\n",
-                       f, static_cast<double>(n) * 1e-9, tiles, tiles_unroll, best_auto, auto_unroll,
-                       100 * best_auto / sweep, best_track, track_unroll, 100 * best_track / sweep);
-          json += std::string(ratios.empty() ? "" : ",") + "{\"frame\":" + std::to_string(f) +
+          std::fprintf(stderr, "path frame %4zu (%.3f G samples): tiles %7.1f G/s (unroll %d)", f,
+                       static_cast<double>(n) * 1e-9, tiles, tiles_unroll);
+          json += std::string(first_frame ? "" : ",") + "{\"frame\":" + std::to_string(f) +
                   ",\"samples\":" + std::to_string(n) + ",\"tiles_gsps\":" + std::to_string(tiles) +
-                  ",\"tiles_unroll\":" + std::to_string(tiles_unroll) + ",\"auto_gsps\":" + std::to_string(best_auto) +
-                  ",\"auto_unroll\":" + std::to_string(auto_unroll) +
-                  ",\"auto_track_gsps\":" + std::to_string(best_track) +
-                  ",\"auto_track_unroll\":" + std::to_string(track_unroll) + "}";
-          track_ratios.push_back(best_track / tiles);
-          track_share.push_back(best_track / sweep);
-          ratios.push_back(best_auto / tiles);
-          auto_share.push_back(best_auto / sweep);
+                  ",\"tiles_unroll\":" + std::to_string(tiles_unroll);
+          first_frame = false;
+          for (Contender& con : contenders) {
+            int unroll = 1;
+            rc.set_ray_order(con.order);
+            const double g = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &unroll));
+            std::fprintf(stderr, ", %s %7.1f G/s (unroll %d) = %5.1f%% sweep", con.name.c_str(), g, unroll,
+                         100 * g / sweep);
+            json += ",\"" + key(con.name) + "_gsps\":" + std::to_string(g) + ",\"" + key(con.name) +
+                    "_unroll\":" + std::to_string(unroll);
+            con.ratios.push_back(g / tiles);
+            con.shares.push_back(g / sweep);
+          }
+          std::fprintf(stderr, "\n");
+          json += "}";
         }
         json += "]";
-        for (auto* v : {&ratios, &auto_share, &track_ratios, &track_share}) std::sort(v->begin(), v->end());
-        if (!ratios.empty()) {
+        for (Contender& con : contenders) {
+          if (con.ratios.empty()) continue;
+          std::sort(con.ratios.begin(), con.ratios.end());
+          std::sort(con.shares.begin(), con.shares.end());
           std::fprintf(stderr,
-                       "path, %zu frames: auto / tiles median %.3f (min %.3f, max %.3f); auto %% sweep median %.1f%% "
+                       "path, %zu frames: %s / tiles median %.3f (min %.3f, max %.3f); %s %% sweep median %.1f%% "
                        "(min %.1f%%)\n",
-                       ratios.size(), ratios[ratios.size() / 2], ratios.front(), ratios.back(),
-                       100 * auto_share[auto_share.size() / 2], 100 * auto_share.front());
-          std::fprintf(stderr,
-                       "path, %zu frames: auto-track / tiles median %.3f (min %.3f, max %.3f); auto-track %% sweep "
-                       "median %.1f%% (min %.1f%%)\n",
-                       track_ratios.size(), track_ratios[track_ratios.size() / 2], track_ratios.front(),
-                       track_ratios.back(), 100 * track_share[track_share.size() / 2], 100 * track_share.front());
+                       con.ratios.size(), con.name.c_str(), con.ratios[con.ratios.size() / 2], con.ratios.front(),
+                       con.ratios.back(), con.name.c_str(), 100 * con.shares[con.shares.size() / 2],
+                       100 * con.shares.front());
         }
       }
       rc.set_ray_order({});

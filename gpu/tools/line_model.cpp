@@ -31,8 +31,6 @@ namespace {
 
 using V3f = V3<float>;
 
-float axis_of(V3f v, int a) { return a == 0 ? v.x : (a == 1 ? v.y : v.z); }
-
 struct Lane {
   V3f d{0.f, 0.f, 1.f};
   int k0{0}, n{0};
@@ -61,6 +59,97 @@ struct Tally {
     instructions += 1;
   }
 };
+
+// One line order's rule: the sync axis (−1: none), tracking, and the unroll.
+struct Rule {
+  int sync{-1};
+  bool track{false};
+  int unroll{1};
+};
+
+// Replays one warp of the job (lanes with n = 0 lie outside it) under `r`, the kernels' rules, one texture
+// instruction at a time into t. `centre` is the job's centre (march_sign), `origin_tex` the eye in texture
+// coordinates.
+void replay_warp(const Lane (&lanes)[32], int longest, const Rule& r, const RayCamera<float>& rc, V3f centre,
+                 V3f origin_tex, float step, Tally& t) {
+  const int sync = r.sync, unroll = r.unroll;
+  const bool track = r.track;
+  // Per lane: the first lattice index of each iteration's samples and how many (the kernels' rules).
+  // The first sample's plane, measured the way `sg` along the axis (the kernels' u0).
+  const auto first_plane = [&](const Lane& l, float sg) {
+    return sg * (axis_of(rc.eye, sync) + static_cast<float>(l.k0) * step * axis_of(l.d, sync));
+  };
+  // march_synced measures each lane its own ray's way.
+  const auto own_way = [&](const Lane& l) { return std::copysign(1.f, axis_of(l.d, sync)); };
+  const auto advance = [&](const Lane& l) { return step * std::fabs(axis_of(l.d, sync)); };
+  int taken[32] = {}, wait[32] = {};  // tracking: samples taken; sync: steps waited at the start
+  if (sync >= 0 && !track) {
+    float front = std::numeric_limits<float>::max();
+    for (const Lane& l : lanes) {
+      if (l.n > 0) front = std::min(front, first_plane(l, own_way(l)));
+    }
+    for (int i = 0; i < 32; ++i) {
+      if (lanes[i].n > 0) {
+        wait[i] = sync_wait(first_plane(lanes[i], own_way(lanes[i])) - front, advance(lanes[i]));
+      }
+    }
+  }
+  const int budget = track_budget(longest, unroll);
+  int iterations = 0;  // without tracking: until the last lane's last sample (the kernels' loops)
+  for (int i = 0; i < 32; ++i) {
+    if (lanes[i].n > 0) iterations = std::max(iterations, (wait[i] + lanes[i].n + unroll - 1) / unroll);
+  }
+  // Tracking: march_tracked's way along the axis, and which lanes head that way (the others march at
+  // full pace).
+  const float sign = sync >= 0 ? march_sign(rc.eye, centre, sync) : 1.f;
+  bool tracked[32] = {};
+  for (int i = 0; i < 32; ++i) tracked[i] = track && sync >= 0 && axis_of(lanes[i].d, sync) * sign > 0.f;
+  for (int it = 0; track || it < iterations; ++it) {
+    int slot[32][8];  // per lane and slot of the iteration: the lane's sample index, or −1
+    bool any = false;
+    if (track) {
+      // march_tracked's next plane: the first sample's plane plus the samples taken times the advance.
+      float u[32], front = std::numeric_limits<float>::max();
+      for (int i = 0; i < 32; ++i) {
+        u[i] = first_plane(lanes[i], sign) + static_cast<float>(taken[i]) * advance(lanes[i]);
+        if (taken[i] < lanes[i].n && tracked[i]) front = std::min(front, u[i]);
+        any = any || taken[i] < lanes[i].n;
+      }
+      if (!any) break;
+      for (int i = 0; i < 32; ++i) {
+        const int left = lanes[i].n - taken[i];
+        int take = 0;
+        if (left > 0) {
+          take = tracked[i] ? track_take(u[i] - front, 1.f / advance(lanes[i]), left, budget - it, unroll)
+                            : std::min(unroll, left);
+        }
+        for (int k = 0; k < unroll; ++k) slot[i][k] = k < take ? taken[i] + k : -1;
+        taken[i] += take;
+      }
+    } else {
+      // march_synced's slot k of iteration it holds the lane's sample unroll·it + k − wait while in
+      // [0, n); plain lines (wait 0) likewise, which merges march()'s remainder loop into the last
+      // iteration at unroll > 1.
+      for (int i = 0; i < 32; ++i) {
+        for (int k = 0; k < unroll; ++k) {
+          const int j = unroll * it + k - wait[i];
+          slot[i][k] = j >= 0 && j < lanes[i].n ? j : -1;
+        }
+      }
+    }
+    for (int k = 0; k < unroll; ++k) {
+      std::vector<std::pair<const Lane*, int>> active;
+      bool on[32] = {};
+      for (int i = 0; i < 32; ++i) {
+        if (slot[i][k] >= 0) {
+          active.push_back({&lanes[i], lanes[i].k0 + slot[i][k]});
+          on[i] = true;
+        }
+      }
+      if (!active.empty()) t.add(active, on, origin_tex, step);
+    }
+  }
+}
 
 int arg(int argc, char** argv, const char* name, int fallback) {
   for (int i = 1; i + 1 < argc; ++i) {
@@ -143,82 +232,7 @@ int main(int argc, char** argv) {
                   l.n = std::max(0, k1 - l.k0);
                   longest = std::max(longest, l.n);
                 }
-                if (longest == 0) continue;
-                // Per lane: the first lattice index of each iteration's samples and how many (the kernels' rules).
-                // The first sample's plane, measured the way `sg` along the axis (the kernels' u0).
-                const auto first_plane = [&](const Lane& l, float sg) {
-                  return sg * (axis_of(rc.eye, sync) + static_cast<float>(l.k0) * step * axis_of(l.d, sync));
-                };
-                // march_synced measures each lane its own ray's way.
-                const auto own_way = [&](const Lane& l) { return std::copysign(1.f, axis_of(l.d, sync)); };
-                const auto advance = [&](const Lane& l) { return step * std::fabs(axis_of(l.d, sync)); };
-                int taken[32] = {}, wait[32] = {};  // tracking: samples taken; sync: steps waited at the start
-                if (sync >= 0 && !track) {
-                  float front = std::numeric_limits<float>::max();
-                  for (const Lane& l : lanes) {
-                    if (l.n > 0) front = std::min(front, first_plane(l, own_way(l)));
-                  }
-                  for (int i = 0; i < 32; ++i) {
-                    if (lanes[i].n > 0) {
-                      wait[i] = sync_wait(first_plane(lanes[i], own_way(lanes[i])) - front, advance(lanes[i]));
-                    }
-                  }
-                }
-                const int budget = track_budget(longest, unroll);
-                int iterations = 0;  // without tracking: until the last lane's last sample (the kernels' loops)
-                for (int i = 0; i < 32; ++i) {
-                  if (lanes[i].n > 0) iterations = std::max(iterations, (wait[i] + lanes[i].n + unroll - 1) / unroll);
-                }
-                // Tracking: march_tracked's way along the axis, and which lanes head that way (the others march at
-                // full pace).
-                const float sign = sync >= 0 ? march_sign(rc.eye, centre, sync) : 1.f;
-                bool tracked[32] = {};
-                for (int i = 0; i < 32; ++i) tracked[i] = track && sync >= 0 && axis_of(lanes[i].d, sync) * sign > 0.f;
-                for (int it = 0; track || it < iterations; ++it) {
-                  int slot[32][8];  // per lane and slot of the iteration: the lane's sample index, or −1
-                  bool any = false;
-                  if (track) {
-                    // march_tracked's next plane: the first sample's plane plus the samples taken times the advance.
-                    float u[32], front = std::numeric_limits<float>::max();
-                    for (int i = 0; i < 32; ++i) {
-                      u[i] = first_plane(lanes[i], sign) + static_cast<float>(taken[i]) * advance(lanes[i]);
-                      if (taken[i] < lanes[i].n && tracked[i]) front = std::min(front, u[i]);
-                      any = any || taken[i] < lanes[i].n;
-                    }
-                    if (!any) break;
-                    for (int i = 0; i < 32; ++i) {
-                      const int left = lanes[i].n - taken[i];
-                      int take = 0;
-                      if (left > 0) {
-                        take = tracked[i] ? track_take(u[i] - front, 1.f / advance(lanes[i]), left, budget - it, unroll)
-                                          : std::min(unroll, left);
-                      }
-                      for (int k = 0; k < unroll; ++k) slot[i][k] = k < take ? taken[i] + k : -1;
-                      taken[i] += take;
-                    }
-                  } else {
-                    // march_synced's slot k of iteration it holds the lane's sample unroll·it + k − wait while in
-                    // [0, n); plain lines (wait 0) likewise, which merges march()'s remainder loop into the last
-                    // iteration at unroll > 1.
-                    for (int i = 0; i < 32; ++i) {
-                      for (int k = 0; k < unroll; ++k) {
-                        const int j = unroll * it + k - wait[i];
-                        slot[i][k] = j >= 0 && j < lanes[i].n ? j : -1;
-                      }
-                    }
-                  }
-                  for (int k = 0; k < unroll; ++k) {
-                    std::vector<std::pair<const Lane*, int>> active;
-                    bool on[32] = {};
-                    for (int i = 0; i < 32; ++i) {
-                      if (slot[i][k] >= 0) {
-                        active.push_back({&lanes[i], lanes[i].k0 + slot[i][k]});
-                        on[i] = true;
-                      }
-                    }
-                    if (!active.empty()) t.add(active, on, origin_tex, step);
-                  }
-                }
+                if (longest > 0) replay_warp(lanes, longest, {sync, track, unroll}, rc, centre, origin_tex, step, t);
               }
             }
           }
