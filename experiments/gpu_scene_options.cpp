@@ -36,7 +36,8 @@ void add_gpu_scene_options(po::options_description& options) {
       ("kernel-shape", po::value<std::string>()->default_value(gpu::to_string(gpu::kKernelShapes[0])),
        "pixels per thread block, WxH, with -morton for interleaved thread order (brickyard_gpu_speed lists them)")
       ("ray-order", po::value<std::string>()->default_value("tiles"),
-       "rays a warp marches together: tiles (of --kernel-shape), line-A (a screen line along texture axis A), "
+       "rays a warp marches together: tiles (of --kernel-shape), tiles-sync-B (the tiles starting in step through "
+       "the planes of texture axis B), line-A (a screen line along texture axis A), "
        "line-A-sync-B (starting in step through B's planes; A, B among x, y, z), line-A-track-B (keeping in step "
        "all along), auto (line-x-sync-z or line-y-sync-z per job) or auto-track; the image is the same")
       ("backend", po::value<std::string>()->default_value("auto"), "gpu, cpu (the reference raycaster) or auto")

@@ -25,12 +25,18 @@ kernels=("sweep|sweep_kernel|0" "8x16-u4|job_kernel|11" "32x8-u1|job_kernel|115"
 # line-x-track-z, line-y-track-x, …, line-z-track-y, auto-track) and unroll (1, 2, 4) on the oblique view a warm-up
 # and a timed render, then the same fetch-only, so order q (from 0) at unroll 1 is line_kernel launch 12·q
 # (line-y-sync-z: q = 5; line-x-track-z: 11; line-y-track-z: 13).
+# With PROFILE_NAME_BASE=demangled the regex sees template arguments, e.g. the synchronised tiles of the
+# benchmark's "tiles_sync" section, whose last argument is 1 (render, unroll 1, 8x16 tiles; skip its warm-up):
+#   PROFILE_NAME_BASE=demangled PROFILE_KERNELS="ts-8x16|job_kernel<0,.1,.8,.16,.false,.1>|1"
+# (entries are split at spaces, so a . stands for each space of the name)
 [ -n "${PROFILE_KERNELS:-}" ] && read -r -a kernels <<< "$PROFILE_KERNELS"
+base=()
+[ -n "${PROFILE_NAME_BASE:-}" ] && base=(--kernel-name-base "$PROFILE_NAME_BASE")
 for b in "${bins[@]}"; do
   for entry in "${kernels[@]}"; do
     IFS='|' read -r label k skip <<< "$entry"
     name="ncu-$(basename "$b")-$label"
-    "$ncu" --clock-control none -k "regex:$k" -s "$skip" -c 1 \
+    "$ncu" --clock-control none "${base[@]}" -k "regex:$k" -s "$skip" -c 1 \
       --section SpeedOfLight --section MemoryWorkloadAnalysis --section MemoryWorkloadAnalysis_Tables \
       --section Occupancy --section WarpStateStats --section SchedulerStats --section LaunchStats \
       --csv --page raw --log-file "$top/prof/$name.log" \

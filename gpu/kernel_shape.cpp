@@ -11,17 +11,17 @@ std::string to_string(const KernelShape& s) {
 }
 
 std::string to_string(const RayOrder& o) {
-  if (o.line_axis < 0) return "tiles";
   if (o.line_axis == kAutoLine) return o.track ? "auto-track" : "auto";
   const auto axis = [](int a) { return std::string(1, static_cast<char>('x' + a)); };
-  return "line-" + axis(o.line_axis) +
+  return (o.line_axis < 0 ? std::string("tiles") : "line-" + axis(o.line_axis)) +
          (o.sync_axis >= 0 ? (o.track ? "-track-" : "-sync-") + axis(o.sync_axis) : std::string());
 }
 
 namespace {
-// Tiles, auto (tracking or not), or a line axis with no sync axis or another one (tracking or not).
+// Tiles with or without a sync axis (not tracking), auto (tracking or not), or a line axis with no sync axis or
+// another one (tracking or not).
 bool valid(const RayOrder& o) {
-  if (o.line_axis == -1) return o.sync_axis == -1 && !o.track;
+  if (o.line_axis == -1) return o.sync_axis >= -1 && o.sync_axis <= 2 && !o.track;
   if (o.line_axis == kAutoLine) return o.sync_axis == -1;
   return o.line_axis >= 0 && o.line_axis <= 2 && o.sync_axis >= -1 && o.sync_axis <= 2 && o.sync_axis != o.line_axis &&
          (o.sync_axis >= 0 || !o.track);
@@ -32,8 +32,9 @@ void check_ray_order(const RayOrder& o) {
   if (!valid(o)) {
     throw std::invalid_argument("ray order (line axis " + std::to_string(o.line_axis) + ", sync axis " +
                                 std::to_string(o.sync_axis) + (o.track ? ", track" : "") +
-                                "): expected tiles (-1, -1), auto (3, -1), or a line axis 0..2 with no sync axis (-1) "
-                                "or another axis 0..2; track only with auto or a sync axis");
+                                "): expected tiles (-1) with no sync axis (-1) or any axis 0..2, auto (3, -1), or a line "
+                                "axis 0..2 with no sync axis (-1) or another axis 0..2; track only with auto or a "
+                                "line and its sync axis");
   }
 }
 
@@ -47,8 +48,8 @@ RayOrder parse_ray_order(const std::string& name) {
     }
   }
   throw std::invalid_argument(
-      "expected tiles, auto, auto-track, line-A, line-A-sync-B or line-A-track-B with axes A and B among x, y, z and "
-      "B other than A, got '" +
+      "expected tiles, tiles-sync-B, auto, auto-track, line-A, line-A-sync-B or line-A-track-B with axes A and B "
+      "among x, y, z and B other than A, got '" +
       name + "'");
 }
 

@@ -127,17 +127,6 @@ __device__ __forceinline__ void load_tf(const JobParams& p, float4* tf, int thre
   }
 }
 
-template <int M, int Unroll, int BX, int BY, bool Morton>
-__global__ void BRICKYARD_JOB_BOUNDS(BX* BY) job_kernel(JobParams p) {
-  __shared__ float4 tf[kTfEntries];
-  load_tf<M>(p, tf, BX * BY);
-  int tx, ty;
-  thread_pixel<BX, BY, Morton>(static_cast<int>(threadIdx.x), tx, ty);
-  const int x = static_cast<int>(blockIdx.x) * BX + tx;
-  const int y = static_cast<int>(blockIdx.y) * BY + ty;
-  if (x >= p.w || y >= p.h) return;
-  shade<M, Unroll>(p, tf, x, y);
-}
 
 // One iteration of a synchronised or tracking march: slot i ∈ [lo, hi) of the Unroll slots fetches lattice sample
 // k + i, all before any is composited (render) or summed (fetch-only), in slot order. Returns whether the ray stopped.
@@ -231,14 +220,11 @@ __device__ __forceinline__ void march_tracked(const JobParams& p, const float4* 
   }
 }
 
-// Sync: 0 none, 1 march_synced (lags at the start), 2 march_tracked.
+// The pixel (x, y) of a job kernel's thread, inside the footprint or not. Sync: 0 none (shade; a thread outside has
+// nothing to do), 1 march_synced (lags at the start), 2 march_tracked; these two need every lane of the warp, so a
+// thread outside the footprint marches an empty ray with the others.
 template <int M, int Unroll, int Sync>
-__global__ void BRICKYARD_JOB_BOUNDS(32 * kLineWarps) line_kernel(JobParams p) {
-  __shared__ float4 tf[kTfEntries];
-  load_tf<M>(p, tf, 32 * kLineWarps);
-  int x, y;
-  line_pixel(p.line, static_cast<int>(blockIdx.x), static_cast<int>(blockIdx.y), static_cast<int>(threadIdx.x), x, y);
-  const bool inside = x >= 0 && x < p.w && y >= 0 && y < p.h;
+__device__ __forceinline__ void shade_pixel(const JobParams& p, const float4* tf, int x, int y, bool inside) {
   if constexpr (Sync == 0) {
     if (inside) shade<M, Unroll>(p, tf, x, y);
   } else {
@@ -259,6 +245,28 @@ __global__ void BRICKYARD_JOB_BOUNDS(32 * kLineWarps) line_kernel(JobParams p) {
       p.out[y * p.w + x] = make_float4(acc.r, acc.g, acc.b, 1.f - trans);
     }
   }
+}
+
+// Tiles: the kernel shape's screen tiles, BX × BY threads a block; Sync 0 or 1 (RayOrder tiles-sync-B).
+template <int M, int Unroll, int BX, int BY, bool Morton, int Sync>
+__global__ void BRICKYARD_JOB_BOUNDS(BX* BY) job_kernel(JobParams p) {
+  __shared__ float4 tf[kTfEntries];
+  load_tf<M>(p, tf, BX * BY);
+  int tx, ty;
+  thread_pixel<BX, BY, Morton>(static_cast<int>(threadIdx.x), tx, ty);
+  const int x = static_cast<int>(blockIdx.x) * BX + tx;
+  const int y = static_cast<int>(blockIdx.y) * BY + ty;
+  shade_pixel<M, Unroll, Sync>(p, tf, x, y, x < p.w && y < p.h);
+}
+
+// Lines: 32-pixel screen lines, kLineWarps a block (RayOrder line-A, line-A-sync-B, line-A-track-B).
+template <int M, int Unroll, int Sync>
+__global__ void BRICKYARD_JOB_BOUNDS(32 * kLineWarps) line_kernel(JobParams p) {
+  __shared__ float4 tf[kTfEntries];
+  load_tf<M>(p, tf, 32 * kLineWarps);
+  int x, y;
+  line_pixel(p.line, static_cast<int>(blockIdx.x), static_cast<int>(blockIdx.y), static_cast<int>(threadIdx.x), x, y);
+  shade_pixel<M, Unroll, Sync>(p, tf, x, y, x >= 0 && x < p.w && y >= 0 && y < p.h);
 }
 
 __device__ __forceinline__ long long global_ns() {
@@ -417,12 +425,12 @@ struct Raycaster::Impl {
     return p;
   }
 
-  template <int M, int Unroll, std::size_t S>
+  template <int M, int Unroll, std::size_t S, int Sync>
   void launch_with(const JobParams& p) {
     constexpr KernelShape kS = kKernelShapes[S];
     const dim3 blocks(static_cast<unsigned>(std::max(1, (p.w + kS.block_x - 1) / kS.block_x)),
                       static_cast<unsigned>(std::max(1, (p.h + kS.block_y - 1) / kS.block_y)));
-    job_kernel<M, Unroll, kS.block_x, kS.block_y, kS.morton>
+    job_kernel<M, Unroll, kS.block_x, kS.block_y, kS.morton, Sync>
         <<<blocks, static_cast<unsigned>(kS.block_x * kS.block_y), 0, stream.get()>>>(p);
   }
 
@@ -447,7 +455,13 @@ struct Raycaster::Impl {
 
   template <int M, std::size_t S>
   void launch_shape(const JobParams& p) {
-    with_unroll([&](auto u) { launch_with<M, decltype(u)::value, S>(p); });
+    with_unroll([&](auto u) {
+      if (p.sync_axis < 0) {
+        launch_with<M, decltype(u)::value, S, 0>(p);
+      } else {
+        launch_with<M, decltype(u)::value, S, 1>(p);
+      }
+    });
   }
 
   template <int M, std::size_t... S>
@@ -471,7 +485,7 @@ struct Raycaster::Impl {
   template <int M>
   void launch(const JobParams& p) {
     if constexpr (M == kCount) {
-      launch_with<kCount, 1, 0>(p);  // counting does not depend on the shape
+      launch_with<kCount, 1, 0, 0>(p);  // counting does not depend on the shape
     } else if (order.line_axis >= 0) {
       if (p.sync_axis < 0) {
         launch_line<M, 0>(p);

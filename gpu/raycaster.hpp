@@ -36,7 +36,8 @@ std::string to_string(const KernelShape& s);
 // The compiled shape named `name` (as to_string writes it); throws std::invalid_argument listing them otherwise.
 KernelShape parse_kernel_shape(const std::string& name);
 
-// Which rays a warp marches together. By default (line_axis < 0) the kernel shape's screen tiles. With line_axis
+// Which rays a warp marches together. By default (line_axis < 0) the kernel shape's screen tiles; with a sync_axis
+// (below) as well, the tiles' lanes step through that axis's planes together ("tiles-sync-z"). With line_axis
 // 0, 1 or 2, each warp takes a 32-pixel screen line along which that texture axis (x, y, z) projects at the job's
 // centre, 8 warps a block, so that a warp's samples at one step lie along the texture's rows, columns or slices
 // rather than across them. With sync_axis 0, 1 or 2 as well, each lane of a warp waits before its first sample
@@ -54,11 +55,12 @@ struct RayOrder {
   bool track{false};
   friend bool operator==(const RayOrder&, const RayOrder&) = default;
 };
-// "tiles", "auto", "auto-track", "line-x", "line-y-sync-x", "line-y-track-z", …
+// "tiles", "tiles-sync-z", "auto", "auto-track", "line-x", "line-y-sync-x", "line-y-track-z", …
 std::string to_string(const RayOrder& o);
-// Throws std::invalid_argument unless the order is tiles (−1, −1), auto (kAutoLine, −1, with or without track), a
-// line (0…2, −1) or a line with a sync axis 0…2 other than its own (lanes spread along the line's axis, so they would
-// wait on each other), with or without track. Track needs a sync axis or auto.
+// Throws std::invalid_argument unless the order is tiles (−1) with no sync axis (−1) or any (0…2), auto (kAutoLine,
+// −1, with or without track), a line (0…2, −1) or a line with a sync axis 0…2 other than its own (lanes spread along
+// the line's axis, so they would wait on each other), with or without track. Track needs a line and its sync axis,
+// or auto.
 void check_ray_order(const RayOrder& o);
 // The order named `name` (as to_string writes it); throws std::invalid_argument saying the forms otherwise.
 RayOrder parse_ray_order(const std::string& name);

@@ -47,7 +47,7 @@ rc=0; "$by" render-frame --backend cpu --volume 64 --brick-size 32 --kernel-shap
 [ "$rc" = 2 ] && [ "$(wc -l <shape.log)" = 1 ] && grep -q "^--kernel-shape: expected one of 8x16, .*, got '7x7'$" shape.log \
   || { cat shape.log; echo "FAIL: bad --kernel-shape (rc $rc)"; exit 1; }
 rc=0; "$by" render-frame --backend cpu --volume 64 --brick-size 32 --ray-order line-w --out g.png 2>order.log || rc=$?
-[ "$rc" = 2 ] && [ "$(wc -l <order.log)" = 1 ] && grep -q "^--ray-order: expected tiles, auto, auto-track, line-A, .*line-A-track-B .*, got 'line-w'$" order.log \
+[ "$rc" = 2 ] && [ "$(wc -l <order.log)" = 1 ] && grep -q "^--ray-order: expected tiles, tiles-sync-B, auto, auto-track, line-A, .*line-A-track-B .*, got 'line-w'$" order.log \
   && [ ! -e g.png ] || { cat order.log; echo "FAIL: bad --ray-order (rc $rc)"; exit 1; }
 [ ! -e g.png ] || { echo "FAIL: a PNG was written for bad input"; exit 1; }
 echo "gpu commands on the CPU backend: ok"

@@ -329,6 +329,38 @@ int main(int argc, char** argv) {
                        100 * con.shares.front());
         }
       }
+      // Synchronised tiles (tiles-sync-z) against plain tiles in every shape, on the oblique and the diagonal view,
+      // each at its fastest of unroll 1, 2 and 4: whether warps of compact screen tiles that step through the slices
+      // together beat the lines (a line's 32 samples at one step spread over 32 voxels of a slice). gpu/device-profile.sh
+      // finds these kernels by name (their last template argument, 1, is the sync).
+      json += ",\"tiles_sync\":[";
+      first = true;
+      for (const Vec3& axis : {order_views[0], order_views[3]}) {
+        const Vec3 a = normalize(axis);
+        const Camera view = view_along(a);
+        const std::int64_t n = total(rc.count_samples(view, jobs));
+        for (const gpu::KernelShape& shape : gpu::kKernelShapes) {
+          rc.set_kernel_shape(shape);
+          int plain_unroll = 1, sync_unroll = 1;
+          rc.set_ray_order({});
+          const double plain = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &plain_unroll));
+          rc.set_ray_order({-1, 2});
+          const double synced = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &sync_unroll));
+          std::fprintf(stderr,
+                       "tiles-sync-z, rays along (%.2f,%.2f,%.2f) %-12s tiles %7.1f G/s (unroll %d), tiles-sync-z "
+                       "%7.1f G/s (unroll %d) = %5.1f%% sweep\n",
+                       a.x, a.y, a.z, gpu::to_string(shape).c_str(), plain, plain_unroll, synced, sync_unroll,
+                       100 * synced / sweep);
+          json += std::string(first ? "" : ",") + "{\"axis\":[" + std::to_string(a.x) + "," + std::to_string(a.y) +
+                  "," + std::to_string(a.z) + "],\"shape\":\"" + gpu::to_string(shape) +
+                  "\",\"tiles_gsps\":" + std::to_string(plain) + ",\"tiles_unroll\":" + std::to_string(plain_unroll) +
+                  ",\"tiles_sync_z_gsps\":" + std::to_string(synced) +
+                  ",\"tiles_sync_z_unroll\":" + std::to_string(sync_unroll) + "}";
+          first = false;
+        }
+      }
+      json += "]";
+      rc.set_kernel_shape(best_shape);
       rc.set_ray_order({});
       rc.set_unroll(best_unroll);
     }
@@ -388,10 +420,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "per-job overhead (empty job, median of %zu): %.2f us\n", empty.size(), launch_us);
       json += ",\"launch_overhead_us\":" + std::to_string(launch_us);
       // Every order on the bricked frame with early ray termination (what a trace times), each at its fastest unroll
-      // (tiles with the trace kernel's shape).
+      // (tiles, and tiles-sync-z last, with the trace kernel's shape).
       json += ",\"bricked_ert_orders\":[";
       first = true;
-      for (const gpu::RayOrder order : line_orders()) {
+      std::vector<gpu::RayOrder> bricked_orders = line_orders();
+      bricked_orders.push_back({-1, 2});
+      for (const gpu::RayOrder order : bricked_orders) {
         rc.set_ray_order(order);
         int unroll = 1;
         const double e = fastest_ms(rc, cam, jobs, o.repeats, {1, 2, 4, 8}, &unroll);

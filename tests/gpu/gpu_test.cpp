@@ -153,7 +153,7 @@ TEST(Gpu, EveryKernelShapeAndUnrollRendersTheSamePixelsBitForBit) {
 
 TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
   REQUIRE_GPU();
-  // Lines and plane-synchronised or plane-tracking lines change which rays a warp marches together and when a lane
+  // Synchronised tiles, lines and plane-synchronised or plane-tracking lines change which rays a warp marches together and when a lane
   // takes a sample, never a ray's samples or their order: the pixels must equal the tiles' bit for bit, rays stopped
   // early included, and so must the fetch-only kernels' sums (the speed benchmark's reference).
   // Bricks of 16 (short rays, many partial warps) and the whole volume as one brick (long rays).
@@ -168,6 +168,23 @@ TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
       stopping_settings(rc, cam, jobs);
       const std::vector<SubImage> want = rc.render_jobs(cam, jobs);
       const std::vector<SubImage> want_fetch = rc.render_jobs(cam, jobs, KernelMode::fetch_only);
+      // Synchronised tiles in the default shape and in shapes whose warps are a row of 32 pixels and a Morton
+      // square; the lines in their own layout.
+      for (const KernelShape shape : {kKernelShapes[0], KernelShape{32, 8, false}, KernelShape{8, 8, true}}) {
+        rc.set_kernel_shape(shape);
+        for (int sync = 0; sync < 3; ++sync) {
+          for (const int unroll : {1, 4, 8}) {
+            const RayOrder order{-1, sync};
+            rc.set_ray_order(order);
+            rc.set_unroll(unroll);
+            const std::string what = to_string(order) + " " + to_string(shape) + " unroll " + std::to_string(unroll) +
+                                     " brick " + std::to_string(brick);
+            expect_same_pixels(rc.render_jobs(cam, jobs), want, what);
+            expect_same_pixels(rc.render_jobs(cam, jobs, KernelMode::fetch_only), want_fetch, what + " fetch-only");
+          }
+        }
+      }
+      rc.set_kernel_shape(kKernelShapes[0]);
       for (int line = 0; line <= kAutoLine; ++line) {
         for (int sync = -1; sync < (line == kAutoLine ? 0 : 3); ++sync) {
           for (const bool track : {false, true}) {
@@ -191,7 +208,7 @@ TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
 TEST(Gpu, ABadRayOrderIsRefusedByTheRaycaster) {
   REQUIRE_GPU();
   Raycaster rc(BrickGrid(kVolume, 16), volume());
-  EXPECT_THROW(rc.set_ray_order({-1, 0}), std::invalid_argument);  // check_ray_order's cases: kernel_shape_test
+  EXPECT_THROW(rc.set_ray_order({-1, 0, true}), std::invalid_argument);  // check_ray_order's cases: kernel_shape_test
   EXPECT_NO_THROW(rc.set_ray_order({kAutoLine, -1}));
 }
 

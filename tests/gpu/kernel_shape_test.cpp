@@ -97,6 +97,8 @@ TEST(ThreadPixel, MortonOrderGivesEveryWarpASquareOrTwoWhereTheBlockAllows) {
 
 TEST(RayOrder, IsNamedForItsAxes) {
   EXPECT_EQ(to_string(RayOrder{}), "tiles");
+  EXPECT_EQ(to_string(RayOrder{-1, 2}), "tiles-sync-z");
+  EXPECT_EQ(parse_ray_order("tiles-sync-x"), (RayOrder{-1, 0}));
   EXPECT_EQ(to_string(RayOrder{1, -1}), "line-y");
   EXPECT_EQ(to_string(RayOrder{2, 0}), "line-z-sync-x");
   EXPECT_EQ(to_string(RayOrder{0, 2, true}), "line-x-track-z");
@@ -109,19 +111,21 @@ TEST(RayOrder, IsNamedForItsAxes) {
   for (int line = -1; line < 3; ++line) {
     for (int sync = -1; sync < 3; ++sync) {
       for (const bool track : {false, true}) {
-        if (line < 0 ? sync >= 0 || track : sync == line || (track && sync < 0)) continue;
+        if (line < 0 ? track : sync == line || (track && sync < 0)) continue;
         const RayOrder o{line, sync, track};
         EXPECT_EQ(parse_ray_order(to_string(o)), o) << to_string(o);
         ++named;
       }
     }
   }
-  EXPECT_EQ(named, 1 + 3 * (1 + 2 + 2));  // tiles; per line axis: alone, 2 syncs, 2 tracks
+  EXPECT_EQ(named, 1 + 3 + 3 * (1 + 2 + 2));  // tiles, 3 tiles syncs; per line axis: alone, 2 syncs, 2 tracks
   EXPECT_THROW(parse_ray_order("line-w"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order("line-x-sync-x"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order("line-x-track-x"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order("line-x-track"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order("tiles-track"), std::invalid_argument);
+  EXPECT_THROW(parse_ray_order("tiles-track-z"), std::invalid_argument);
+  EXPECT_THROW(parse_ray_order("tiles-sync-w"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order("line-x-sync-"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order("Tiles"), std::invalid_argument);
   EXPECT_THROW(parse_ray_order(""), std::invalid_argument);
@@ -129,6 +133,10 @@ TEST(RayOrder, IsNamedForItsAxes) {
 
 TEST(RayOrder, OnlyTilesAutoAndLinesWithAnotherSyncAxisAreAccepted) {
   EXPECT_NO_THROW(check_ray_order({}));
+  for (int sync = 0; sync < 3; ++sync) {
+    EXPECT_NO_THROW(check_ray_order({-1, sync})) << sync;               // tiles may sync on any axis
+    EXPECT_THROW(check_ray_order({-1, sync, true}), std::invalid_argument) << sync;  // but do not track
+  }
   EXPECT_NO_THROW(check_ray_order({kAutoLine, -1}));
   for (int line = 0; line < 3; ++line) {
     for (int sync = -1; sync < 3; ++sync) {
@@ -150,7 +158,6 @@ TEST(RayOrder, OnlyTilesAutoAndLinesWithAnotherSyncAxisAreAccepted) {
   }
   EXPECT_NO_THROW(check_ray_order({kAutoLine, -1, true}));
   EXPECT_THROW(check_ray_order({-1, -1, true}), std::invalid_argument);  // tiles do not track
-  EXPECT_THROW(check_ray_order({-1, 0}), std::invalid_argument);         // a sync axis needs lines
   EXPECT_THROW(check_ray_order({kAutoLine, 2}), std::invalid_argument);  // auto chooses its own
   EXPECT_THROW(check_ray_order({4, -1}), std::invalid_argument);
   EXPECT_THROW(check_ray_order({-2, -1}), std::invalid_argument);
