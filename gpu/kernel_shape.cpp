@@ -30,11 +30,12 @@ bool valid(const RayOrder& o) {
 
 void check_ray_order(const RayOrder& o) {
   if (!valid(o)) {
-    throw std::invalid_argument("ray order (line axis " + std::to_string(o.line_axis) + ", sync axis " +
-                                std::to_string(o.sync_axis) + (o.track ? ", track" : "") +
-                                "): expected tiles (-1) with no sync axis (-1) or any axis 0..2, auto (3, -1), or a line "
-                                "axis 0..2 with no sync axis (-1) or another axis 0..2; track only with auto or a "
-                                "line and its sync axis");
+    throw std::invalid_argument(
+        "ray order (line axis " + std::to_string(o.line_axis) + ", sync axis " + std::to_string(o.sync_axis) +
+        (o.track ? ", track" : "") +
+        "): expected tiles (-1) with no sync axis (-1) or any axis 0..2, auto (3, -1), or a line "
+        "axis 0..2 with no sync axis (-1) or another axis 0..2; track only with auto or a "
+        "line and its sync axis");
   }
 }
 

@@ -127,7 +127,6 @@ __device__ __forceinline__ void load_tf(const JobParams& p, float4* tf, int thre
   }
 }
 
-
 // One iteration of a synchronised or tracking march: slot i ∈ [lo, hi) of the Unroll slots fetches lattice sample
 // k + i, all before any is composited (render) or summed (fetch-only), in slot order. Returns whether the ray stopped.
 template <int M, int Unroll>

@@ -331,8 +331,8 @@ int main(int argc, char** argv) {
       }
       // Synchronised tiles (tiles-sync-z) against plain tiles in every shape, on the oblique and the diagonal view,
       // each at its fastest of unroll 1, 2 and 4: whether warps of compact screen tiles that step through the slices
-      // together beat the lines (a line's 32 samples at one step spread over 32 voxels of a slice). gpu/device-profile.sh
-      // finds these kernels by name (their last template argument, 1, is the sync).
+      // together beat the lines (a line's 32 samples at one step spread over 32 voxels of a slice).
+      // gpu/device-profile.sh finds these kernels by name (their last template argument, 1, is the sync).
       json += ",\"tiles_sync\":[";
       first = true;
       for (const Vec3& axis : {order_views[0], order_views[3]}) {

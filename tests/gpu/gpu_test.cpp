@@ -153,10 +153,10 @@ TEST(Gpu, EveryKernelShapeAndUnrollRendersTheSamePixelsBitForBit) {
 
 TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
   REQUIRE_GPU();
-  // Synchronised tiles, lines and plane-synchronised or plane-tracking lines change which rays a warp marches together and when a lane
-  // takes a sample, never a ray's samples or their order: the pixels must equal the tiles' bit for bit, rays stopped
-  // early included, and so must the fetch-only kernels' sums (the speed benchmark's reference).
-  // Bricks of 16 (short rays, many partial warps) and the whole volume as one brick (long rays).
+  // Synchronised tiles, lines and plane-synchronised or plane-tracking lines change which rays a warp marches together
+  // and when a lane takes a sample, never a ray's samples or their order: the pixels must equal the tiles' bit for bit,
+  // rays stopped early included, and so must the fetch-only kernels' sums (the speed benchmark's reference). Bricks of
+  // 16 (short rays, many partial warps) and the whole volume as one brick (long rays).
   for (const int brick : {16, 64}) {
     const BrickGrid grid(kVolume, brick);
     Raycaster rc(grid, volume());

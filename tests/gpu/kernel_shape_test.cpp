@@ -134,7 +134,7 @@ TEST(RayOrder, IsNamedForItsAxes) {
 TEST(RayOrder, OnlyTilesAutoAndLinesWithAnotherSyncAxisAreAccepted) {
   EXPECT_NO_THROW(check_ray_order({}));
   for (int sync = 0; sync < 3; ++sync) {
-    EXPECT_NO_THROW(check_ray_order({-1, sync})) << sync;               // tiles may sync on any axis
+    EXPECT_NO_THROW(check_ray_order({-1, sync})) << sync;                            // tiles may sync on any axis
     EXPECT_THROW(check_ray_order({-1, sync, true}), std::invalid_argument) << sync;  // but do not track
   }
   EXPECT_NO_THROW(check_ray_order({kAutoLine, -1}));
