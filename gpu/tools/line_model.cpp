@@ -2,8 +2,9 @@
 // For the speed benchmark's views of one whole-volume job (brickyard_gpu_speed), it replays every line order's warps
 // with the kernels' own layout (gpu/thread_order.hpp), ray setup (gpu/ray_math.hpp) and start or tracking rule,
 // one texture instruction at a time, and reports per instruction how many lanes and quads of lanes are busy and how
-// many distinct slices (z) and rows (y, z) of voxels its trilinear footprints touch. It says nothing about time: it
-// is the account of why an order may need fewer texture wavefronts. It follows the kernels' schedules lane for lane in
+// many distinct slices (z) and rows (y, z) of voxels its trilinear footprints touch. It says nothing about time, and
+// its counts describe the warps rather than predict the texture unit: on an H200 (README, Speed) plane tracking
+// halved the slices per instruction but removed under 1% of the texture wavefronts. It follows the kernels' schedules lane for lane in
 // exact arithmetic terms; the GPU may fuse a multiply-add that the CPU does not, so a decision right at a threshold
 // can differ, and at unroll > 1 plain lines' last partial group is merged rather than run by march()'s remainder loop.
 //   brickyard_line_model [--volume N] [--image W] [--unroll U] [--sample S]
