@@ -81,6 +81,9 @@ void for_each_kernel(gpu::Raycaster& rc, F&& f) {
   }
 }
 
+// The synchronised tiles the benchmark compares with the plain ones.
+constexpr gpu::RayOrder kTilesSyncZ{-1, 2};
+
 // Tiles (the kernel shape set on the raycaster) and every line order: a line axis with no sync axis or another one,
 // auto, then the tracking orders and auto-track (last, so that gpu/device-profile.sh's launch numbers of the others
 // stay).
@@ -344,7 +347,7 @@ int main(int argc, char** argv) {
           int plain_unroll = 1, sync_unroll = 1;
           rc.set_ray_order({});
           const double plain = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &plain_unroll));
-          rc.set_ray_order({-1, 2});
+          rc.set_ray_order(kTilesSyncZ);
           const double synced = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &sync_unroll));
           std::fprintf(stderr,
                        "tiles-sync-z, rays along (%.2f,%.2f,%.2f) %-12s tiles %7.1f G/s (unroll %d), tiles-sync-z "
@@ -424,7 +427,7 @@ int main(int argc, char** argv) {
       json += ",\"bricked_ert_orders\":[";
       first = true;
       std::vector<gpu::RayOrder> bricked_orders = line_orders();
-      bricked_orders.push_back({-1, 2});
+      bricked_orders.push_back(kTilesSyncZ);
       for (const gpu::RayOrder order : bricked_orders) {
         rc.set_ray_order(order);
         int unroll = 1;

@@ -168,36 +168,29 @@ TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
       stopping_settings(rc, cam, jobs);
       const std::vector<SubImage> want = rc.render_jobs(cam, jobs);
       const std::vector<SubImage> want_fetch = rc.render_jobs(cam, jobs, KernelMode::fetch_only);
+      // `order` at every unroll, in the shape set on rc (`shape` names it, or is empty), against the tiles.
+      const auto expect_order_matches = [&](const RayOrder& order, const std::string& shape) {
+        rc.set_ray_order(order);
+        for (const int unroll : {1, 4, 8}) {
+          rc.set_unroll(unroll);
+          const std::string what =
+              to_string(order) + shape + " unroll " + std::to_string(unroll) + " brick " + std::to_string(brick);
+          expect_same_pixels(rc.render_jobs(cam, jobs), want, what);
+          expect_same_pixels(rc.render_jobs(cam, jobs, KernelMode::fetch_only), want_fetch, what + " fetch-only");
+        }
+      };
       // Synchronised tiles in the default shape and in shapes whose warps are a row of 32 pixels and a Morton
       // square; the lines in their own layout.
       for (const KernelShape shape : {kKernelShapes[0], KernelShape{32, 8, false}, KernelShape{8, 8, true}}) {
         rc.set_kernel_shape(shape);
-        for (int sync = 0; sync < 3; ++sync) {
-          for (const int unroll : {1, 4, 8}) {
-            const RayOrder order{-1, sync};
-            rc.set_ray_order(order);
-            rc.set_unroll(unroll);
-            const std::string what = to_string(order) + " " + to_string(shape) + " unroll " + std::to_string(unroll) +
-                                     " brick " + std::to_string(brick);
-            expect_same_pixels(rc.render_jobs(cam, jobs), want, what);
-            expect_same_pixels(rc.render_jobs(cam, jobs, KernelMode::fetch_only), want_fetch, what + " fetch-only");
-          }
-        }
+        for (int sync = 0; sync < 3; ++sync) expect_order_matches({-1, sync}, " " + to_string(shape));
       }
       rc.set_kernel_shape(kKernelShapes[0]);
       for (int line = 0; line <= kAutoLine; ++line) {
         for (int sync = -1; sync < (line == kAutoLine ? 0 : 3); ++sync) {
           for (const bool track : {false, true}) {
             if (sync == line || (track && sync < 0 && line != kAutoLine)) continue;
-            for (const int unroll : {1, 4, 8}) {
-              const RayOrder order{line, sync, track};
-              rc.set_ray_order(order);
-              rc.set_unroll(unroll);
-              const std::string what =
-                  to_string(order) + " unroll " + std::to_string(unroll) + " brick " + std::to_string(brick);
-              expect_same_pixels(rc.render_jobs(cam, jobs), want, what);
-              expect_same_pixels(rc.render_jobs(cam, jobs, KernelMode::fetch_only), want_fetch, what + " fetch-only");
-            }
+            expect_order_matches({line, sync, track}, "");
           }
         }
       }
