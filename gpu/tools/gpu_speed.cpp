@@ -26,6 +26,7 @@ struct Options {
   std::int64_t brick_size{352};
   int image{1024};
   int repeats{7};
+  bool quick{false};  // the sweep and the headline view's leading orders only (comparing two builds)
 };
 
 Options parse(int argc, char** argv) {
@@ -44,8 +45,12 @@ Options parse(int argc, char** argv) {
       o.image = std::stoi(value());
     } else if (a == "--repeats") {
       o.repeats = std::stoi(value());
+    } else if (a == "--quick") {
+      o.quick = true;
     } else if (a == "--help") {
-      std::cerr << "usage: brickyard_gpu_speed [--volume N] [--brick-size S] [--image N] [--repeats R]\n";
+      std::cerr << "usage: brickyard_gpu_speed [--volume N] [--brick-size S] [--image N] [--repeats R] [--quick]\n"
+                   "  --quick  only the sweeps and, on the oblique whole-volume view, tiles 32x8, line-y-sync-z, auto\n"
+                   "           and tiles-sync-z (8x16, 32x8) at unroll 1, 2 and 4, rendering and fetch-only\n";
       std::exit(0);
     } else {
       throw std::invalid_argument("unknown option " + a);
@@ -180,8 +185,37 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "samples of the view                  %7.3f G\n", static_cast<double>(samples) * 1e-9);
       std::fprintf(stderr, "%-12s %6s %12s %12s %9s %9s\n", "shape", "unroll", "fetch G/s", "raycast G/s", "% fetch",
                    "% sweep");
-      json +=
-          "],\"samples\":" + std::to_string(samples) + ",\"sweep_gsps\":" + std::to_string(sweep) + ",\"variants\":[";
+      json += "],\"samples\":" + std::to_string(samples) + ",\"sweep_gsps\":" + std::to_string(sweep);
+      if (o.quick) {
+        // The orders that lead on the oblique view, to compare two builds in a short run.
+        struct Entry {
+          gpu::KernelShape shape;
+          gpu::RayOrder order;
+        };
+        const gpu::KernelShape s8x16 = gpu::parse_kernel_shape("8x16"), s32x8 = gpu::parse_kernel_shape("32x8");
+        json += ",\"quick\":[";
+        bool first = true;
+        for (const Entry& e : {Entry{s32x8, {}}, Entry{s8x16, {1, 2}}, Entry{s8x16, {gpu::kAutoLine, -1}},
+                               Entry{s8x16, kTilesSyncZ}, Entry{s32x8, kTilesSyncZ}}) {
+          rc.set_kernel_shape(e.shape);
+          rc.set_ray_order(e.order);
+          for (const int unroll : {1, 2, 4}) {
+            rc.set_unroll(unroll);
+            const double r = gsps(samples, median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::render));
+            const double f = gsps(samples, median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::fetch_only));
+            std::fprintf(stderr, "quick, %-8s %-14s unroll %d raycast %7.1f G/s (%5.1f%% sweep) fetch %7.1f G/s\n",
+                         gpu::to_string(e.shape).c_str(), gpu::to_string(e.order).c_str(), unroll, r, 100 * r / sweep,
+                         f);
+            json += std::string(first ? "" : ",") + "{\"shape\":\"" + gpu::to_string(e.shape) + "\",\"order\":\"" +
+                    gpu::to_string(e.order) + "\",\"unroll\":" + std::to_string(unroll) +
+                    ",\"render_gsps\":" + std::to_string(r) + ",\"fetch_gsps\":" + std::to_string(f) + "}";
+            first = false;
+          }
+        }
+        std::cout << json << "]}\n";
+        return 0;
+      }
+      json += ",\"variants\":[";
       bool first = true;
       for_each_kernel(rc, [&](const gpu::KernelShape& shape, int unroll) {
         const double fetch_ms = median_sum_ms(rc, cam, jobs, o.repeats, gpu::KernelMode::fetch_only);
