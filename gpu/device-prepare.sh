@@ -12,7 +12,7 @@ cmake -S . -B "$build" -DBRICKYARD_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 > /dev/
 cmake --build "$build" -j2 --target brickyard_gpu_tests brickyard_gpu_speed brickyard_experiments > /dev/null
 rm -rf "$dest"
 mkdir -p "$dest/.prebuilt"
-tar --exclude='./build*' --exclude=./.git --exclude='./.gpuwt*' --exclude='*.bytrace*' -cf - . | tar -xf - -C "$dest"
+tar --exclude='./build*' --exclude=./.git --exclude='./.gpuwt*' --exclude=./.wt --exclude='*.bytrace*' -cf - . | tar -xf - -C "$dest"
 static=(-static-libstdc++ -static-libgcc -L/usr/local/cuda/targets/x86_64-linux/lib -lcudart_static -lrt -lpthread -ldl)
 b="$PWD/$build"
 c++ -O3 "$b"/tests/CMakeFiles/brickyard_gpu_tests.dir/gpu/*.o "$b/gpu/libbrickyard_gpu.a" \

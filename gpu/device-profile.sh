@@ -29,7 +29,10 @@ kernels=("sweep|sweep_kernel|0" "8x16-u4|job_kernel|11" "32x8-u1|job_kernel|115"
 # benchmark's "tiles_sync" section, whose last argument is 1 (render, unroll 1, 8x16 tiles; skip its warm-up):
 #   PROFILE_NAME_BASE=demangled PROFILE_KERNELS="ts-8x16|job_kernel<0,.1,.8,.16,.false,.1>|1"
 # (entries are split at spaces, so a . stands for each space of the name)
+# PROFILE_ARGS: more arguments for the benchmark, e.g. --quick (its launches: the sweeps, a counting launch, then
+# per order and unroll a warm-up and a timed render, then the same fetch-only; find those kernels by name).
 [ -n "${PROFILE_KERNELS:-}" ] && read -r -a kernels <<< "$PROFILE_KERNELS"
+read -r -a extra_args <<< "${PROFILE_ARGS:-}"
 base=()
 [ -n "${PROFILE_NAME_BASE:-}" ] && base=(--kernel-name-base "$PROFILE_NAME_BASE")
 for b in "${bins[@]}"; do
@@ -40,7 +43,7 @@ for b in "${bins[@]}"; do
       --section SpeedOfLight --section MemoryWorkloadAnalysis --section MemoryWorkloadAnalysis_Tables \
       --section Occupancy --section WarpStateStats --section SchedulerStats --section LaunchStats \
       --csv --page raw --log-file "$top/prof/$name.log" \
-      "$b" --repeats 1 > "$top/prof/$name.out" 2> "$top/prof/$name.err" \
+      "$b" --repeats 1 "${extra_args[@]}" > "$top/prof/$name.out" 2> "$top/prof/$name.err" \
       || { echo "ncu failed on $label:"; tail -5 "$top/prof/$name.err"; }
     grep -a '^"' "$top/prof/$name.log" > "$top/prof/$name.csv" 2>/dev/null
   done

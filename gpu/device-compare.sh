@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Runs on the GPU machine: compares two builds of the raycaster in one call. Each folder holds the static binaries
+# brickyard_gpu_tests and brickyard_gpu_speed (gzipped or not) that gpu/device-prepare.sh puts in DEST/.prebuilt.
+# Both test suites run first (a build whose tests fail is not timed), then the speed benchmarks in --quick mode,
+# alternating A, B, A, B, so that a drift of the card's clocks shows as a difference between the two runs of one
+# build. Prints each build's test summary and a table of render G samples/s per order and unroll on the oblique
+# view; logs and JSON go to $OUT. Usage:
+#   bash gpu/device-compare.sh A_DIR B_DIR [ROUNDS]
+# e.g. after `bash gpu/device-prepare.sh /work/main/.gpuwt build-cuda` in each of two checkouts, copy the two
+# .prebuilt folders into one carried folder as a/ and b/.
+set -uo pipefail
+a="$1" b="$2" rounds="${3:-2}"
+top="${OUT:-/tmp/brickyard-out}"
+mkdir -p "$top"
+for d in "$a" "$b"; do
+  for f in "$d"/*.gz; do [ -e "$f" ] && gunzip -f "$f"; done
+  chmod +x "$d"/brickyard_gpu_* 2>/dev/null
+done
+nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
+date -u +%FT%TZ
+for d in "$a" "$b"; do
+  n=$(basename "$d")
+  timeout 240 "$d/brickyard_gpu_tests" > "$top/tests-$n.txt" 2>&1
+  echo "$n: gpu tests rc=$? $(grep -aE '^\[  (PASSED|FAILED) ' "$top/tests-$n.txt" | tr '\n' ' ')"
+  grep -aE "^\[  FAILED  \] [A-Z]" "$top/tests-$n.txt" | head -5
+done
+for r in $(seq 1 "$rounds"); do
+  for d in "$a" "$b"; do
+    n=$(basename "$d")
+    timeout 120 "$d/brickyard_gpu_speed" --quick > "$top/quick-$n-$r.json" 2> "$top/quick-$n-$r.txt"
+    echo "$n round $r: rc=$? $(grep -a 'reference' "$top/quick-$n-$r.txt")"
+  done
+done
+python3 - "$top" "$a" "$b" "$rounds" <<'PY'
+import json, os, sys
+top, a, b, rounds = sys.argv[1], os.path.basename(sys.argv[2]), os.path.basename(sys.argv[3]), int(sys.argv[4])
+runs = {}
+for n in (a, b):
+    for r in range(1, rounds + 1):
+        try:
+            runs[(n, r)] = json.load(open(f"{top}/quick-{n}-{r}.json"))
+        except (OSError, ValueError):
+            pass
+if not runs:
+    sys.exit("no quick run finished")
+cols = sorted(runs)
+print("render G samples/s, oblique view (fetch-only in parentheses); sweep:",
+      "  ".join(f"{n}/{r} {runs[(n, r)]['sweep_gsps']:.1f}" for n, r in cols))
+print(f"{'shape':8} {'order':14} {'unroll':>6} " + " ".join(f"{n + '/' + str(r):>16}" for n, r in cols))
+for i, row in enumerate(runs[cols[0]]["quick"]):
+    cells = []
+    for c in cols:
+        q = runs[c]["quick"][i]
+        cells.append(f"{q['render_gsps']:7.1f} ({q['fetch_gsps']:5.1f})")
+    print(f"{row['shape']:8} {row['order']:14} {row['unroll']:>6} " + " ".join(f"{x:>16}" for x in cells))
+PY
