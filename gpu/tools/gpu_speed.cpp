@@ -29,22 +29,39 @@ struct Options {
   bool quick{false};  // the sweep and the headline view's leading orders only (comparing two builds)
 };
 
+// Bad arguments: one line naming the option, exit 2.
+struct UsageError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + ": expected a value");
-      return argv[++i];
+    // A positive integer, the whole argument.
+    const auto count = [&](long long max) -> long long {
+      if (i + 1 >= argc) throw UsageError(a + ": expected a value");
+      const std::string v = argv[++i];
+      std::size_t used = 0;
+      long long n = 0;
+      try {
+        n = std::stoll(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || n < 1 || n > max) {
+        throw UsageError(a + " " + v + ": expected an integer from 1 to " + std::to_string(max));
+      }
+      return n;
     };
     if (a == "--volume") {
-      o.volume = std::stoll(value());
+      o.volume = count(4096);
     } else if (a == "--brick-size") {
-      o.brick_size = std::stoll(value());
+      o.brick_size = count(4096);
     } else if (a == "--image") {
-      o.image = std::stoi(value());
+      o.image = static_cast<int>(count(16384));
     } else if (a == "--repeats") {
-      o.repeats = std::stoi(value());
+      o.repeats = static_cast<int>(count(1000));
     } else if (a == "--quick") {
       o.quick = true;
     } else if (a == "--help") {
@@ -53,7 +70,7 @@ Options parse(int argc, char** argv) {
                    "           and tiles-sync-z (8x16, 32x8) at unroll 1, 2 and 4, rendering and fetch-only\n";
       std::exit(0);
     } else {
-      throw std::invalid_argument("unknown option " + a);
+      throw UsageError("unknown option " + a + " (see --help)");
     }
   }
   return o;
@@ -133,8 +150,14 @@ std::int64_t total(const std::vector<std::int64_t>& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  Options o;
   try {
-    const Options o = parse(argc, argv);
+    o = parse(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << "brickyard_gpu_speed: " << e.what() << "\n";
+    return 2;
+  }
+  try {
     const gpu::DeviceInfo dev = gpu::query_device();
     if (!dev.available) throw std::runtime_error("no CUDA device: " + dev.why_unavailable);
     const Extent3 vol{o.volume, o.volume, o.volume};
