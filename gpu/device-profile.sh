@@ -35,16 +35,24 @@ kernels=("sweep|sweep_kernel|0" "8x16-u4|job_kernel|11" "32x8-u1|job_kernel|115"
 read -r -a extra_args <<< "${PROFILE_ARGS:-}"
 base=()
 [ -n "${PROFILE_NAME_BASE:-}" ] && base=(--kernel-name-base "$PROFILE_NAME_BASE")
+# Lanes at work (the python below prints them); should a driver's ncu not know these metrics, the kernel is profiled
+# again without them.
+lanes=(--metrics smsp__inst_executed.sum,smsp__thread_inst_executed.sum,smsp__thread_inst_executed_pred_on.sum)
 for b in "${bins[@]}"; do
   for entry in "${kernels[@]}"; do
     IFS='|' read -r label k skip <<< "$entry"
-    name="ncu-$(basename "$b")-$label"
-    "$ncu" --clock-control none "${base[@]}" -k "regex:$k" -s "$skip" -c 1 \
-      --section SpeedOfLight --section MemoryWorkloadAnalysis --section MemoryWorkloadAnalysis_Tables \
-      --section Occupancy --section WarpStateStats --section SchedulerStats --section LaunchStats \
-      --csv --page raw --log-file "$top/prof/$name.log" \
-      "$b" --repeats 1 "${extra_args[@]}" > "$top/prof/$name.out" 2> "$top/prof/$name.err" \
-      || { echo "ncu failed on $label:"; tail -5 "$top/prof/$name.err"; }
+    # The folder too, so that two builds' binaries of one name keep their own files.
+    name="ncu-$(basename "$(dirname "$b")")_$(basename "$b")-$label"
+    for try in 1 2; do
+      more=()
+      [ $try = 1 ] && more=("${lanes[@]}")
+      "$ncu" --clock-control none "${base[@]}" -k "regex:$k" -s "$skip" -c 1 \
+        --section SpeedOfLight --section MemoryWorkloadAnalysis --section MemoryWorkloadAnalysis_Tables \
+        --section Occupancy --section WarpStateStats --section SchedulerStats --section LaunchStats "${more[@]}" \
+        --csv --page raw --log-file "$top/prof/$name.log" \
+        "$b" --repeats 1 "${extra_args[@]}" > "$top/prof/$name.out" 2> "$top/prof/$name.err" && break
+      echo "ncu failed on $label (try $try):"; tail -5 "$top/prof/$name.err"
+    done
     grep -a '^"' "$top/prof/$name.log" > "$top/prof/$name.csv" 2>/dev/null
   done
 done
@@ -77,6 +85,12 @@ for f in sorted(glob.glob(os.path.join(sys.argv[1], "ncu-*.csv"))):
         print(f"  per texture instruction: {num('l1tex__t_output_wavefronts_pipe_tex_mem_texture.sum') / inst:.2f} "
               f"wavefronts, {num('l1tex__t_sectors_pipe_tex_mem_texture.sum') / inst:.1f} sectors, "
               f"{num('l1tex__t_sectors_pipe_tex_mem_texture_lookup_miss.sum') / inst:.2f} missed")
+    # Lanes at work: threads per warp instruction, active and not predicated off (32 at most). Idle lanes (rays
+    # already done, or waiting for their plane) make each texture instruction do less for the same wavefronts.
+    warp_inst = num("smsp__inst_executed.sum")
+    if warp_inst > 0:
+        print(f"  threads per instruction: {num('smsp__thread_inst_executed.sum') / warp_inst:.2f} active, "
+              f"{num('smsp__thread_inst_executed_pred_on.sum') / warp_inst:.2f} not predicated off")
     # The texture pipe's traffic: requests, sectors and wavefronts (how many passes the texture stage needs).
     for n in sorted(m):
         if ("pipe_tex" in n or n.startswith("l1tex__f_") or "texin" in n) and n.endswith(".sum"):
