@@ -4,9 +4,10 @@
 // one texture instruction at a time, and reports per instruction how many lanes and quads of lanes are busy and how
 // many distinct slices (z) and rows (y, z) of voxels its trilinear footprints touch. It says nothing about time, and
 // its counts describe the warps rather than predict the texture unit: on an H200 (README, Speed) plane tracking
-// halved the slices per instruction but removed under 1% of the texture wavefronts. It follows the kernels' schedules lane for lane in
-// exact arithmetic terms; the GPU may fuse a multiply-add that the CPU does not, so a decision right at a threshold
-// can differ, and at unroll > 1 plain lines' last partial group is merged rather than run by march()'s remainder loop.
+// halved the slices per instruction but removed under 1% of the texture wavefronts. It follows the kernels' schedules
+// lane for lane in exact arithmetic terms; the GPU may fuse a multiply-add that the CPU does not, so a decision right
+// at a threshold can differ, and at unroll > 1 plain lines' last partial group is merged rather than run by march()'s
+// remainder loop.
 //   brickyard_line_model [--volume N] [--image W] [--unroll U] [--sample S]
 // --sample S replays every S-th block along and 4·S-th across (1: all, slow at 1024).
 #include <algorithm>
@@ -152,6 +153,22 @@ void replay_warp(const Lane (&lanes)[32], int longest, const Rule& r, const RayC
   }
 }
 
+// The ray of footprint pixel (x, y) and its lattice range in the box [lo, hi] (the kernels' job_ray); returns its
+// sample count.
+int setup_lane(Lane& l, const RayCamera<float>& rc, const ScreenRect& rect, int x, int y, V3f lo, V3f hi, float step) {
+  l.d = pixel_ray_dir(rc, rect.x0 + x, rect.y0 + y);
+  float t_in, t_out;
+  int k1 = 0;
+  if (ray_box(rc.eye, l.d, lo, hi, t_in, t_out)) lattice_range(t_in, t_out, 1.f / step, l.k0, k1);
+  l.n = std::max(0, k1 - l.k0);
+  return l.n;
+}
+
+void print(const char* view, const std::string& order, const Tally& t) {
+  std::printf("%-9s %-17s %6.3f %6.3f %8.2f %8.1f\n", view, order.c_str(), t.lanes / t.instructions,
+              t.quads / t.instructions, t.slices / t.instructions, t.rows / t.instructions);
+}
+
 int arg(int argc, char** argv, const char* name, int fallback) {
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::string(argv[i]) == name) {
@@ -198,7 +215,7 @@ int main(int argc, char** argv) {
                         {"along z", Vec3{0, 0, 1}},
                         {"along x", Vec3{1, 0, 0}},
                         {"diagonal", normalize(Vec3{1, 1, 1})}};
-  std::printf("%-9s %-15s %6s %6s %8s %8s\n", "view", "order", "lanes", "quads", "slices", "rows");
+  std::printf("%-9s %-17s %6s %6s %8s %8s\n", "view", "order", "lanes", "quads", "slices", "rows");
   for (const View& v : views) {
     const Camera cam = make_camera({Vec3{c, c, c} - v.rays * (2.0 * volume), Vec3{c, c, c}}, 30.0, image, image);
     const RayCamera<float> rc = to_ray_camera<float>(cam);
@@ -225,23 +242,40 @@ int main(int argc, char** argv) {
                   int x, y;
                   line_pixel(layout, bx, by, 32 * warp + i, x, y);
                   if (x < 0 || x >= w || y < 0 || y >= h) continue;
-                  Lane& l = lanes[i];
-                  l.d = pixel_ray_dir(rc, rect.x0 + x, rect.y0 + y);
-                  float t_in, t_out;
-                  int k1 = 0;
-                  if (ray_box(rc.eye, l.d, lo, hi, t_in, t_out)) lattice_range(t_in, t_out, 1.f / step, l.k0, k1);
-                  l.n = std::max(0, k1 - l.k0);
-                  longest = std::max(longest, l.n);
+                  longest = std::max(longest, setup_lane(lanes[i], rc, rect, x, y, lo, hi, step));
                 }
                 if (longest > 0) replay_warp(lanes, longest, {sync, track, unroll}, rc, centre, origin_tex, step, t);
               }
             }
           }
-          const RayOrder order{line, sync, track};
-          std::printf("%-9s %-15s %6.3f %6.3f %8.2f %8.1f\n", v.name, to_string(order).c_str(),
-                      t.lanes / t.instructions, t.quads / t.instructions, t.slices / t.instructions,
-                      t.rows / t.instructions);
+          print(v.name, to_string(RayOrder{line, sync, track}), t);
         }
+      }
+    }
+    // Tiles, plain and synchronised on z (RayOrder tiles-sync-z), in the row-major shapes 8x16 and 32x8: warps of
+    // 32 consecutive threads of a BX × BY block, thread t at (t mod BX, t div BX) (thread_pixel), every sample-th
+    // block each way.
+    for (const int bx_size : {8, 32}) {
+      const int by_size = bx_size == 8 ? 16 : 8;
+      for (const int sync : {-1, 2}) {
+        Tally t;
+        for (int by = 0; by * by_size < h; by += sample) {
+          for (int bx = 0; bx * bx_size < w; bx += sample) {
+            for (int warp = 0; warp < bx_size * by_size / 32; ++warp) {
+              Lane lanes[32];
+              int longest = 0;
+              for (int i = 0; i < 32; ++i) {
+                const int th = 32 * warp + i;
+                const int x = bx * bx_size + th % bx_size, y = by * by_size + th / bx_size;
+                if (x >= w || y >= h) continue;
+                longest = std::max(longest, setup_lane(lanes[i], rc, rect, x, y, lo, hi, step));
+              }
+              if (longest > 0) replay_warp(lanes, longest, {sync, false, unroll}, rc, centre, origin_tex, step, t);
+            }
+          }
+        }
+        const std::string shape = std::to_string(bx_size) + "x" + std::to_string(by_size);
+        print(v.name, (sync < 0 ? "tiles " : "tiles-sync-z ") + shape, t);
       }
     }
   }
