@@ -1,13 +1,13 @@
 // brickyard_line_model: a CPU model of which samples the line-order kernels' warps fetch together (README, Speed).
-// For the speed benchmark's views of one whole-volume job (brickyard_gpu_speed), it replays every line order's warps
-// with the kernels' own layout (gpu/thread_order.hpp), ray setup (gpu/ray_math.hpp) and start or tracking rule,
-// one texture instruction at a time, and reports per instruction how many lanes and quads of lanes are busy and how
-// many distinct slices (z) and rows (y, z) of voxels its trilinear footprints touch. It says nothing about time, and
-// its counts describe the warps rather than predict the texture unit: on an H200 (README, Speed) plane tracking
-// halved the slices per instruction but removed under 1% of the texture wavefronts. It follows the kernels' schedules
-// lane for lane in exact arithmetic terms; the GPU may fuse a multiply-add that the CPU does not, so a decision right
-// at a threshold can differ, and at unroll > 1 plain lines' last partial group is merged rather than run by march()'s
-// remainder loop.
+// For the speed benchmark's views of one whole-volume job (brickyard_gpu_speed), it replays every line order's warps,
+// and those of the 8x16 and 32x8 tiles, plain and tiles-sync-z, with the kernels' own layout (gpu/thread_order.hpp),
+// ray setup (gpu/ray_math.hpp) and start or tracking rule, one texture instruction at a time, and reports per
+// instruction how many lanes and quads of lanes are busy and how many distinct slices (z) and rows (y, z) of voxels its
+// trilinear footprints touch. It says nothing about time, and its counts describe the warps rather than predict the
+// texture unit: on an H200 (README, Speed) plane tracking halved the slices per instruction but removed under 1% of the
+// texture wavefronts. It follows the kernels' schedules lane for lane in exact arithmetic terms; the GPU may fuse a
+// multiply-add that the CPU does not, so a decision right at a threshold can differ, and at unroll > 1 plain lines'
+// last partial group is merged rather than run by march()'s remainder loop.
 //   brickyard_line_model [--volume N] [--image W] [--unroll U] [--sample S]
 // --sample S replays every S-th block along and 4·S-th across (1: all, slow at 1024).
 #include <algorithm>
@@ -254,12 +254,12 @@ int main(int argc, char** argv) {
     }
     // Tiles, plain and synchronised on z (RayOrder tiles-sync-z), in the row-major shapes 8x16 and 32x8: warps of
     // 32 consecutive threads of a BX × BY block, thread t at (t mod BX, t div BX) (thread_pixel), every sample-th
-    // block each way.
+    // block along x and 4·sample-th along y (as for the lines).
     for (const int bx_size : {8, 32}) {
       const int by_size = bx_size == 8 ? 16 : 8;
       for (const int sync : {-1, 2}) {
         Tally t;
-        for (int by = 0; by * by_size < h; by += sample) {
+        for (int by = 0; by * by_size < h; by += 4 * sample) {
           for (int bx = 0; bx * bx_size < w; bx += sample) {
             for (int warp = 0; warp < bx_size * by_size / 32; ++warp) {
               Lane lanes[32];
