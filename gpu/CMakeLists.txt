@@ -17,6 +17,9 @@ if(BRICKYARD_CUDA)
   if(BRICKYARD_FORCE_OCCUPANCY)
     target_compile_definitions(brickyard_gpu PRIVATE BRICKYARD_FORCE_OCCUPANCY=1)
   endif()
+  if(BRICKYARD_TF_PAIRS)
+    target_compile_definitions(brickyard_gpu PRIVATE BRICKYARD_TF_PAIRS=1)
+  endif()
 
   # The GPU speed benchmark (plain executable: the GPU machine may lack Google Benchmark).
   add_executable(brickyard_gpu_speed ${CMAKE_CURRENT_SOURCE_DIR}/tools/gpu_speed.cpp)

@@ -134,19 +134,42 @@ BRICKYARD_HD void lattice_range(R t_enter, R t_exit, R inv_step, int& k_begin, i
 // values [0, 1], linearly interpolated. Evaluated from shared memory on the GPU, never through the texture unit.
 inline constexpr int kTfEntries = 256;
 
-template <class R, class Entry>
-BRICKYARD_HD Rgba<R> tf_lookup(const Entry* table, R value) {
+// The interval of a value: x = value·(kTfEntries − 1) clamped to the table, i the entry below it (at most the
+// second-to-last), f = x − i the weight of entry i + 1.
+template <class R>
+BRICKYARD_HD void tf_interval(R value, int& i, R& f) {
   R x = value * R(kTfEntries - 1);
   x = x < R(0) ? R(0) : (x > R(kTfEntries - 1) ? R(kTfEntries - 1) : x);
-  int i = static_cast<int>(x);
+  i = static_cast<int>(x);
   i = i > kTfEntries - 2 ? kTfEntries - 2 : i;
-  const R f = x - static_cast<R>(i);
+  f = x - static_cast<R>(i);
+}
+
+template <class R, class Entry>
+BRICKYARD_HD Rgba<R> tf_lookup(const Entry* table, R value) {
+  int i;
+  R f;
+  tf_interval(value, i, f);
   const Entry a = table[i];
   const Entry b = table[i + 1];
   return {static_cast<R>(a.x) + f * (static_cast<R>(b.x) - static_cast<R>(a.x)),
           static_cast<R>(a.y) + f * (static_cast<R>(b.y) - static_cast<R>(a.y)),
           static_cast<R>(a.z) + f * (static_cast<R>(b.z) - static_cast<R>(a.z)),
           static_cast<R>(a.w) + f * (static_cast<R>(b.w) - static_cast<R>(a.w))};
+}
+
+// The same interpolation from kTfEntries pairs, entry i then entry i + 1 − entry i (tf_pairs builds them): a
+// multiply and an add per channel, where tf_lookup also subtracts. With R the entries' own type the result is the same
+// bit for bit, since the differences are the same subtractions, made once in advance (a CPU test checks it).
+template <class R, class Entry>
+BRICKYARD_HD Rgba<R> tf_lookup_pairs(const Entry* pairs, R value) {
+  int i;
+  R f;
+  tf_interval(value, i, f);
+  const Entry a = pairs[2 * i];
+  const Entry d = pairs[2 * i + 1];
+  return {static_cast<R>(a.x) + f * static_cast<R>(d.x), static_cast<R>(a.y) + f * static_cast<R>(d.y),
+          static_cast<R>(a.z) + f * static_cast<R>(d.z), static_cast<R>(a.w) + f * static_cast<R>(d.w)};
 }
 
 // Front-to-back accumulation of one premultiplied sample: colour += T·c, T *= 1 − α, with T the transmittance so far.

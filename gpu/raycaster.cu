@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -37,6 +38,17 @@ struct JobParams {
   float sync_sign;  // tracking: march_sign, the way the job's rays head along sync_axis
 };
 
+// BRICKYARD_TF_PAIRS (a CMake option, off by default; an experiment not yet timed on a GPU): the kernels read the
+// transfer function as pairs, entry and difference to the next (tf_lookup_pairs), which saves a subtraction per
+// channel and sample and gives the same pixels bit for bit, at twice the shared memory (8 KB a block).
+#if defined(BRICKYARD_TF_PAIRS)
+constexpr int kTfShared = 2 * kTfEntries;
+__device__ __forceinline__ Rgba<float> tf_sample(const float4* tf, float v) { return tf_lookup_pairs<float>(tf, v); }
+#else
+constexpr int kTfShared = kTfEntries;
+__device__ __forceinline__ Rgba<float> tf_sample(const float4* tf, float v) { return tf_lookup<float>(tf, v); }
+#endif
+
 __device__ __forceinline__ float fetch(const JobParams& p, V3f d, int k) {
   const float t = static_cast<float>(k) * p.step;
   const V3f q = p.origin_tex + d * t;
@@ -56,14 +68,14 @@ __device__ __forceinline__ void march(const JobParams& p, const float4* tf, V3f 
 #pragma unroll
     for (int i = 0; i < Unroll; ++i) {
       if (!stop) {
-        composite_sample(acc, trans, tf_lookup<float>(tf, v[i]));
+        composite_sample(acc, trans, tf_sample(tf, v[i]));
         stop = trans <= p.t_stop;
       }
     }
     if (stop) return;
   }
   for (; k < k1; ++k) {
-    composite_sample(acc, trans, tf_lookup<float>(tf, fetch(p, d, k)));
+    composite_sample(acc, trans, tf_sample(tf, fetch(p, d, k)));
     if (trans <= p.t_stop) return;
   }
 }
@@ -122,7 +134,7 @@ __device__ __forceinline__ void shade(const JobParams& p, const float4* tf, int 
 template <int M>
 __device__ __forceinline__ void load_tf(const JobParams& p, float4* tf, int threads) {
   if constexpr (M == kRender) {
-    for (int i = static_cast<int>(threadIdx.x); i < kTfEntries; i += threads) tf[i] = p.tf[i];
+    for (int i = static_cast<int>(threadIdx.x); i < kTfShared; i += threads) tf[i] = p.tf[i];
     __syncthreads();
   }
 }
@@ -144,7 +156,7 @@ __device__ __forceinline__ bool march_slots(const JobParams& p, const float4* tf
     if (i >= lo && i < hi) {
       if constexpr (M == kRender) {
         if (!stop) {
-          composite_sample(acc, trans, tf_lookup<float>(tf, v[i]));
+          composite_sample(acc, trans, tf_sample(tf, v[i]));
           stop = trans <= p.t_stop;
         }
       } else {
@@ -249,7 +261,7 @@ __device__ __forceinline__ void shade_pixel(const JobParams& p, const float4* tf
 // Tiles: the kernel shape's screen tiles, BX × BY threads a block; Sync 0 or 1 (RayOrder tiles-sync-B).
 template <int M, int Unroll, int BX, int BY, bool Morton, int Sync>
 __global__ void BRICKYARD_JOB_BOUNDS(BX* BY) job_kernel(JobParams p) {
-  __shared__ float4 tf[kTfEntries];
+  __shared__ float4 tf[kTfShared];
   load_tf<M>(p, tf, BX * BY);
   int tx, ty;
   thread_pixel<BX, BY, Morton>(static_cast<int>(threadIdx.x), tx, ty);
@@ -261,7 +273,7 @@ __global__ void BRICKYARD_JOB_BOUNDS(BX* BY) job_kernel(JobParams p) {
 // Lines: 32-pixel screen lines, kLineWarps a block (RayOrder line-A, line-A-sync-B, line-A-track-B).
 template <int M, int Unroll, int Sync>
 __global__ void BRICKYARD_JOB_BOUNDS(32 * kLineWarps) line_kernel(JobParams p) {
-  __shared__ float4 tf[kTfEntries];
+  __shared__ float4 tf[kTfShared];
   load_tf<M>(p, tf, 32 * kLineWarps);
   int x, y;
   line_pixel(p.line, static_cast<int>(blockIdx.x), static_cast<int>(blockIdx.y), static_cast<int>(threadIdx.x), x, y);
@@ -374,11 +386,16 @@ struct Raycaster::Impl {
 
   void upload_settings(const RenderSettings& s) {
     static_assert(sizeof(TfEntry) == sizeof(float4));
-    tf.reserve(kTfEntries);
+#if defined(BRICKYARD_TF_PAIRS)
+    const std::array<TfEntry, kTfShared> table = tf_pairs(s.tf);
+#else
+    const std::array<TfEntry, kTfShared>& table = s.tf.table;
+#endif
+    tf.reserve(table.size());
     // On our stream and waited for: the kernels run on a non-blocking stream, which the legacy default stream of a
     // plain cudaMemcpy would not order against.
-    BRICKYARD_CUDA(cudaMemcpyAsync(tf.get(), s.tf.table.data(), sizeof(float4) * kTfEntries, cudaMemcpyHostToDevice,
-                                   stream.get()));
+    BRICKYARD_CUDA(
+        cudaMemcpyAsync(tf.get(), table.data(), sizeof(float4) * table.size(), cudaMemcpyHostToDevice, stream.get()));
     BRICKYARD_CUDA(cudaStreamSynchronize(stream.get()));
     settings = s;
   }

@@ -89,4 +89,17 @@ double lipschitz_constant(const TransferFunction& tf) {
   return m * (kTfEntries - 1);
 }
 
+std::array<TfEntry, 2 * kTfEntries> tf_pairs(const TransferFunction& tf) {
+  std::array<TfEntry, 2 * kTfEntries> pairs{};
+  for (int i = 0; i < kTfEntries; ++i) {
+    const TfEntry& a = tf.table[i];
+    pairs[2 * i] = a;
+    if (i + 1 < kTfEntries) {
+      const TfEntry& b = tf.table[i + 1];
+      pairs[2 * i + 1] = TfEntry{b.x - a.x, b.y - a.y, b.z - a.z, b.w - a.w};
+    }
+  }
+  return pairs;
+}
+
 }  // namespace brickyard::gpu

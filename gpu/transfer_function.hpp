@@ -28,5 +28,7 @@ TransferFunction make_transfer_function(std::string_view name, double step);
 std::string describe(const TransferFunction& tf);
 // The largest slope of the tabulated function over values [0, 1] in any channel: |Δentry| · (kTfEntries − 1).
 double lipschitz_constant(const TransferFunction& tf);
+// The table as tf_lookup_pairs reads it: per entry i the entry, then entry i + 1 − entry i (zero after the last).
+std::array<TfEntry, 2 * kTfEntries> tf_pairs(const TransferFunction& tf);
 
 }  // namespace brickyard::gpu

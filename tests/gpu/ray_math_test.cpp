@@ -157,6 +157,29 @@ TEST(TransferFunctionLookup, InterpolatesBetweenEntriesAndClampsOutsideZeroToOne
   EXPECT_DOUBLE_EQ(tf_lookup<double>(tf.table.data(), 2.0).a, tf.table[255].w);
 }
 
+TEST(TransferFunctionLookup, ThePairsTableTheKernelsReadGivesTheSameResultBitForBit) {
+  Rng rng(7);
+  for (const char* name : {"ct", "ml", "ramp"}) {
+    const TransferFunction tf = make_transfer_function(name, 0.5);
+    const auto pairs = tf_pairs(tf);
+    for (int i = 0; i < kTfEntries; ++i) {
+      EXPECT_EQ(pairs[2 * i].w, tf.table[i].w);
+      EXPECT_EQ(pairs[2 * i + 1].w, i + 1 < kTfEntries ? tf.table[i + 1].w - tf.table[i].w : 0.f);
+    }
+    // Every 16-bit level, each entry's own value, the ends, values outside [0, 1] and random ones.
+    std::vector<float> values{0.f, 1.f, -0.25f, 1.25f, 0.999999f};
+    for (int v = 0; v <= 65535; ++v) values.push_back(static_cast<float>(v) / 65535.f);
+    for (int i = 0; i < kTfEntries; ++i) values.push_back(static_cast<float>(i) / (kTfEntries - 1));
+    for (int n = 0; n < 10000; ++n) values.push_back(static_cast<float>(rng.uniform(-0.1, 1.1)));
+    int differing = 0;
+    for (const float v : values) {
+      const Rgba<float> a = tf_lookup<float>(tf.table.data(), v), b = tf_lookup_pairs<float>(pairs.data(), v);
+      differing += a.r != b.r || a.g != b.g || a.b != b.b || a.a != b.a;
+    }
+    EXPECT_EQ(differing, 0) << name << ": " << values.size() << " values";
+  }
+}
+
 TEST(TransferFunction, CorrectsOpacityForTheStep) {
   const TransferFunction one = make_transfer_function("ramp", 1.0);
   const TransferFunction half = make_transfer_function("ramp", 0.5);
