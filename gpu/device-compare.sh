@@ -6,8 +6,8 @@
 # build. Prints each build's test summary and a table of render G samples/s per order and unroll on the oblique
 # view; logs and JSON go to $OUT. Usage:
 #   bash gpu/device-compare.sh A_DIR B_DIR [ROUNDS]
-# e.g. after `bash gpu/device-prepare.sh /work/main/.gpuwt build-cuda` in each of two checkouts, copy the two
-# .prebuilt folders into one carried folder as a/ and b/.
+# with the folders made here by gpu/pack-compare.sh (e.g. main=build-cuda pairs=build-cuda-pairs=-DBRICKYARD_TF_PAIRS=ON)
+# and carried as .gpucall.
 set -uo pipefail
 a="$1" b="$2" rounds="${3:-2}"
 top="${OUT:-/tmp/brickyard-out}"
