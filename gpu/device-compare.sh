@@ -18,14 +18,18 @@ for d in "$a" "$b"; do
 done
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 date -u +%FT%TZ
+timed=()
 for d in "$a" "$b"; do
   n=$(basename "$d")
   timeout 240 "$d/brickyard_gpu_tests" > "$top/tests-$n.txt" 2>&1
-  echo "$n: gpu tests rc=$? $(grep -aE '^\[  (PASSED|FAILED) ' "$top/tests-$n.txt" | tr '\n' ' ')"
+  rc=$?
+  echo "$n: gpu tests rc=$rc $(grep -aE '^\[  (PASSED|FAILED) ' "$top/tests-$n.txt" | tr '\n' ' ')"
   grep -aE "^\[  FAILED  \] [A-Z]" "$top/tests-$n.txt" | head -5
+  if [ "$rc" = 0 ]; then timed+=("$d"); else echo "$n: not timed (its GPU tests failed)"; fi
 done
+[ ${#timed[@]} -gt 0 ] || exit 1
 for r in $(seq 1 "$rounds"); do
-  for d in "$a" "$b"; do
+  for d in "${timed[@]}"; do
     n=$(basename "$d")
     timeout 120 "$d/brickyard_gpu_speed" --quick > "$top/quick-$n-$r.json" 2> "$top/quick-$n-$r.txt"
     echo "$n round $r: rc=$? $(grep -a 'reference' "$top/quick-$n-$r.txt")"
@@ -35,7 +39,7 @@ python3 - "$top" "$a" "$b" "$rounds" <<'PY'
 import json, os, sys
 top, a, b, rounds = sys.argv[1], os.path.basename(sys.argv[2]), os.path.basename(sys.argv[3]), int(sys.argv[4])
 runs = {}
-for n in (a, b):
+for n in (a, b):  # a build not timed has no file
     for r in range(1, rounds + 1):
         try:
             runs[(n, r)] = json.load(open(f"{top}/quick-{n}-{r}.json"))
