@@ -4,7 +4,7 @@
 # Both test suites run first (a build whose tests fail is not timed), then the speed benchmarks in --quick mode,
 # alternating A, B, A, B, so that a drift of the card's clocks shows as a difference between the two runs of one
 # build. Prints each build's test summary and a table of render G samples/s per order and unroll on the oblique
-# view; logs and JSON go to $OUT. Usage:
+# view; logs and JSON go to $OUT (PYTHON: the python3 to print it with). Usage:
 #   bash gpu/device-compare.sh A_DIR B_DIR [ROUNDS]
 # with the folders made here by gpu/pack-compare.sh (e.g. main=build-cuda pairs=build-cuda-pairs=-DBRICKYARD_TF_PAIRS=ON)
 # and carried as .gpucall.
@@ -35,7 +35,7 @@ for r in $(seq 1 "$rounds"); do
     echo "$n round $r: rc=$? $(grep -a 'reference' "$top/quick-$n-$r.txt")"
   done
 done
-python3 - "$top" "$a" "$b" "$rounds" <<'PY'
+"${PYTHON:-python3}" - "$top" "$a" "$b" "$rounds" <<'PY'
 import json, os, sys
 top, a, b, rounds = sys.argv[1], os.path.basename(sys.argv[2]), os.path.basename(sys.argv[3]), int(sys.argv[4])
 runs = {}

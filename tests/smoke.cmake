@@ -216,5 +216,11 @@ set_tests_properties(plot.fig8 PROPERTIES LABELS plot SKIP_RETURN_CODE 77 TIMEOU
 # The GPU half's commands (trace, calibrate, render-frame, and a trace replayed by run) on the CPU reference backend.
 add_test(NAME smoke.gpu_commands_cpu COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/gpu_commands_smoke.sh $<TARGET_FILE:brickyard>)
 set_tests_properties(smoke.gpu_commands_cpu PROPERTIES LABELS smoke TIMEOUT 120)
+# gpu/device-compare.sh (the GPU machine's two-build comparison) with stand-in binaries.
+if(BRICKYARD_PYTHON3)
+  add_test(NAME smoke.device_compare
+           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/device_compare_smoke.sh ${PROJECT_SOURCE_DIR} ${BRICKYARD_PYTHON3})
+  set_tests_properties(smoke.device_compare PROPERTIES LABELS smoke TIMEOUT 60)
+endif()
 add_test(NAME smoke.line_model COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/line_model_smoke.sh $<TARGET_FILE:brickyard_line_model>)
 set_tests_properties(smoke.line_model PROPERTIES LABELS smoke TIMEOUT 120)

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# gpu/device-compare.sh, which runs on the GPU machine, with stand-ins for the two builds' binaries: a build whose GPU
+# tests pass is timed in every round and its --quick rows make the table; a build whose tests fail is not timed.
+# Usage: device_compare_smoke.sh SOURCE_DIR PYTHON3
+set -euo pipefail
+src="$1"
+export PYTHON="$2"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+stub() {  # folder, test exit code, render G samples/s of the one quick row
+  mkdir -p "$tmp/$1"
+  printf '#!/bin/sh\necho "[  PASSED  ] 1 test."\nexit %s\n' "$2" > "$tmp/$1/brickyard_gpu_tests"
+  printf '#!/bin/sh\necho "reference (fastest sweep) 382.0 G samples/s" >&2\n[ "$1" = --quick ] || exit 3\n' \
+    > "$tmp/$1/brickyard_gpu_speed"
+  printf 'echo '"'"'{"sweep_gsps":382.0,"quick":[{"shape":"8x16","order":"line-y-sync-z","unroll":1,"render_gsps":%s,"fetch_gsps":327.0}]}'"'"'\n' \
+    "$3" >> "$tmp/$1/brickyard_gpu_speed"
+  chmod +x "$tmp/$1"/*
+  gzip "$tmp/$1/brickyard_gpu_speed"  # as gpu/pack-compare.sh packs them
+}
+stub good 0 319.5
+stub bad 1 111.1
+out="$(OUT="$tmp/out" bash "$src/gpu/device-compare.sh" "$tmp/good" "$tmp/bad" 2 2>/dev/null)" || true
+fail() { echo "$out"; echo "FAIL: $1"; exit 1; }
+grep -q "bad: not timed" <<<"$out" || fail "the failing build was timed"
+[ "$(grep -c '^good round' <<<"$out")" = 2 ] || fail "expected 2 rounds of the passing build"
+grep -q "bad round" <<<"$out" && fail "the failing build ran a round"
+row="$(grep '^8x16 *line-y-sync-z' <<<"$out")" || fail "no table row"
+[ "$(grep -o '319.5 (327.0)' <<<"$row" | wc -l)" = 2 ] || fail "expected the row's rate in 2 columns: $row"
+grep -q 111.1 <<<"$out" && fail "the failing build's rate reached the table"
+echo "device-compare smoke: ok"
