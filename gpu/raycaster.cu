@@ -41,12 +41,15 @@ struct JobParams {
 // BRICKYARD_TF_PAIRS (a CMake option, off by default; an experiment not yet timed on a GPU): the kernels read the
 // transfer function as pairs, entry and difference to the next (tf_lookup_pairs), which saves a subtraction per
 // channel and sample and gives the same pixels bit for bit, at twice the shared memory (8 KB a block).
+// kernel_table: what the host uploads for them.
 #if defined(BRICKYARD_TF_PAIRS)
 constexpr int kTfShared = 2 * kTfEntries;
 __device__ __forceinline__ Rgba<float> tf_sample(const float4* tf, float v) { return tf_lookup_pairs<float>(tf, v); }
+std::array<TfEntry, kTfShared> kernel_table(const TransferFunction& tf) { return tf_pairs(tf); }
 #else
 constexpr int kTfShared = kTfEntries;
 __device__ __forceinline__ Rgba<float> tf_sample(const float4* tf, float v) { return tf_lookup<float>(tf, v); }
+const std::array<TfEntry, kTfShared>& kernel_table(const TransferFunction& tf) { return tf.table; }
 #endif
 
 __device__ __forceinline__ float fetch(const JobParams& p, V3f d, int k) {
@@ -386,11 +389,7 @@ struct Raycaster::Impl {
 
   void upload_settings(const RenderSettings& s) {
     static_assert(sizeof(TfEntry) == sizeof(float4));
-#if defined(BRICKYARD_TF_PAIRS)
-    const std::array<TfEntry, kTfShared> table = tf_pairs(s.tf);
-#else
-    const std::array<TfEntry, kTfShared>& table = s.tf.table;
-#endif
+    const auto& table = kernel_table(s.tf);
     tf.reserve(table.size());
     // On our stream and waited for: the kernels run on a non-blocking stream, which the legacy default stream of a
     // plain cudaMemcpy would not order against.

@@ -252,21 +252,20 @@ int main(int argc, char** argv) {
         }
       }
     }
-    // Tiles, plain and synchronised on z (RayOrder tiles-sync-z), in the row-major shapes 8x16 and 32x8: warps of
-    // 32 consecutive threads of a BX × BY block, thread t at (t mod BX, t div BX) (thread_pixel), every sample-th
-    // block along x and 4·sample-th along y (as for the lines).
-    for (const int bx_size : {8, 32}) {
-      const int by_size = bx_size == 8 ? 16 : 8;
+    // Tiles, plain and synchronised on z (RayOrder tiles-sync-z), in the row-major shapes 8x16 and 32x8, every
+    // sample-th block along x and 4·sample-th along y (as for the lines).
+    const auto tiles = [&]<int BX, int BY>() {
       for (const int sync : {-1, 2}) {
         Tally t;
-        for (int by = 0; by * by_size < h; by += 4 * sample) {
-          for (int bx = 0; bx * bx_size < w; bx += sample) {
-            for (int warp = 0; warp < bx_size * by_size / 32; ++warp) {
+        for (int by = 0; by * BY < h; by += 4 * sample) {
+          for (int bx = 0; bx * BX < w; bx += sample) {
+            for (int warp = 0; warp < BX * BY / 32; ++warp) {
               Lane lanes[32];
               int longest = 0;
               for (int i = 0; i < 32; ++i) {
-                const int th = 32 * warp + i;
-                const int x = bx * bx_size + th % bx_size, y = by * by_size + th / bx_size;
+                int tx, ty;
+                thread_pixel<BX, BY, false>(32 * warp + i, tx, ty);  // the job kernel's layout
+                const int x = bx * BX + tx, y = by * BY + ty;
                 if (x >= w || y >= h) continue;
                 longest = std::max(longest, setup_lane(lanes[i], rc, rect, x, y, lo, hi, step));
               }
@@ -274,10 +273,11 @@ int main(int argc, char** argv) {
             }
           }
         }
-        const std::string shape = std::to_string(bx_size) + "x" + std::to_string(by_size);
-        print(v.name, (sync < 0 ? "tiles " : "tiles-sync-z ") + shape, t);
+        print(v.name, (sync < 0 ? "tiles " : "tiles-sync-z ") + to_string(KernelShape{BX, BY, false}), t);
       }
-    }
+    };
+    tiles.template operator()<8, 16>();
+    tiles.template operator()<32, 8>();
   }
   return 0;
 }
