@@ -1,25 +1,36 @@
 #!/usr/bin/env bash
-# Runs on the GPU machine: compares two builds of the raycaster in one call. Each folder holds the static binaries
+# Runs on the GPU machine: compares builds of the raycaster in one call. Each folder holds the static binaries
 # brickyard_gpu_tests and brickyard_gpu_speed (gzipped or not) that gpu/device-prepare.sh puts in DEST/.prebuilt.
-# Both test suites run first (a build whose tests fail is not timed), then the speed benchmarks in --quick mode,
-# alternating A, B, A, B, so that a drift of the card's clocks shows as a difference between the two runs of one
-# build. Prints each build's test summary and a table of render G samples/s per order and unroll on the oblique
+# Every build's test suite runs first (a build whose tests fail is not timed), then the speed benchmarks in --quick
+# mode, alternating A, B, …, A, B, …, so that a drift of the card's clocks shows as a difference between the runs of
+# one build. Prints each build's test summary and a table of render G samples/s per order and unroll on the oblique
 # view; logs and JSON go to $OUT (PYTHON: the python3 to print it with). Usage:
-#   bash gpu/device-compare.sh A_DIR B_DIR [ROUNDS]
-# with the folders made here by gpu/pack-compare.sh (e.g. main=build-cuda pairs=build-cuda-pairs=-DBRICKYARD_TF_PAIRS=ON)
-# and carried as .gpucall.
+#   bash gpu/device-compare.sh DIR... [ROUNDS]
+# (ROUNDS, default 2, is a last argument that is a number), with the folders made here by gpu/pack-compare.sh (e.g.
+# main=build-cuda pairs=build-cuda-pairs=-DBRICKYARD_TF_PAIRS=ON) and carried as .gpucall.
 set -uo pipefail
-a="$1" b="$2" rounds="${3:-2}"
+dirs=("$@") rounds=2
+if [ ${#dirs[@]} -ge 2 ] && [[ "${dirs[-1]}" =~ ^[0-9]+$ ]]; then
+  rounds="${dirs[-1]}"
+  unset 'dirs[-1]'
+fi
+if [ ${#dirs[@]} -lt 1 ] || [ "$rounds" -lt 1 ]; then
+  echo "usage: bash gpu/device-compare.sh DIR... [ROUNDS ≥ 1]" >&2
+  exit 2
+fi
+for d in "${dirs[@]}"; do
+  [ -d "$d" ] || { echo "device-compare: '$d' is not a folder (make it with gpu/pack-compare.sh)" >&2; exit 2; }
+done
 top="${OUT:-/tmp/brickyard-out}"
 mkdir -p "$top"
-for d in "$a" "$b"; do
+for d in "${dirs[@]}"; do
   for f in "$d"/*.gz; do [ -e "$f" ] && gunzip -f "$f"; done
   chmod +x "$d"/brickyard_gpu_* 2>/dev/null
 done
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 date -u +%FT%TZ
 timed=()
-for d in "$a" "$b"; do
+for d in "${dirs[@]}"; do
   n=$(basename "$d")
   timeout 240 "$d/brickyard_gpu_tests" > "$top/tests-$n.txt" 2>&1
   rc=$?
@@ -35,11 +46,11 @@ for r in $(seq 1 "$rounds"); do
     echo "$n round $r: rc=$? $(grep -a 'reference' "$top/quick-$n-$r.txt")"
   done
 done
-"${PYTHON:-python3}" - "$top" "$a" "$b" "$rounds" <<'PY'
+"${PYTHON:-python3}" - "$top" "$rounds" "${dirs[@]}" <<'PY'
 import json, os, sys
-top, a, b, rounds = sys.argv[1], os.path.basename(sys.argv[2]), os.path.basename(sys.argv[3]), int(sys.argv[4])
+top, rounds, names = sys.argv[1], int(sys.argv[2]), [os.path.basename(d) for d in sys.argv[3:]]
 runs = {}
-for n in (a, b):  # a build not timed has no file
+for n in names:  # a build not timed has no file
     for r in range(1, rounds + 1):
         try:
             runs[(n, r)] = json.load(open(f"{top}/quick-{n}-{r}.json"))
@@ -47,7 +58,7 @@ for n in (a, b):  # a build not timed has no file
             pass
 if not runs:
     sys.exit("no quick run finished")
-cols = sorted(runs)
+cols = sorted(runs, key=lambda c: (c[1], names.index(c[0])))  # round by round, builds in argument order
 print("render G samples/s, oblique view (fetch-only in parentheses); sweep:",
       "  ".join(f"{n}/{r} {runs[(n, r)]['sweep_gsps']:.1f}" for n, r in cols))
 print(f"{'shape':8} {'order':14} {'unroll':>6} " + " ".join(f"{n + '/' + str(r):>16}" for n, r in cols))
@@ -57,4 +68,11 @@ for i, row in enumerate(runs[cols[0]]["quick"]):
         q = runs[c]["quick"][i]
         cells.append(f"{q['render_gsps']:7.1f} ({q['fetch_gsps']:5.1f})")
     print(f"{row['shape']:8} {row['order']:14} {row['unroll']:>6} " + " ".join(f"{x:>16}" for x in cells))
+for n in names:  # each build's fastest row over its rounds, against the sweep of the same run
+    best = max(((q["render_gsps"] / runs[c]["sweep_gsps"], q, c) for c in cols if c[0] == n for q in runs[c]["quick"]),
+               key=lambda b: b[0], default=None)
+    if best:
+        f, q, c = best
+        print(f"{n}: best {q['shape']} {q['order']}/{q['unroll']} {q['render_gsps']:.1f} G samples/s = "
+              f"{100 * f:.1f}% of round {c[1]}'s sweep")
 PY

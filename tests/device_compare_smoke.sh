@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# gpu/device-compare.sh, which runs on the GPU machine, with stand-ins for the two builds' binaries: a build whose GPU
-# tests pass is timed in every round and its --quick rows make the table; a build whose tests fail is not timed.
+# gpu/device-compare.sh, which runs on the GPU machine, with stand-ins for three builds' binaries: a build whose GPU
+# tests pass is timed in every round and its --quick rows make the table, in argument order round by round; a build
+# whose tests fail is not timed; a folder that does not exist is one line and exit 2.
 # Usage: device_compare_smoke.sh SOURCE_DIR PYTHON3
 set -euo pipefail
 src="$1"
@@ -19,12 +20,21 @@ stub() {  # folder, test exit code, render G samples/s of the one quick row
 }
 stub good 0 319.5
 stub bad 1 111.1
-out="$(OUT="$tmp/out" bash "$src/gpu/device-compare.sh" "$tmp/good" "$tmp/bad" 2 2>/dev/null)" || true
+stub fast 0 330.0
+out="$(OUT="$tmp/out" bash "$src/gpu/device-compare.sh" "$tmp/good" "$tmp/bad" "$tmp/fast" 2 2>/dev/null)" || true
 fail() { echo "$out"; echo "FAIL: $1"; exit 1; }
 grep -q "bad: not timed" <<<"$out" || fail "the failing build was timed"
 [ "$(grep -c '^good round' <<<"$out")" = 2 ] || fail "expected 2 rounds of the passing build"
+[ "$(grep -c '^fast round' <<<"$out")" = 2 ] || fail "expected 2 rounds of the third build"
 grep -q "bad round" <<<"$out" && fail "the failing build ran a round"
 row="$(grep '^8x16 *line-y-sync-z' <<<"$out")" || fail "no table row"
 [ "$(grep -o '319.5 (327.0)' <<<"$row" | wc -l)" = 2 ] || fail "expected the row's rate in 2 columns: $row"
+[[ "$row" =~ 319\.5.*330\.0.*319\.5.*330\.0 ]] || fail "expected columns good/1 fast/1 good/2 fast/2: $row"
 grep -q 111.1 <<<"$out" && fail "the failing build's rate reached the table"
+grep -q "^fast: best 8x16 line-y-sync-z/1 330.0 G samples/s = 86.4% of round 1's sweep" <<<"$out" ||
+  fail "no best line for the third build (330/382 = 86.4%)"
+rc=0
+err="$(bash "$src/gpu/device-compare.sh" "$tmp/good" "$tmp/missing" 2>&1 >/dev/null)" || rc=$?
+[ "$rc" = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] && grep -q "'$tmp/missing' is not a folder" <<<"$err" ||
+  fail "a missing folder: expected one line and exit 2, got rc=$rc: $err"
 echo "device-compare smoke: ok"
