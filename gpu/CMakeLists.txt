@@ -3,6 +3,11 @@
 file(GLOB BRICKYARD_GPU_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(brickyard_gpu STATIC ${BRICKYARD_GPU_HOST_SOURCES})
 target_link_libraries(brickyard_gpu PUBLIC brickyard_core PRIVATE brickyard_warnings)
+# BRICKYARD_FMA changes the raycaster's arithmetic on both sides (gpu/ray_math.hpp madd_r), so it is public: the CPU
+# reference, the kernels and every test that includes ray_math.hpp must agree.
+if(BRICKYARD_FMA)
+  target_compile_definitions(brickyard_gpu PUBLIC BRICKYARD_FMA=1)
+endif()
 if(BRICKYARD_CUDA)
   file(GLOB BRICKYARD_GPU_CUDA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cu)
   target_sources(brickyard_gpu PRIVATE ${BRICKYARD_GPU_CUDA_SOURCES})

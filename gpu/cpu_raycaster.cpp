@@ -52,7 +52,7 @@ SubImage render(const BrickVoxels& brick, const Camera& cam, const VoxelBox& box
         lattice_range(t_in, t_out, inv_step, k0, k1);
         for (int k = k0; k < k1; ++k) {
           const R t = static_cast<R>(k) * step;
-          const V3<R> p = origin_tex + d * t;
+          const V3<R> p = ray_point(origin_tex, d, t);
           const R v = trilinear<R>(at, p.x, p.y, p.z);
           const Rgba<R> s = tf_lookup<R>(settings.tf.table.data(), v);
           composite_sample(acc, trans, s);

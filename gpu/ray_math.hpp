@@ -8,7 +8,8 @@
 // so the samples of bricks and of their split jobs add up to the samples of the whole volume and bricks join
 // without seams. The kernels are compiled with -fmad=false, which makes their float arithmetic the same IEEE
 // operations as the CPU reference's; the one remaining difference is the texture unit's 8-bit interpolation
-// weights (see interpolation_error_bound).
+// weights (see interpolation_error_bound). The multiply-adds of a sample (its position, the transfer function's
+// interpolation, compositing) go through madd_r, which fuses them on both sides when BRICKYARD_FMA is set.
 #include <cmath>
 
 #include "gpu/hd.hpp"
@@ -90,6 +91,28 @@ BRICKYARD_HD V3<R> pixel_ray_dir(const RayCamera<R>& cam, int px, int py) {
   return {d.x * inv, d.y * inv, d.z * inv};
 }
 
+// a·b + c: under BRICKYARD_FMA (a CMake option, off by default; an experiment) one fused operation, rounded once, on
+// the GPU (fma) and in the CPU reference (std::fma) alike, so both still do the same IEEE operations; otherwise a
+// multiply and an add, as -fmad=false keeps them.
+template <class R>
+BRICKYARD_HD R madd_r(R a, R b, R c) {
+#if defined(BRICKYARD_FMA)
+#if defined(__CUDA_ARCH__)
+  return fma(a, b, c);
+#else
+  return std::fma(a, b, c);
+#endif
+#else
+  return a * b + c;
+#endif
+}
+
+// The point o + d·t, componentwise with madd_r (a sample's position).
+template <class R>
+BRICKYARD_HD V3<R> ray_point(V3<R> o, V3<R> d, R t) {
+  return {madd_r(d.x, t, o.x), madd_r(d.y, t, o.y), madd_r(d.z, t, o.z)};
+}
+
 template <class R>
 BRICKYARD_HD bool finite_r(R v) {
   return v - v == R(0);  // false for ±inf and NaN; works under -ffast-math-free builds on host and device alike
@@ -152,10 +175,10 @@ BRICKYARD_HD Rgba<R> tf_lookup(const Entry* table, R value) {
   tf_interval(value, i, f);
   const Entry a = table[i];
   const Entry b = table[i + 1];
-  return {static_cast<R>(a.x) + f * (static_cast<R>(b.x) - static_cast<R>(a.x)),
-          static_cast<R>(a.y) + f * (static_cast<R>(b.y) - static_cast<R>(a.y)),
-          static_cast<R>(a.z) + f * (static_cast<R>(b.z) - static_cast<R>(a.z)),
-          static_cast<R>(a.w) + f * (static_cast<R>(b.w) - static_cast<R>(a.w))};
+  return {madd_r(f, static_cast<R>(b.x) - static_cast<R>(a.x), static_cast<R>(a.x)),
+          madd_r(f, static_cast<R>(b.y) - static_cast<R>(a.y), static_cast<R>(a.y)),
+          madd_r(f, static_cast<R>(b.z) - static_cast<R>(a.z), static_cast<R>(a.z)),
+          madd_r(f, static_cast<R>(b.w) - static_cast<R>(a.w), static_cast<R>(a.w))};
 }
 
 // The same interpolation from kTfEntries pairs, entry i then entry i + 1 − entry i (tf_pairs builds them): a
@@ -168,17 +191,22 @@ BRICKYARD_HD Rgba<R> tf_lookup_pairs(const Entry* pairs, R value) {
   tf_interval(value, i, f);
   const Entry a = pairs[2 * i];
   const Entry d = pairs[2 * i + 1];
-  return {static_cast<R>(a.x) + f * static_cast<R>(d.x), static_cast<R>(a.y) + f * static_cast<R>(d.y),
-          static_cast<R>(a.z) + f * static_cast<R>(d.z), static_cast<R>(a.w) + f * static_cast<R>(d.w)};
+  return {madd_r(f, static_cast<R>(d.x), static_cast<R>(a.x)), madd_r(f, static_cast<R>(d.y), static_cast<R>(a.y)),
+          madd_r(f, static_cast<R>(d.z), static_cast<R>(a.z)), madd_r(f, static_cast<R>(d.w), static_cast<R>(a.w))};
 }
 
-// Front-to-back accumulation of one premultiplied sample: colour += T·c, T *= 1 − α, with T the transmittance so far.
+// Front-to-back accumulation of one premultiplied sample: colour += T·c, T *= 1 − α, with T the transmittance so far
+// (under BRICKYARD_FMA T − T·α, fused).
 template <class R>
 BRICKYARD_HD void composite_sample(Rgba<R>& acc, R& transmittance, const Rgba<R>& s) {
-  acc.r = acc.r + transmittance * s.r;
-  acc.g = acc.g + transmittance * s.g;
-  acc.b = acc.b + transmittance * s.b;
+  acc.r = madd_r(transmittance, s.r, acc.r);
+  acc.g = madd_r(transmittance, s.g, acc.g);
+  acc.b = madd_r(transmittance, s.b, acc.b);
+#if defined(BRICKYARD_FMA)
+  transmittance = madd_r(-transmittance, s.a, transmittance);
+#else
   transmittance = transmittance * (R(1) - s.a);
+#endif
 }
 
 // Sub-image compositing, front to back: the pixel `front` already holds what lies before `back`.

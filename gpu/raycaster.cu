@@ -54,7 +54,7 @@ const std::array<TfEntry, kTfShared>& kernel_table(const TransferFunction& tf) {
 
 __device__ __forceinline__ float fetch(const JobParams& p, V3f d, int k) {
   const float t = static_cast<float>(k) * p.step;
-  const V3f q = p.origin_tex + d * t;
+  const V3f q = ray_point(p.origin_tex, d, t);
   return tex3D<float>(p.tex, q.x, q.y, q.z);
 }
 

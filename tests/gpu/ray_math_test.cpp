@@ -180,6 +180,21 @@ TEST(TransferFunctionLookup, ThePairsTableTheKernelsReadGivesTheSameResultBitFor
   }
 }
 
+// a = 1 + 2^-12: a·a = 1 + 2^-11 + 2^-24 needs 25 bits, so the unfused product rounds (to even) to 1 + 2^-11 and
+// a·a − (1 + 2^-11) is 0, where the fused operation keeps the 2^-24.
+TEST(MultiplyAdd, FusesExactlyWhenBuiltWithBrickyardFmaAndOtherwiseRoundsTheProduct) {
+  const float a = 1.f + 0x1p-12f, c = -(1.f + 0x1p-11f);
+#if defined(BRICKYARD_FMA)
+  EXPECT_EQ(madd_r(a, a, c), 0x1p-24f);
+#else
+  EXPECT_EQ(madd_r(a, a, c), 0.f);
+#endif
+  const V3<float> p = ray_point(V3<float>{c, 1.f, -2.f}, V3<float>{a, 0.5f, 0.25f}, a);
+  EXPECT_EQ(p.x, madd_r(a, a, c));
+  EXPECT_EQ(p.y, 1.f + 0.5f * a);
+  EXPECT_EQ(p.z, -2.f + 0.25f * a);
+}
+
 TEST(TransferFunction, CorrectsOpacityForTheStep) {
   const TransferFunction one = make_transfer_function("ramp", 1.0);
   const TransferFunction half = make_transfer_function("ramp", 0.5);
