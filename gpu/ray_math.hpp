@@ -182,8 +182,8 @@ BRICKYARD_HD Rgba<R> tf_lookup(const Entry* table, R value) {
 }
 
 // The same interpolation from kTfEntries pairs, entry i then entry i + 1 − entry i (tf_pairs builds them): a
-// multiply and an add per channel, where tf_lookup also subtracts. With R the entries' own type the result is the same
-// bit for bit, since the differences are the same subtractions, made once in advance (a CPU test checks it).
+// multiply-add per channel (madd_r), where tf_lookup also subtracts. With R the entries' own type the result is the
+// same bit for bit, since the differences are the same subtractions, made once in advance (a CPU test checks it).
 template <class R, class Entry>
 BRICKYARD_HD Rgba<R> tf_lookup_pairs(const Entry* pairs, R value) {
   int i;
