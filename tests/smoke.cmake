@@ -216,7 +216,7 @@ set_tests_properties(plot.fig8 PROPERTIES LABELS plot SKIP_RETURN_CODE 77 TIMEOU
 # The GPU half's commands (trace, calibrate, render-frame, and a trace replayed by run) on the CPU reference backend.
 add_test(NAME smoke.gpu_commands_cpu COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/gpu_commands_smoke.sh $<TARGET_FILE:brickyard>)
 set_tests_properties(smoke.gpu_commands_cpu PROPERTIES LABELS smoke TIMEOUT 120)
-# gpu/device-compare.sh (the GPU machine's two-build comparison) with stand-in binaries.
+# gpu/device-compare.sh (the GPU machine's comparison of builds) with stand-in binaries.
 if(BRICKYARD_PYTHON3)
   add_test(NAME smoke.device_compare
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/device_compare_smoke.sh ${PROJECT_SOURCE_DIR} ${BRICKYARD_PYTHON3})

@@ -26,7 +26,7 @@ struct Options {
   std::int64_t brick_size{352};
   int image{1024};
   int repeats{7};
-  bool quick{false};  // the sweep and the headline view's leading orders only (comparing two builds)
+  bool quick{false};  // the sweep and the headline view's leading orders only (comparing builds)
 };
 
 // Bad arguments: one line naming the option, exit 2.
@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
                    "% sweep");
       json += "],\"samples\":" + std::to_string(samples) + ",\"sweep_gsps\":" + std::to_string(sweep);
       if (o.quick) {
-        // The orders that lead on the oblique view, to compare two builds in a short run.
+        // The orders that lead on the oblique view, to compare builds in a short run.
         struct Entry {
           gpu::KernelShape shape;
           gpu::RayOrder order;
