@@ -5,9 +5,10 @@
 // instruction how many lanes and quads of lanes are busy and how many distinct slices (z) and rows (y, z) of voxels its
 // trilinear footprints touch. It says nothing about time, and its counts describe the warps rather than predict the
 // texture unit: on an H200 (README, Speed) plane tracking halved the slices per instruction but removed under 1% of the
-// texture wavefronts. It follows the kernels' schedules lane for lane in exact arithmetic terms; the GPU may fuse a
-// multiply-add that the CPU does not, so a decision right at a threshold can differ, and at unroll > 1 plain lines'
-// last partial group is merged rather than run by march()'s remainder loop.
+// texture wavefronts. It follows the kernels' schedules lane for lane with their float operations in their order (the
+// kernels are built with -fmad=false, and sample positions go through ray_point, fused on both sides or on neither
+// under BRICKYARD_FMA), so its decisions are the kernels'; at unroll > 1 plain lines' last partial group is merged
+// rather than run by march()'s remainder loop.
 //   brickyard_line_model [--volume N] [--image W] [--unroll U] [--sample S]
 // --sample S replays every S-th block along and 4·S-th across (1: all, slow at 1024).
 #include <algorithm>
@@ -22,6 +23,7 @@
 
 #include "core/camera.hpp"
 #include "core/cost_model.hpp"
+#include "gpu/ray_math.hpp"
 #include "gpu/raycaster.hpp"
 #include "gpu/render.hpp"
 #include "gpu/thread_order.hpp"
@@ -47,7 +49,7 @@ struct Tally {
     std::set<std::pair<int, int>> rs;
     for (const auto& [l, k] : active) {
       // The texture coordinate is the voxel coordinate + 1 (ghost layer); the footprint's low corner is floor(c − ½).
-      const V3f c = eye + l->d * (static_cast<float>(k) * step);
+      const V3f c = ray_point(eye, l->d, static_cast<float>(k) * step);  // the kernels' fetch()
       const int y0 = static_cast<int>(std::floor(c.y - 0.5f)), z0 = static_cast<int>(std::floor(c.z - 0.5f));
       for (int dz = 0; dz < 2; ++dz) {
         zs.insert(z0 + dz);
