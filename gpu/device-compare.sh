@@ -4,8 +4,11 @@
 # Every build's test suite runs first (a build whose tests fail is not timed), then the speed benchmarks in --quick
 # mode, alternating A, B, …, A, B, …, so that a drift of the card's clocks shows as a difference between the runs of
 # one build. Prints each build's test summary and a table of render G samples/s per order and unroll on the oblique
-# view; logs and JSON go to $OUT (PYTHON: the python3 to print it with). Usage:
-#   bash gpu/device-compare.sh DIR... [ROUNDS]
+# view, with the seconds each step took; logs and JSON go to $OUT/compare-logs.tgz, one file, since a call brings
+# back at most 8 (PYTHON: the python3 to print it with). COMPARE_BUDGET_S, if set, is the seconds the whole script
+# may take: each step's own limit is cut to what is left, and a step that would get under 20 s is skipped, so the
+# table of what did run is still printed inside the call's limit. Usage:
+#   [COMPARE_BUDGET_S=S] bash gpu/device-compare.sh DIR... [ROUNDS]
 # (ROUNDS, default 2, is a last argument that is a number), with the folders made here by gpu/pack-compare.sh (e.g.
 # main=build-cuda pairs=build-cuda-pairs=-DBRICKYARD_TF_PAIRS=ON) and carried as .gpucall.
 set -uo pipefail
@@ -21,8 +24,25 @@ fi
 for d in "${dirs[@]}"; do
   [ -d "$d" ] || { echo "device-compare: '$d' is not a folder (make it with gpu/pack-compare.sh)" >&2; exit 2; }
 done
-top="${OUT:-/tmp/brickyard-out}"
+budget="${COMPARE_BUDGET_S:-}"
+if [ -n "$budget" ] && ! [[ "$budget" =~ ^[0-9]+$ ]]; then
+  echo "device-compare: COMPARE_BUDGET_S='$budget': expected whole seconds" >&2
+  exit 2
+fi
+out="${OUT:-/tmp/brickyard-out}"
+top="$out/compare-logs"
 mkdir -p "$top"
+trap 'tar -czf "$out/compare-logs.tgz" -C "$top" . && rm -rf "$top"' EXIT
+# limit STEP_LIMIT: prints the seconds a step may take (its own limit, or less where the budget ends sooner; 0: skip).
+limit() {
+  local l="$1"
+  if [ -n "$budget" ]; then
+    local left=$((budget - SECONDS))
+    ((left < l)) && l=$left
+    ((l < 20)) && l=0
+  fi
+  echo "$l"
+}
 for d in "${dirs[@]}"; do
   for f in "$d"/*.gz; do [ -e "$f" ] && gunzip -f "$f"; done
   chmod +x "$d"/brickyard_gpu_* 2>/dev/null
@@ -32,9 +52,12 @@ date -u +%FT%TZ
 timed=()
 for d in "${dirs[@]}"; do
   n=$(basename "$d")
-  timeout 240 "$d/brickyard_gpu_tests" > "$top/tests-$n.txt" 2>&1
+  l=$(limit 240)
+  if [ "$l" = 0 ]; then echo "$n: gpu tests skipped (COMPARE_BUDGET_S spent), not timed"; continue; fi
+  t0=$SECONDS
+  timeout "$l" "$d/brickyard_gpu_tests" > "$top/tests-$n.txt" 2>&1
   rc=$?
-  echo "$n: gpu tests rc=$rc $(grep -aE '^\[  (PASSED|FAILED) ' "$top/tests-$n.txt" | tr '\n' ' ')"
+  echo "$n: gpu tests rc=$rc in $((SECONDS - t0)) s $(grep -aE '^\[  (PASSED|FAILED) ' "$top/tests-$n.txt" | tr '\n' ' ')"
   grep -aE "^\[  FAILED  \] [A-Z]" "$top/tests-$n.txt" | head -5
   if [ "$rc" = 0 ]; then timed+=("$d"); else echo "$n: not timed (its GPU tests failed)"; fi
 done
@@ -42,8 +65,11 @@ done
 for r in $(seq 1 "$rounds"); do
   for d in "${timed[@]}"; do
     n=$(basename "$d")
-    timeout 120 "$d/brickyard_gpu_speed" --quick > "$top/quick-$n-$r.json" 2> "$top/quick-$n-$r.txt"
-    echo "$n round $r: rc=$? $(grep -a 'reference' "$top/quick-$n-$r.txt")"
+    l=$(limit 120)
+    if [ "$l" = 0 ]; then echo "$n round $r: skipped (COMPARE_BUDGET_S spent)"; continue; fi
+    t0=$SECONDS
+    timeout "$l" "$d/brickyard_gpu_speed" --quick > "$top/quick-$n-$r.json" 2> "$top/quick-$n-$r.txt"
+    echo "$n round $r: rc=$? in $((SECONDS - t0)) s $(grep -a 'reference' "$top/quick-$n-$r.txt")"
   done
 done
 "${PYTHON:-python3}" - "$top" "$rounds" "${dirs[@]}" <<'PY'

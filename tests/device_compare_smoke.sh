@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # gpu/device-compare.sh, which runs on the GPU machine, with stand-ins for three builds' binaries: a build whose GPU
 # tests pass is timed in every round and its --quick rows make the table, in argument order round by round; a build
-# whose tests fail is not timed; a folder that does not exist is one line and exit 2.
+# whose tests fail is not timed; the logs come back as one file; a budget too small for a step skips it; a folder that
+# does not exist, or a budget that is not whole seconds, is one line and exit 2.
 # Usage: device_compare_smoke.sh SOURCE_DIR PYTHON3
 set -euo pipefail
 src="$1"
@@ -33,8 +34,22 @@ row="$(grep '^8x16 *line-y-sync-z' <<<"$out")" || fail "no table row"
 grep -q 111.1 <<<"$out" && fail "the failing build's rate reached the table"
 grep -q "^fast: best 8x16 line-y-sync-z/1 330.0 G samples/s = 86.4% of round 1's sweep" <<<"$out" ||
   fail "no best line for the third build (330/382 = 86.4%)"
-rc=0
-err="$(bash "$src/gpu/device-compare.sh" "$tmp/good" "$tmp/missing" 2>&1 >/dev/null)" || rc=$?
-[ "$rc" = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] && grep -q "'$tmp/missing' is not a folder" <<<"$err" ||
-  fail "a missing folder: expected one line and exit 2, got rc=$rc: $err"
+[ "$(ls "$tmp/out")" = compare-logs.tgz ] || fail "expected only compare-logs.tgz in OUT, got: $(ls "$tmp/out")"
+tar -tzf "$tmp/out/compare-logs.tgz" | grep -q 'quick-fast-2.json' || fail "compare-logs.tgz lacks quick-fast-2.json"
+# A budget under 20 s leaves no step its time: nothing is tested or timed, and it says so.
+out="$(COMPARE_BUDGET_S=10 OUT="$tmp/out2" bash "$src/gpu/device-compare.sh" "$tmp/good" 2>/dev/null)" && rc=0 || rc=$?
+[ "$rc" = 1 ] && grep -q "good: gpu tests skipped (COMPARE_BUDGET_S spent), not timed" <<<"$out" ||
+  fail "a 10 s budget: expected the tests skipped and exit 1, got rc=$rc"
+for bad in "$tmp/missing" "COMPARE_BUDGET_S=ten"; do
+  rc=0
+  if [ "$bad" = "$tmp/missing" ]; then
+    err="$(bash "$src/gpu/device-compare.sh" "$tmp/good" "$tmp/missing" 2>&1 >/dev/null)" || rc=$?
+    want="'$tmp/missing' is not a folder"
+  else
+    err="$(COMPARE_BUDGET_S=ten OUT="$tmp/out3" bash "$src/gpu/device-compare.sh" "$tmp/good" 2>&1 >/dev/null)" || rc=$?
+    want="COMPARE_BUDGET_S='ten': expected whole seconds"
+  fi
+  [ "$rc" = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] && grep -qF "$want" <<<"$err" ||
+    fail "$bad: expected one line and exit 2, got rc=$rc: $err"
+done
 echo "device-compare smoke: ok"
