@@ -65,9 +65,11 @@ Options parse(int argc, char** argv) {
     } else if (a == "--quick") {
       o.quick = true;
     } else if (a == "--help") {
-      std::cerr << "usage: brickyard_gpu_speed [--volume N] [--brick-size S] [--image N] [--repeats R] [--quick]\n"
-                   "  --quick  only the sweeps and, on the oblique whole-volume view, tiles 32x8, line-y-sync-z, auto\n"
-                   "           and tiles-sync-z (8x16, 32x8) at unroll 1, 2 and 4, rendering and fetch-only\n";
+      std::cerr
+          << "usage: brickyard_gpu_speed [--volume N] [--brick-size S] [--image N] [--repeats R] [--quick]\n"
+             "  --quick  only the sweeps and, on the oblique whole-volume view, tiles 32x8, line-y-sync-z, auto\n"
+             "           and tiles-sync-z (8x16, 32x8), and 8x16-morton tiles with and without sync-z, at unroll\n"
+             "           1, 2 and 4, rendering and fetch-only\n";
       std::exit(0);
     } else {
       throw UsageError("unknown option " + a + " (see --help)");
@@ -215,11 +217,15 @@ int main(int argc, char** argv) {
           gpu::KernelShape shape;
           gpu::RayOrder order;
         };
-        const gpu::KernelShape s8x16 = gpu::parse_kernel_shape("8x16"), s32x8 = gpu::parse_kernel_shape("32x8");
+        // 8x16-morton: the same 8x4-pixel warps as 8x16, with 2x2 quads of lanes instead of 4x1 (the texture unit
+        // filters a quad of lanes per wavefront).
+        const gpu::KernelShape s8x16 = gpu::parse_kernel_shape("8x16"), s32x8 = gpu::parse_kernel_shape("32x8"),
+                               s8x16m = gpu::parse_kernel_shape("8x16-morton");
         json += ",\"quick\":[";
         bool first = true;
-        for (const Entry& e : {Entry{s32x8, {}}, Entry{s8x16, {1, 2}}, Entry{s8x16, {gpu::kAutoLine, -1}},
-                               Entry{s8x16, kTilesSyncZ}, Entry{s32x8, kTilesSyncZ}}) {
+        for (const Entry& e :
+             {Entry{s32x8, {}}, Entry{s8x16, {1, 2}}, Entry{s8x16, {gpu::kAutoLine, -1}}, Entry{s8x16, kTilesSyncZ},
+              Entry{s32x8, kTilesSyncZ}, Entry{s8x16m, {}}, Entry{s8x16m, kTilesSyncZ}}) {
           rc.set_kernel_shape(e.shape);
           rc.set_ray_order(e.order);
           for (const int unroll : {1, 2, 4}) {
