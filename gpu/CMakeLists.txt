@@ -25,6 +25,9 @@ if(BRICKYARD_CUDA)
   if(BRICKYARD_TF_PAIRS)
     target_compile_definitions(brickyard_gpu PRIVATE BRICKYARD_TF_PAIRS=1)
   endif()
+  if(BRICKYARD_SYNC_LANE_EXIT)
+    target_compile_definitions(brickyard_gpu PRIVATE BRICKYARD_SYNC_LANE_EXIT=1)
+  endif()
 
   # The GPU speed benchmark (plain executable: the GPU machine may lack Google Benchmark).
   add_executable(brickyard_gpu_speed ${CMAKE_CURRENT_SOURCE_DIR}/tools/gpu_speed.cpp)

@@ -175,6 +175,10 @@ __device__ __forceinline__ bool march_slots(const JobParams& p, const float4* tf
 // that plane over the step's advance along the axis, so that the warp's samples at one step lie near one plane.
 // Lanes take their own samples k0 … k0 + n − 1 in order, exactly as march() does, and the warp leaves the loop
 // when every lane is done (so no lane may return early: __shfl_xor_sync and __all_sync need the whole warp).
+// BRICKYARD_SYNC_LANE_EXIT (a CMake option, off by default; an experiment not yet timed on a GPU): no vote; each
+// lane leaves the loop when it is done, which saves the done flag's bookkeeping and the vote every iteration (at
+// unroll 1, 74 PTX instructions a sample become 60 in the render kernel and 35 become 22 fetch-only; bash
+// gpu/ptx-loop.sh counts them). Same samples in the same order, so the same pixels bit for bit.
 template <int M, int Unroll>
 __device__ __forceinline__ void march_synced(const JobParams& p, const float4* tf, V3f d, int k0, int n,
                                              Rgba<float>& acc, float& trans, float& sum) {
@@ -186,6 +190,14 @@ __device__ __forceinline__ void march_synced(const JobParams& p, const float4* t
   for (int o = 16; o > 0; o >>= 1) umin = fminf(umin, __shfl_xor_sync(0xffffffffu, umin, o));
   const float lag = u - umin, advance = p.step * fabsf(dn);
   const int j0 = n > 0 ? sync_wait(lag, advance) : 0;
+#if defined(BRICKYARD_SYNC_LANE_EXIT)
+  // Each lane leaves on its own once its samples are done (or its ray stopped), without a vote: the lanes still
+  // take their step j together, since they run one loop in step, and only the shuffles above need the whole warp.
+  if (n <= 0) return;
+  const int end = j0 + n;
+  for (int j = 0; j < end; j += Unroll)
+    if (march_slots<M, Unroll>(p, tf, d, k0 + j - j0, j0 - j, end - j, acc, trans, sum)) return;
+#else
   bool done = n <= 0;
   for (int j = 0;; j += Unroll) {
     if (!done) {
@@ -195,6 +207,7 @@ __device__ __forceinline__ void march_synced(const JobParams& p, const float4* t
     }
     if (__all_sync(0xffffffffu, done)) return;
   }
+#endif
 }
 
 // Line order with plane tracking (RayOrder::track): the lanes of a warp advance through the planes of p.sync_axis

@@ -222,5 +222,11 @@ if(BRICKYARD_PYTHON3)
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/device_compare_smoke.sh ${PROJECT_SOURCE_DIR} ${BRICKYARD_PYTHON3})
   set_tests_properties(smoke.device_compare PROPERTIES LABELS smoke TIMEOUT 60)
 endif()
+# gpu/ptx-loop.sh (PTX instructions per sample of the march loops; compiles raycaster.cu twice with nvcc).
+if(BRICKYARD_CUDA AND BRICKYARD_PYTHON3)
+  add_test(NAME smoke.ptx_loop COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/ptx_loop_smoke.sh ${PROJECT_SOURCE_DIR}
+                                       ${CMAKE_CUDA_COMPILER} ${BRICKYARD_PYTHON3})
+  set_tests_properties(smoke.ptx_loop PROPERTIES LABELS smoke TIMEOUT 300)
+endif()
 add_test(NAME smoke.line_model COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/line_model_smoke.sh $<TARGET_FILE:brickyard_line_model>)
 set_tests_properties(smoke.line_model PROPERTIES LABELS smoke TIMEOUT 120)
