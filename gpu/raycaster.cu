@@ -191,8 +191,9 @@ __device__ __forceinline__ void march_synced(const JobParams& p, const float4* t
   const float lag = u - umin, advance = p.step * fabsf(dn);
   const int j0 = n > 0 ? sync_wait(lag, advance) : 0;
 #if defined(BRICKYARD_SYNC_LANE_EXIT)
-  // Each lane leaves on its own once its samples are done (or its ray stopped), without a vote: the lanes still
-  // take their step j together, since they run one loop in step, and only the shuffles above need the whole warp.
+  // Each lane leaves on its own once its samples are done (or its ray stopped), without a vote; only the shuffles
+  // above need the whole warp. The lanes of a warp then take their step j together only as far as the warp runs
+  // the loop converged, which the vote enforced and nothing here does: that changes the speed, never the pixels.
   if (n <= 0) return;
   const int end = j0 + n;
   for (int j = 0; j < end; j += Unroll)
