@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Counts, on this machine (nvcc, no GPU), the PTX instructions per sample in the innermost march loop of a few job
-# kernels, for builds that differ by preprocessor options, so that an experiment's saving is known before it is
-# timed. PTX is not what the GPU runs (ptxas still schedules, drops moves and fuses compares), so these are
+# Counts, on this machine (nvcc, no GPU), the PTX instructions per sample in the march loop where a ray takes most
+# of its samples (the unrolled run of march() where a kernel has one, else the synchronised steps; -lineinfo tells
+# them apart), for a few job kernels and builds that differ by preprocessor options, so that an experiment's saving
+# is known before it is timed. PTX is not what the GPU runs (ptxas still schedules, drops moves and fuses compares), so these are
 # indications, not counts of SASS. Usage:
 #   bash gpu/ptx-loop.sh [NAME=-DOPTION[,-DOPTION…] ...]
 # default: main= fma=-DBRICKYARD_FMA lane=-DBRICKYARD_SYNC_LANE_EXIT fmalane=-DBRICKYARD_FMA,-DBRICKYARD_SYNC_LANE_EXIT
@@ -23,8 +24,8 @@ for spec in "${specs[@]}"; do
     exit 2
   fi
   IFS=',' read -r -a defs <<< "${spec#*=}"
-  # The flags of gpu/CMakeLists.txt that change the code (-fmad=false above all).
-  "$nvcc" -O3 -DNDEBUG -arch=compute_90 -ptx --expt-relaxed-constexpr -fmad=false -std=c++20 -I. \
+  # gpu/CMakeLists.txt's flags (-fmad=false above all; -lineinfo tells the loops apart, below).
+  "$nvcc" -O3 -DNDEBUG -arch=compute_90 -ptx --expt-relaxed-constexpr -fmad=false -lineinfo -std=c++20 -I. \
     -DBRICKYARD_HAVE_CUDA=1 "${defs[@]}" gpu/raycaster.cu -o "$tmp/$name.ptx"
   names+=("$name")
 done
@@ -40,30 +41,56 @@ kernels = [("line-sync /1 render", "line_kernelILi0ELi1ELi1E"), ("line-sync /1 f
            ("tiles 8x16 /4 render", "job_kernelILi0ELi4ELi8ELi16ELb0ELi0E"),
            ("tiles-sync 8x16 /1 render", "job_kernelILi0ELi1ELi8ELi16ELb0ELi1E")]
 
+# Which source loop a texture fetch comes from: the line of its fetch() call in gpu/raycaster.cu, found in the
+# .loc directives (-lineinfo) before it. "run": the unrolled loops of march() and march_fetch_only(), where a ray
+# takes most of its samples; "slots": march_slots(), the synchronised and tracked orders' steps; "tail": the
+# samples after the last whole unroll.
+src = open("gpu/raycaster.cu").read().split("\n")
+sites = {}
+for no, line in enumerate(src, 1):
+    if "fetch(p, d, k" in line:
+        sites[no] = "slots" if "i >= lo" in line else ("run" if "k + i" in line else "tail")
+
+def site_of(lines, t, file_no):
+    for l in reversed(lines[max(0, t - 80):t]):
+        if l.startswith(".loc"):
+            for f, no in re.findall(r"(?:\.loc|inlined_at)\s+(\d+)\s+(\d+)", l):
+                if f == file_no and int(no) in sites:
+                    return sites[int(no)]
+    return None
+
 def per_sample(ptx, key):
-    """Instructions of the shortest loop (label … backward branch to it) that holds a tex.3d, over its tex count."""
+    """Instructions per texture fetch of the innermost loop (label … backward branch to it) a ray spends most of
+    its samples in: the unrolled run of march() where the kernel has one, else the synchronised steps."""
     m = re.search(r"\.entry (_Z\w*" + key + r"\w*)\(", ptx)
-    if not m:
+    f = re.search(r'\.file\s+(\d+)\s+"[^"]*gpu/raycaster\.cu"', ptx)
+    if not m or not f:
         return None
     start = m.start()
     lines = [l.strip() for l in ptx[start:ptx.index("\n}\n", start)].split("\n")]
     labels = {l[:-1]: k for k, l in enumerate(lines) if re.fullmatch(r"\$L__BB\d+_\d+:", l)}
-    tex = [k for k, l in enumerate(lines) if l.startswith("tex.")]
-    best = None
+    loops = []
     for k, l in enumerate(lines):
         b = re.search(r"\bbra(?:\.uni)?\s+(\$L__BB\d+_\d+);", l)
         if b and labels.get(b.group(1), k) < k:
-            s = labels[b.group(1)]
-            if any(s < t < k for t in tex) and (best is None or k - s < best[1] - best[0]):
-                best = (s, k)
-    if best is None:
-        return None
-    body = [l for l in lines[best[0]:best[1] + 1]
-            if l and not l.startswith(("$L", "//", "{", "}", ".reg", ".pragma"))]
-    return len(body), sum(1 for l in body if l.startswith("tex."))
+            loops.append((labels[b.group(1)], k))
+    best = {}
+    for s, e in loops:
+        if any(s < s2 and e2 < e for s2, e2 in loops):
+            continue  # not innermost
+        tex = [t for t in range(s, e) if lines[t].startswith("tex.")]
+        kinds = {site_of(lines, t, f.group(1)) for t in tex}
+        if len(kinds) != 1 or None in kinds:
+            continue
+        body = [l for l in lines[s:e + 1] if l and not l.startswith(("$L", "//", "{", "}", ".reg", ".pragma", ".loc"))]
+        kind = kinds.pop()
+        r = (len(body), len(tex))
+        if kind not in best or r[1] > best[kind][1]:
+            best[kind] = r
+    return best.get("run") or best.get("slots")
 
 ptx = {n: open(f"{top}/{n}.ptx").read() for n in names}
-print("PTX instructions per sample in the innermost march loop (loop instructions / its texture fetches)")
+print("PTX instructions per sample in the loop a ray takes most samples in (its instructions / its texture fetches)")
 print(f"{'kernel':26}" + "".join(f"{n:>12}" for n in names))
 for label, key in kernels:
     cells = []

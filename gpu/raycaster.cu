@@ -83,9 +83,9 @@ __device__ __forceinline__ void march(const JobParams& p, const float4* tf, V3f 
   }
 }
 
+// The sum of samples k0 … k1 − 1 added in order to `sum`.
 template <int Unroll>
-__device__ __forceinline__ float march_fetch_only(const JobParams& p, V3f d, int k0, int k1) {
-  float sum = 0;
+__device__ __forceinline__ float march_fetch_only(const JobParams& p, V3f d, int k0, int k1, float sum = 0.f) {
   int k = k0;
   for (; k + Unroll <= k1; k += Unroll) {
     float v[Unroll];
@@ -175,10 +175,10 @@ __device__ __forceinline__ bool march_slots(const JobParams& p, const float4* tf
 // that plane over the step's advance along the axis, so that the warp's samples at one step lie near one plane.
 // Lanes take their own samples k0 … k0 + n − 1 in order, exactly as march() does, and the warp leaves the loop
 // when every lane is done (so no lane may return early: __shfl_xor_sync and __all_sync need the whole warp).
-// BRICKYARD_SYNC_LANE_EXIT (a CMake option, off by default; an experiment not yet timed on a GPU): no vote; each
-// lane leaves the loop when it is done, which saves the done flag's bookkeeping and the vote every iteration (at
-// unroll 1, 74 PTX instructions a sample become 60 in the render kernel and 35 become 22 fetch-only; bash
-// gpu/ptx-loop.sh counts them). Same samples in the same order, so the same pixels bit for bit.
+// BRICKYARD_SYNC_LANE_EXIT (a CMake option, off by default; an experiment not yet timed on a GPU): no vote; after
+// the warp's lag each lane marches the rest as march() does and leaves on its own, which saves the done flag, the
+// slots' bounds and the vote every step (bash gpu/ptx-loop.sh counts PTX instructions a sample: README, Speed).
+// Same samples in the same order, so the same pixels bit for bit.
 template <int M, int Unroll>
 __device__ __forceinline__ void march_synced(const JobParams& p, const float4* tf, V3f d, int k0, int n,
                                              Rgba<float>& acc, float& trans, float& sum) {
@@ -191,13 +191,23 @@ __device__ __forceinline__ void march_synced(const JobParams& p, const float4* t
   const float lag = u - umin, advance = p.step * fabsf(dn);
   const int j0 = n > 0 ? sync_wait(lag, advance) : 0;
 #if defined(BRICKYARD_SYNC_LANE_EXIT)
-  // Each lane leaves on its own once its samples are done (or its ray stopped), without a vote; only the shuffles
-  // above need the whole warp. The lanes of a warp then take their step j together only as far as the warp runs
-  // the loop converged, which the vote enforced and nothing here does: that changes the speed, never the pixels.
+  // Two phases, no vote. First the warp's lag: steps j < jmax, jmax the warp's largest wait, a count the whole warp
+  // shares, so the warp runs them in step and leaves them together; a lane takes its samples from step j0 on, as
+  // below. Then each lane marches the rest of its samples as march() does, and leaves on its own: no lane waits any
+  // more, so no step needs the slots' bounds. Only the shuffles need the whole warp.
+  int jmax = j0;
+#pragma unroll
+  for (int o = 16; o > 0; o >>= 1) jmax = max(jmax, __shfl_xor_sync(0xffffffffu, jmax, o));
   if (n <= 0) return;
-  const int end = j0 + n;
-  for (int j = 0; j < end; j += Unroll)
-    if (march_slots<M, Unroll>(p, tf, d, k0 + j - j0, j0 - j, end - j, acc, trans, sum)) return;
+  int j = 0;
+  for (; j < jmax; j += Unroll)
+    if (march_slots<M, Unroll>(p, tf, d, k0 + j - j0, j0 - j, j0 - j + n, acc, trans, sum)) return;
+  // Samples k0 … k0 + (j − j0) − 1 are taken (j ≥ jmax ≥ j0).
+  if constexpr (M == kFetch) {
+    sum = march_fetch_only<Unroll>(p, d, k0 + j - j0, k0 + n, sum);  // added on in order, as march_slots does
+  } else {
+    march<Unroll>(p, tf, d, k0 + j - j0, k0 + n, acc, trans);
+  }
 #else
   bool done = n <= 0;
   for (int j = 0;; j += Unroll) {
