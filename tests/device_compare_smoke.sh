@@ -35,7 +35,9 @@ grep -q 111.1 <<<"$out" && fail "the failing build's rate reached the table"
 grep -q "^fast: best 8x16 line-y-sync-z/1 330.0 G samples/s = 86.4% of round 1's sweep" <<<"$out" ||
   fail "no best line for the third build (330/382 = 86.4%)"
 [ "$(ls "$tmp/out")" = compare-logs.tgz ] || fail "expected only compare-logs.tgz in OUT, got: $(ls "$tmp/out")"
-tar -tzf "$tmp/out/compare-logs.tgz" | grep -q 'quick-fast-2.json' || fail "compare-logs.tgz lacks quick-fast-2.json"
+# (listed first: grep -q on tar's pipe could end tar with SIGPIPE, which pipefail would count as a failure)
+listing="$(tar -tzf "$tmp/out/compare-logs.tgz")"
+grep -q 'quick-fast-2.json' <<<"$listing" || fail "compare-logs.tgz lacks quick-fast-2.json: $listing"
 # A budget under 20 s leaves no step its time: nothing is tested or timed, and it says so.
 out="$(COMPARE_BUDGET_S=10 OUT="$tmp/out2" bash "$src/gpu/device-compare.sh" "$tmp/good" 2>/dev/null)" && rc=0 || rc=$?
 [ "$rc" = 1 ] && grep -q "good: gpu tests skipped (COMPARE_BUDGET_S spent), not timed" <<<"$out" ||
