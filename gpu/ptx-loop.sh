@@ -25,8 +25,11 @@ for spec in "${specs[@]}"; do
   fi
   IFS=',' read -r -a defs <<< "${spec#*=}"
   # gpu/CMakeLists.txt's flags (-fmad=false above all; -lineinfo tells the loops apart, below).
-  "$nvcc" -O3 -DNDEBUG -arch=compute_90 -ptx --expt-relaxed-constexpr -fmad=false -lineinfo -std=c++20 -I. \
-    -DBRICKYARD_HAVE_CUDA=1 "${defs[@]}" gpu/raycaster.cu -o "$tmp/$name.ptx"
+  # The PTX to count, and beside it ptxas's report of each kernel's registers (sm_90).
+  flags=(-O3 -DNDEBUG --expt-relaxed-constexpr -fmad=false -lineinfo -std=c++20 -I. -DBRICKYARD_HAVE_CUDA=1 "${defs[@]}")
+  "$nvcc" "${flags[@]}" -arch=compute_90 -ptx gpu/raycaster.cu -o "$tmp/$name.ptx" &
+  "$nvcc" "${flags[@]}" -arch=sm_90 -cubin -Xptxas -v gpu/raycaster.cu -o "$tmp/$name.cubin" 2> "$tmp/$name.ptxas" &
+  wait -n && wait -n || { echo "ptx-loop: nvcc failed for '$spec'" >&2; cat "$tmp/$name.ptxas" >&2; exit 1; }
   names+=("$name")
 done
 "${PYTHON:-python3}" - "$tmp" "${names[@]}" <<'PY'
@@ -89,7 +92,18 @@ def per_sample(ptx, key):
             best[kind] = r
     return best.get("run") or best.get("slots")
 
+def registers(report, key):
+    lines = report.split("\n")
+    for i, l in enumerate(lines):
+        if "Compiling entry function" in l and re.search(r"_Z\w*" + key + r"\w*'", l):
+            for l2 in lines[i + 1:i + 6]:
+                r = re.search(r"Used (\d+) registers", l2)
+                if r:
+                    return int(r.group(1))
+    return None
+
 ptx = {n: open(f"{top}/{n}.ptx").read() for n in names}
+ptxas = {n: open(f"{top}/{n}.ptxas").read() for n in names}
 print("PTX instructions per sample in the loop a ray takes most samples in (its instructions / its texture fetches)")
 print(f"{'kernel':26}" + "".join(f"{n:>12}" for n in names))
 for label, key in kernels:
@@ -98,4 +112,8 @@ for label, key in kernels:
         r = per_sample(ptx[n], key)
         cells.append("—" if r is None else f"{r[0] / r[1]:.1f}")
     print(f"{label:26}" + "".join(f"{c:>12}" for c in cells))
+print("registers per thread (ptxas, sm_90)")
+for label, key in kernels:
+    cells = [registers(ptxas[n], key) for n in names]
+    print(f"{label:26}" + "".join(f"{'—' if c is None else c:>12}" for c in cells))
 PY
