@@ -192,9 +192,9 @@ __device__ __forceinline__ void march_synced(const JobParams& p, const float4* t
   const int j0 = n > 0 ? sync_wait(lag, advance) : 0;
 #if defined(BRICKYARD_SYNC_LANE_EXIT)
   // Two phases, no vote. First the warp's lag: steps j < jmax, jmax the warp's largest wait, a count the whole warp
-  // shares, so the warp runs them in step and leaves them together; a lane takes its samples from step j0 on, as
-  // below. Then each lane marches the rest of its samples as march() does, and leaves on its own: no lane waits any
-  // more, so no step needs the slots' bounds. Only the shuffles need the whole warp.
+  // shares, so the warp runs them in step and (unless a ray stops) leaves them together; a lane takes its samples from
+  // step j0 on, as below. Then each lane marches the rest of its samples as march() does, and leaves on its own: no
+  // lane waits any more, so no step needs the slots' bounds. Only the shuffles need the whole warp.
   int jmax = j0;
 #pragma unroll
   for (int o = 16; o > 0; o >>= 1) jmax = max(jmax, __shfl_xor_sync(0xffffffffu, jmax, o));

@@ -222,7 +222,7 @@ if(BRICKYARD_PYTHON3)
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/device_compare_smoke.sh ${PROJECT_SOURCE_DIR} ${BRICKYARD_PYTHON3})
   set_tests_properties(smoke.device_compare PROPERTIES LABELS smoke TIMEOUT 60)
 endif()
-# gpu/ptx-loop.sh (PTX instructions per sample of the march loops; compiles raycaster.cu twice with nvcc).
+# gpu/ptx-loop.sh (PTX instructions per sample of the march loops, registers; compiles raycaster.cu for two builds).
 if(BRICKYARD_CUDA AND BRICKYARD_PYTHON3)
   add_test(NAME smoke.ptx_loop COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/ptx_loop_smoke.sh ${PROJECT_SOURCE_DIR}
                                        ${CMAKE_CUDA_COMPILER} ${BRICKYARD_PYTHON3})
