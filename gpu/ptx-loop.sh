@@ -2,8 +2,8 @@
 # Counts, on this machine (nvcc, no GPU), the PTX instructions per sample in the march loop where a ray takes most
 # of its samples (the unrolled run of march() where a kernel has one, else the synchronised steps; -lineinfo tells
 # them apart), for a few job kernels and builds that differ by preprocessor options, so that an experiment's saving
-# is known before it is timed. PTX is not what the GPU runs (ptxas still schedules, drops moves and fuses compares), so these are
-# indications, not counts of SASS. Usage:
+# is known before it is timed. PTX is not what the GPU runs (ptxas still schedules, drops moves and fuses
+# compares), so these are indications, not counts of SASS. Beside them, each kernel's registers from ptxas. Usage:
 #   bash gpu/ptx-loop.sh [NAME=-DOPTION[,-DOPTION…] ...]
 # default: main= fma=-DBRICKYARD_FMA lane=-DBRICKYARD_SYNC_LANE_EXIT fmalane=-DBRICKYARD_FMA,-DBRICKYARD_SYNC_LANE_EXIT
 # NVCC: the nvcc to compile with (default nvcc on PATH); PYTHON: the python3 to count with (default python3).
@@ -24,8 +24,8 @@ for spec in "${specs[@]}"; do
     exit 2
   fi
   IFS=',' read -r -a defs <<< "${spec#*=}"
-  # gpu/CMakeLists.txt's flags (-fmad=false above all; -lineinfo tells the loops apart, below).
-  # The PTX to count, and beside it ptxas's report of each kernel's registers (sm_90).
+  # gpu/CMakeLists.txt's flags (-fmad=false above all; -lineinfo tells the loops apart, below): the PTX to count,
+  # and beside it ptxas's report of each kernel's registers (sm_90).
   flags=(-O3 -DNDEBUG --expt-relaxed-constexpr -fmad=false -lineinfo -std=c++20 -I. -DBRICKYARD_HAVE_CUDA=1 "${defs[@]}")
   "$nvcc" "${flags[@]}" -arch=compute_90 -ptx gpu/raycaster.cu -o "$tmp/$name.ptx" &
   "$nvcc" "${flags[@]}" -arch=sm_90 -cubin -Xptxas -v gpu/raycaster.cu -o "$tmp/$name.cubin" 2> "$tmp/$name.ptxas" &
@@ -34,7 +34,6 @@ for spec in "${specs[@]}"; do
 done
 "${PYTHON:-python3}" - "$tmp" "${names[@]}" <<'PY'
 import re, sys
-from collections import Counter
 top, names = sys.argv[1], sys.argv[2:]
 # Kernel template arguments (gpu/raycaster.cu): line_kernel<Mode, Unroll, Sync>, job_kernel<Mode, Unroll, BX, BY,
 # Morton, Sync>; Mode 0 render, 1 fetch-only; Sync 0 none, 1 synchronised, 2 tracked.

@@ -42,16 +42,14 @@ grep -q 'quick-fast-2.json' <<<"$listing" || fail "compare-logs.tgz lacks quick-
 out="$(COMPARE_BUDGET_S=10 OUT="$tmp/out2" bash "$src/gpu/device-compare.sh" "$tmp/good" 2>/dev/null)" && rc=0 || rc=$?
 [ "$rc" = 1 ] && grep -q "good: gpu tests skipped (COMPARE_BUDGET_S spent), not timed" <<<"$out" ||
   fail "a 10 s budget: expected the tests skipped and exit 1, got rc=$rc"
-for bad in "$tmp/missing" "COMPARE_BUDGET_S=ten"; do
-  rc=0
-  if [ "$bad" = "$tmp/missing" ]; then
-    err="$(bash "$src/gpu/device-compare.sh" "$tmp/good" "$tmp/missing" 2>&1 >/dev/null)" || rc=$?
-    want="'$tmp/missing' is not a folder"
-  else
-    err="$(COMPARE_BUDGET_S=ten OUT="$tmp/out3" bash "$src/gpu/device-compare.sh" "$tmp/good" 2>&1 >/dev/null)" || rc=$?
-    want="COMPARE_BUDGET_S='ten': expected whole seconds"
-  fi
+usage_error() {  # WANT, then the environment and arguments of a run that must print one line with WANT and exit 2
+  local want="$1" rc=0 err
+  shift
+  err="$(env "$@" 2>&1 >/dev/null)" || rc=$?
   [ "$rc" = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] && grep -qF "$want" <<<"$err" ||
-    fail "$bad: expected one line and exit 2, got rc=$rc: $err"
-done
+    fail "expected one line with \"$want\" and exit 2, got rc=$rc: $err"
+}
+usage_error "'$tmp/missing' is not a folder" bash "$src/gpu/device-compare.sh" "$tmp/good" "$tmp/missing"
+usage_error "COMPARE_BUDGET_S='ten': expected whole seconds" COMPARE_BUDGET_S=ten OUT="$tmp/out3" \
+  bash "$src/gpu/device-compare.sh" "$tmp/good"
 echo "device-compare smoke: ok"
