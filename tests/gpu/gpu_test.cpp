@@ -173,8 +173,9 @@ TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
         rc.set_ray_order(order);
         for (const int unroll : {1, 4, 8}) {
           rc.set_unroll(unroll);
-          const std::string what =
-              to_string(order) + shape + " unroll " + std::to_string(unroll) + " brick " + std::to_string(brick);
+          std::string what = to_string(order);  // appended, not `+`: GCC 12 misreads " " + s (-Wrestrict)
+          if (!shape.empty()) what.append(" ").append(shape);
+          what.append(" unroll ").append(std::to_string(unroll)).append(" brick ").append(std::to_string(brick));
           expect_same_pixels(rc.render_jobs(cam, jobs), want, what);
           expect_same_pixels(rc.render_jobs(cam, jobs, KernelMode::fetch_only), want_fetch, what + " fetch-only");
         }
@@ -183,7 +184,7 @@ TEST(Gpu, EveryRayOrderRendersTheSamePixelsBitForBit) {
       // square; the lines in their own layout.
       for (const KernelShape shape : {kKernelShapes[0], KernelShape{32, 8, false}, KernelShape{8, 8, true}}) {
         rc.set_kernel_shape(shape);
-        for (int sync = 0; sync < 3; ++sync) expect_order_matches({-1, sync}, " " + to_string(shape));
+        for (int sync = 0; sync < 3; ++sync) expect_order_matches({-1, sync}, to_string(shape));
       }
       rc.set_kernel_shape(kKernelShapes[0]);
       for (int line = 0; line <= kAutoLine; ++line) {
