@@ -290,8 +290,9 @@ TEST(Schedule, EveryJobGoesToAHolderAndLoadsAddUp) {
   std::string jobs = R"({"devices":3,"speeds":[1,1.5,0.5],"jobs":[)";
   const std::vector<std::vector<int>> holders{{0}, {1, 2}, {0, 2}, {0, 1, 2}, {2}, {1}, {0, 1}, {1, 2}};
   for (std::size_t j = 0; j < holders.size(); ++j) {
-    jobs += (j ? "," : "") + std::string(R"({"cost":)") + std::to_string(1.25 * static_cast<double>(j + 1)) +
-            R"(,"holders":)" + json(holders[j]).dump() + "}";
+    if (j) jobs += ',';  // appended piece by piece: GCC 12 misreads "," + s as overlapping (-Wrestrict)
+    jobs.append(R"({"cost":)").append(std::to_string(1.25 * static_cast<double>(j + 1)));
+    jobs.append(R"(,"holders":)").append(json(holders[j]).dump()).append("}");
   }
   jobs += "]}";
   for (const char* kind : {"greedy", "improved", "exact"}) {
