@@ -60,5 +60,55 @@ TEST(CaptureTrace, WritesAReadableTraceWithOneCostPerFrameAndBox) {
   std::filesystem::remove(path);
 }
 
+// A timer whose "time" names the job it timed and the frame: the trace must store each under the box it belongs to,
+// whatever order the layout times the boxes in.
+class LabellingTimer final : public JobTimer {
+ public:
+  void time(const Camera&, std::span<const JobSpec> jobs, std::span<float> ms_out) override {
+    for (std::size_t i = 0; i < jobs.size(); ++i) ms_out[i] = label(calls_, jobs[i]);
+    ++calls_;
+  }
+  // Distinct for distinct boxes of the 24³ volume (corners < 24, edges 3, 6 or 12) and exact in float.
+  static float label(int call, const JobSpec& j) {
+    std::int64_t code = 0;
+    for (int a = 2; a >= 0; --a) code = code * 4 + (j.box.hi[a] - j.box.lo[a]) / 3 - 1;
+    for (int a = 2; a >= 0; --a) code = code * 24 + j.box.lo[a];
+    return static_cast<float>(call * 1000000 + code);
+  }
+
+ private:
+  int calls_{0};
+};
+
+TEST(CaptureTrace, StoresEveryTimingUnderTheBoxAndFrameItWasMeasuredFor) {
+  const Extent3 vol{24, 24, 24};
+  CaptureParams p;
+  p.header.volume = vol;
+  p.header.brick_size = 12;
+  p.header.image_width = 8;
+  p.header.image_height = 8;
+  p.header.fov_y_deg = 40;
+  p.header.camera.frames = 3;
+  p.header.max_depth = 2;
+  p.header.limits.max_depth = 2;
+  p.header.limits.min_edge = 2;
+  p.warmup_frames = 2;  // calls 0 and 1 are the warm-up; frame f is call f + 2
+  LabellingTimer timer;
+  const Trace t = capture_trace(p, timer);
+  ASSERT_EQ(t.frames, 3);
+  const BrickGrid grid(vol, 12);
+  ASSERT_GT(t.boxes.size(), 8u);
+  std::set<float> labels;
+  for (std::size_t b = 0; b < t.boxes.size(); ++b)
+    labels.insert(LabellingTimer::label(0, {t.boxes[b].brick, job_voxels(grid, t.boxes[b])}));
+  ASSERT_EQ(labels.size(), t.boxes.size());  // so a box given another box's timing is caught
+  for (std::int32_t f = 0; f < t.frames; ++f) {
+    for (std::size_t b = 0; b < t.boxes.size(); ++b) {
+      const JobSpec j{t.boxes[b].brick, job_voxels(grid, t.boxes[b])};
+      ASSERT_EQ(t.cost(f, b), LabellingTimer::label(f + 2, j)) << "frame " << f << ", box " << b;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace brickyard::gpu

@@ -83,14 +83,17 @@ TEST(TraceSource, EachFrameIsScheduledWithThePreviousFramesCosts) {
   EXPECT_EQ(r.metrics.mean_min_render_ms, 3.0);
 }
 
-TEST(TraceSource, ASpeedTwoDeviceRendersItsJobInHalfTheTime) {
-  // Greedy with speeds 1 and 2: brick 0 goes to the fast device (half the load), brick 1 ties and goes to device 0.
+TEST(TraceSource, TheSchedulerWeighsJobsBySpeedAndAFastDeviceRendersThemFaster) {
+  // Speeds 1 and 3, both bricks cost 3: brick 0 goes to device 1 (load 1 against 3 on device 0), and so does
+  // brick 1 (load 2 against 3). Device 1 renders both, 6 cost units, in 2 ms; device 0 idles. A scheduler blind to
+  // the speeds would give brick 0 to device 0 (a tie, lowest id) and brick 1 to device 1: {3, 1}.
   SimConfig c = two_brick_config();
   c.effects.device_speeds = true;
-  c.cluster.speeds = {1.0, 2.0};
-  c.costs.trace_path = write(two_brick_trace(c, {{2, 2}, {2, 2}, {2, 2}}), "speeds");
+  c.cluster.speeds = {1.0, 3.0};
+  c.costs.trace_path = write(two_brick_trace(c, {{3, 3}, {3, 3}, {3, 3}}), "speeds");
   const RunResult r = simulate(c);
-  for (const FrameRecord& f : r.frames) EXPECT_EQ(f.device_render_ms, (std::vector<double>{2, 1}));
+  ASSERT_EQ(r.frames.size(), 3u);
+  for (const FrameRecord& f : r.frames) EXPECT_EQ(f.device_render_ms, (std::vector<double>{0, 2}));
 }
 
 TEST(TraceSource, AnUploadedBrickCostsTheConstantPlusItsTransfer) {
