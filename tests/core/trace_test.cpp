@@ -40,8 +40,13 @@ Trace small_trace(int frames = 5) {
   h.camera.frames = frames;
   h.camera.seed = 9;
   h.camera.volume = h.volume;
+  h.camera.candidates = 7;     // every field holds a value other than its default, so that a reader that skips
+  h.camera.max_distance = 1.7;  // one, or reads it into another, is caught by the round trip
+  h.camera.max_step = 0.021;
+  h.voxel_bytes = 4;
   h.max_depth = 2;
-  h.limits.max_depth = 2;
+  h.limits.max_depth = 3;
+  h.limits.min_edge = 4;
   const BrickGrid grid(h.volume, h.brick_size);
   t.brick_offset.push_back(0);
   for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
@@ -57,20 +62,39 @@ Trace small_trace(int frames = 5) {
   return t;
 }
 
+void expect_same_header(const TraceHeader& r, const TraceHeader& t) {
+  EXPECT_EQ(r.gpu, t.gpu);
+  EXPECT_EQ(r.driver, t.driver);
+  EXPECT_EQ(r.cuda, t.cuda);
+  EXPECT_EQ(r.date, t.date);
+  EXPECT_EQ(r.command, t.command);
+  EXPECT_EQ(r.volume_source, t.volume_source);
+  EXPECT_EQ(r.transfer_function, t.transfer_function);
+  EXPECT_EQ(r.renderer, t.renderer);
+  EXPECT_EQ(r.volume, t.volume);
+  EXPECT_EQ(r.voxel_bytes, t.voxel_bytes);
+  EXPECT_EQ(r.brick_size, t.brick_size);
+  EXPECT_EQ(r.image_width, t.image_width);
+  EXPECT_EQ(r.image_height, t.image_height);
+  EXPECT_EQ(r.fov_y_deg, t.fov_y_deg);
+  EXPECT_EQ(r.step, t.step);
+  EXPECT_EQ(r.camera.volume, t.camera.volume);
+  EXPECT_EQ(r.camera.frames, t.camera.frames);
+  EXPECT_EQ(r.camera.seed, t.camera.seed);
+  EXPECT_EQ(r.camera.candidates, t.camera.candidates);
+  EXPECT_EQ(r.camera.max_distance, t.camera.max_distance);
+  EXPECT_EQ(r.camera.max_step, t.camera.max_step);
+  EXPECT_EQ(r.max_depth, t.max_depth);
+  EXPECT_EQ(r.limits.max_depth, t.limits.max_depth);
+  EXPECT_EQ(r.limits.min_edge, t.limits.min_edge);
+}
+
 TEST(Trace, RoundTripsExactlyWithFloat32Costs) {
   const Trace t = small_trace();
   const std::string p = temp_path("brickyard_trace_f32.bytrace");
   write_trace(p, t);
   const Trace r = read_trace(p);
-  EXPECT_EQ(r.header.command, t.header.command);
-  EXPECT_EQ(r.header.gpu, t.header.gpu);
-  EXPECT_EQ(r.header.volume, t.header.volume);
-  EXPECT_EQ(r.header.image_height, 48);
-  EXPECT_EQ(r.header.fov_y_deg, 30.5);
-  EXPECT_EQ(r.header.step, 0.7);
-  EXPECT_EQ(r.header.camera.seed, 9u);
-  EXPECT_EQ(r.header.camera.max_step, t.header.camera.max_step);
-  EXPECT_EQ(r.header.max_depth, 2);
+  expect_same_header(r.header, t.header);
   EXPECT_EQ(r.boxes, t.boxes);
   EXPECT_EQ(r.brick_offset, t.brick_offset);
   EXPECT_EQ(r.cost_ms, t.cost_ms);
