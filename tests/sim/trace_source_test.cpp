@@ -1,6 +1,7 @@
 // Replaying hand-built traces: two bricks of 64³ in 128×64×64, whose per-frame costs we write ourselves.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -94,6 +95,51 @@ TEST(TraceSource, TheSchedulerWeighsJobsBySpeedAndAFastDeviceRendersThemFaster) 
   const RunResult r = simulate(c);
   ASSERT_EQ(r.frames.size(), 3u);
   for (const FrameRecord& f : r.frames) EXPECT_EQ(f.device_render_ms, (std::vector<double>{0, 2}));
+}
+
+// Depth 1: every box the split rule can reach (each brick and its halves along all three axes). Every half of
+// brick b costs half_ms[b], every whole brick twice that.
+Trace depth_one_trace(const SimConfig& c, std::array<float, 2> half_ms, int frames) {
+  Trace t = two_brick_trace(c, std::vector<std::vector<float>>(static_cast<std::size_t>(frames), {0, 0}), 1);
+  const BrickGrid grid(c.scene.volume, c.scene.brick_size);
+  t.boxes.clear();
+  t.brick_offset = {0};
+  for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
+    for (const JobBox& j : reachable_boxes(grid, BrickId(b), 1, c.policy.limits)) t.boxes.push_back(j);
+    t.brick_offset.push_back(static_cast<std::int32_t>(t.boxes.size()));
+  }
+  t.cost_ms.clear();
+  for (int f = 0; f < frames; ++f) {
+    for (const JobBox& j : t.boxes) t.cost_ms.push_back(half_ms[j.brick.index()] * (j.depth() == 0 ? 2.0f : 1.0f));
+  }
+  return t;
+}
+
+TEST(TraceSource, EveryFrameSplitsAndMergesByEq2WithBTheLargestCopyCount) {
+  // Two devices hold both bricks, so b = 2 and, with r = 0, a = total / (2 · 2²) = total / 8.
+  // Frame 0: both estimates are 1 (the initial estimate), a = 0.25: both bricks split. Four halves, estimates 0.5
+  //   each, go to devices 0, 1, 0, 1; each device renders a half of each brick: 3.5 + 0.5 = 4 ms.
+  // Frame 1: estimates 3.5, 3.5, 0.5, 0.5 (frame 0's costs), total 8, a = 1: brick 1's halves sum to 1 ≤ a and
+  //   merge; brick 0's halves stay (3.5 > a, and depth 1 is the deepest). Jobs 3.5, 3.5, 1: devices 0, 1, then 0
+  //   (a tie at 3.5): 4.5 and 3.5 ms.
+  // Frame 2: the same estimates (brick 1 whole costs 1, not above a = 1): the same frame.
+  // With b = 3 (a = 8/18) or b = 2 and four devices counted (a = 0.5), brick 1 would not merge: 4 and 4 ms.
+  SimConfig c = two_brick_config();
+  c.policy.r_ms = 0;
+  c.costs.trace_path = write(depth_one_trace(c, {3.5f, 0.5f}, 3), "eq2");
+  const RunResult r = simulate(c);
+  ASSERT_EQ(r.frames.size(), 3u);
+  EXPECT_EQ(r.frames[0].jobs, 4);
+  EXPECT_EQ(r.frames[0].splits, 2);
+  EXPECT_EQ(r.frames[0].device_render_ms, (std::vector<double>{4, 4}));
+  EXPECT_EQ(r.frames[1].jobs, 3);
+  EXPECT_EQ(r.frames[1].merges, 1);
+  EXPECT_EQ(r.frames[1].splits, 0);
+  EXPECT_EQ(r.frames[1].device_render_ms, (std::vector<double>{4.5, 3.5}));
+  EXPECT_EQ(r.frames[2].jobs, 3);
+  EXPECT_EQ(r.frames[2].merges, 0);
+  EXPECT_EQ(r.frames[2].splits, 0);
+  EXPECT_EQ(r.frames[2].device_render_ms, (std::vector<double>{4.5, 3.5}));
 }
 
 TEST(TraceSource, AnUploadedBrickCostsTheConstantPlusItsTransfer) {
