@@ -162,8 +162,8 @@ TEST(Distribute, OptimisingRaisesTheSpreadOfStandardAndLowersItForCluster) {
     args.insert(args.end(), extra.begin(), extra.end());
     return total_quality(distribute(args));
   };
-  EXPECT_GE(with({}), with({"--no-optimize"}));
-  EXPECT_LE(with({"--variant", "cluster"}), with({"--variant", "cluster", "--no-optimize"}));
+  EXPECT_GT(with({}), with({"--no-optimize"}));  // strictly: Listing 2 ran and found swaps
+  EXPECT_LT(with({"--variant", "cluster"}), with({"--variant", "cluster", "--no-optimize"}));
 }
 
 TEST(Distribute, TheSameSeedPrintsTheSameDistribution) {
