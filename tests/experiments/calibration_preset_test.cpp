@@ -14,6 +14,7 @@
 #include "core/job_tree.hpp"
 #include "core/trace.hpp"
 #include "gpu/calibration.hpp"
+#include "sim/model_trace.hpp"
 #include "sim/scene.hpp"
 
 namespace brickyard {
@@ -107,6 +108,36 @@ TEST(Calibrate, WithoutHeldOutFramesRecommendsTheFitWithTheSmallerMedianErrorOnT
   const double absolute = median_error(c.absolute, 0, gpu::kDefaultFitFrames);
   EXPECT_NE(relative, absolute);
   EXPECT_EQ(c.recommended, absolute < relative ? gpu::CalibrationFit::absolute : gpu::CalibrationFit::relative);
+}
+
+// An independent check of the fit itself: a trace whose costs are the model's own (sim's model_trace, with known
+// coefficients, rounded to float) is fitted back to those coefficients, by both fits, with a relative error on every
+// job of float rounding, on the fit frames and the held-out ones.
+TEST(Calibrate, FitsBackTheCoefficientsOfATraceMadeByTheModel) {
+  ModelTraceParams p;
+  p.volume = {64, 48, 40};
+  p.brick_size = 24;
+  p.image_width = 40;
+  p.image_height = 30;
+  p.fov_y_deg = 40;
+  p.step = 0.75;
+  p.camera.volume = p.volume;
+  p.camera.frames = 10;
+  p.camera.max_distance = 1.5;
+  p.subsample = 2;
+  p.limits = {2, 3};
+  p.coefficients = {1e-3, 2e-2, 0.5};
+  const Trace t = model_trace(p);
+  const gpu::Calibration c = gpu::calibrate(t, 6, 4, p.subsample);
+  for (const CostCoefficients& k : {c.relative, c.absolute}) {
+    EXPECT_TRUE(within_relative(k.alpha, 1e-3, 1e-5)) << k.alpha;
+    EXPECT_TRUE(within_relative(k.beta, 2e-2, 1e-5)) << k.beta;
+    EXPECT_TRUE(within_relative(k.gamma, 0.5, 1e-5)) << k.gamma;
+  }
+  for (const gpu::ErrorStats& e : {c.fit_error, c.heldout_error, c.absolute_fit_error, c.absolute_heldout_error}) {
+    EXPECT_GT(e.count, 0);
+    EXPECT_LT(e.p95, 1e-6);
+  }
 }
 
 }  // namespace
