@@ -267,7 +267,8 @@ TEST_P(JobForestOnGrids, LeavesTileTheBrickExactlyAndRespectTheLimits) {
     const double before = forest.total_estimate();
     const double a = split_threshold(before, 4, 3, 0.0) * rng.uniform(0.05, 2.0);
     forest.update(a, random_dir(rng), c.limits);
-    EXPECT_EQ(forest.total_estimate(), before);
+    // Splitting and merging conserve the estimates (up to the rounding of sums taken in another order).
+    EXPECT_NEAR(sum_of(forest.leaves()), before, 1e-12 * before);
 
     std::vector<std::int64_t> covered(static_cast<std::size_t>(grid.brick_count()), 0);
     const std::span<const Job> leaves = forest.leaves();
