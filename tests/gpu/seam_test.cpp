@@ -91,7 +91,11 @@ INSTANTIATE_TEST_SUITE_P(
                       SeamCase{"GrazingTheTopFace", {{-30, 24, 48.02}, {60, 24, 47.5}}, 16},
                       SeamCase{"EyeOnTheTopFacePlane", {{24, -50, 48}, {24, 40, 40}}, 16},
                       SeamCase{"CornerDiagonal", {{-25, -25, -25}, {24, 24, 24}}, 16},
-                      SeamCase{"AtAVolumeCorner", {{48, 48, 48.001}, {20, 10, 30}}, 16},
+                      SeamCase{"JustOutsideAVolumeCorner", {{48, 48, 48.001}, {20, 10, 30}}, 16},
+                      SeamCase{"EyeOnAVolumeCorner", {{48, 48, 48}, {20, 10, 30}}, 16},
+                      SeamCase{"EyeOnTheOrigin", {{0, 0, 0}, {30, 24, 20}}, 16},
+                      SeamCase{"EyeInsideOnAnInnerBrickCorner", {{16, 16, 16}, {40, 30, 20}}, 16},
+                      SeamCase{"EyeInsideOnTheCentralBrickCorner", {{32, 32, 32}, {5, 40, 12}}, 16},
                       SeamCase{"PartialEdgeBricks", {{90, -35, 70}, {20, 30, 22}}, 20},
                       SeamCase{"ObliqueOddBricks", {{-40, 70, 20}, {30, 20, 25}}, 13}),
     [](const auto& p) { return p.param.name; });
@@ -105,7 +109,9 @@ TEST(SeamSingle, SinglePrecisionBrickedRenderStaysWithinRoundingOfTheReference) 
   const Image a =
       CpuRaycaster(volume(), whole_grid).render_frame(cam, brick_jobs(whole_grid), settings(), Precision::single);
   const Image b = CpuRaycaster(volume(), grid).render_frame(cam, brick_jobs(grid), settings(), Precision::single);
-  EXPECT_LE(max_difference(a, b), 1e-3);
+  // 3.9e-7 measured (Debian 12, GCC 12, x86-64); 1e-5 leaves room for another compiler's libm and stays far below
+  // what a seam or compositing error costs (the bricks blended in reverse order: about 1e-2).
+  EXPECT_LE(max_difference(a, b), 1e-5) << "measured " << max_difference(a, b);
 }
 
 }  // namespace
