@@ -1,6 +1,7 @@
 // Tests that need a CUDA device; each skips with the reason where there is none.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,7 @@
 #include "core/job_tree.hpp"
 #include "gpu/cpu_raycaster.hpp"
 #include "gpu/device_info.hpp"
+#include "gpu/image.hpp"
 #include "gpu/raycaster.hpp"
 #include "gpu/trace_capture.hpp"
 
@@ -231,6 +233,37 @@ TEST(Gpu, TheCompositedFrameMatchesTheCpuFrame) {
   EXPECT_GT(mass, 50.0);
   std::printf("composited frame: worst opacity difference GPU vs CPU %.3g\n", err);
   EXPECT_LT(err, 0.02);  // per-job bounds summed over the bricks a ray crosses stay far below this
+}
+
+TEST(Gpu, TheGpuCompositorBlendsInVisibilityOrderAsTheCpuCompositorDoes) {
+  REQUIRE_GPU();
+  // The GPU's composited frame is the CPU compositor's blend of the GPU's own sub-images, bit for bit: the same
+  // kernels render them (deterministic), and blend_under is the same IEEE float operations on both sides
+  // (-fmad=false). The test above compares opacity only, which no order and no channel swap changes; this one sees
+  // every channel, and the view is one where the order matters.
+  const BrickGrid grid(kVolume, 12);
+  Raycaster rc(grid, volume());
+  rc.set_settings(settings());
+  const Camera cam = make_camera(poses()[2], 45.0, 50, 50);
+  const std::vector<JobSpec> jobs = brick_jobs(grid);
+  const Image g = rc.render_frame(cam, jobs);
+  const std::vector<SubImage> subs = rc.render_jobs(cam, jobs);
+  std::vector<VoxelBox> boxes;
+  for (const JobSpec& j : jobs) boxes.push_back(j.box);
+  std::vector<std::size_t> order = visibility_order(boxes, cam.eye);
+  const Image want = composite(cam.width, cam.height, subs, order);
+  ASSERT_EQ(g.pixels.size(), want.pixels.size());
+  for (std::size_t i = 0; i < want.pixels.size(); ++i) {
+    const Pixel& a = g.pixels[i];
+    const Pixel& b = want.pixels[i];
+    ASSERT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a) << "pixel " << i;
+  }
+  std::reverse(order.begin(), order.end());
+  const Image reversed = composite(cam.width, cam.height, subs, order);
+  double moved = 0;
+  for (std::size_t i = 0; i < want.pixels.size(); ++i)
+    moved = std::max(moved, std::abs(double{reversed.pixels[i].r} - want.pixels[i].r));
+  EXPECT_GT(moved, 1e-3) << "the view must be one where the compositing order shows";
 }
 
 TEST(Gpu, TheSamplesOfASplitJobsChildrenSumToTheParentsAndMatchTheCpuCount) {
