@@ -73,8 +73,8 @@ inline std::int64_t lattice_samples(double t_enter, double t_exit, double inv_st
 }
 
 void validate(double step, int subsample) {
-  if (!(step > 0.0) || !std::isfinite(step)) {
-    throw std::invalid_argument("cost model: step must be a finite value > 0, got " + std::to_string(step));
+  if (!(step >= kMinRayStep && step <= kMaxRayStep)) {
+    throw std::invalid_argument("cost model: step must be in [0.001, 1000] voxels, got " + std::to_string(step));
   }
   if (subsample < 1) {
     throw std::invalid_argument("cost model: subsample must be >= 1, got " + std::to_string(subsample));

@@ -16,6 +16,11 @@
 
 namespace brickyard {
 
+// The ray step (voxels) every part of brickyard accepts: from 1000 samples per voxel to one per 1000 voxels. Outside
+// it the sample counts stop meaning anything (a step of 1e-300 overflows them).
+inline constexpr double kMinRayStep = 1e-3;
+inline constexpr double kMaxRayStep = 1e3;
+
 struct Box3 {
   Vec3 lo, hi;
 };

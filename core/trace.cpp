@@ -6,9 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <tuple>
+
+#include "core/cost_model.hpp"
 
 namespace brickyard {
 
@@ -105,6 +108,8 @@ std::string header_text(const TraceHeader& h) {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw TraceError(path + ": " + what); }
 
+void check_header(const std::string& where, const TraceHeader& h);
+
 // Parses "a,b,c" into n integers.
 template <std::size_t N>
 std::array<std::int64_t, N> parse_ints(const std::string& path, const std::string& key, const std::string& v) {
@@ -187,14 +192,51 @@ TraceHeader parse_header(const std::string& path, const std::string& text) {
   h.max_depth = static_cast<int>(get_int("max_depth"));
   h.limits.max_depth = static_cast<int>(get_int("limits.max_depth"));
   h.limits.min_edge = get_int("limits.min_edge");
-  if (h.volume.x < 1 || h.volume.y < 1 || h.volume.z < 1 || h.brick_size < 1) {
-    fail(path, "header: volume and brick size must be >= 1");
-  }
+  check_header(path, h);
   return h;
+}
+
+// The header's values, each in the range the rest of brickyard accepts, so that a trace that passes here never
+// fails later with a message that does not name it.
+void check_header(const std::string& where, const TraceHeader& h) {
+  const auto bad = [&](const char* key, const std::string& expected, const std::string& got) {
+    fail(where, std::string("header ") + key + ": expected " + expected + ", got " + got);
+  };
+  if (h.volume.x < 1 || h.volume.y < 1 || h.volume.z < 1) {
+    bad("volume", "sizes >= 1",
+        std::to_string(h.volume.x) + "," + std::to_string(h.volume.y) + "," + std::to_string(h.volume.z));
+  }
+  if (h.brick_size < 1) bad("brick_size", ">= 1", std::to_string(h.brick_size));
+  if (h.voxel_bytes != 1 && h.voxel_bytes != 2 && h.voxel_bytes != 4) {
+    bad("voxel_bytes", "1, 2 or 4", std::to_string(h.voxel_bytes));
+  }
+  if (h.image_width < 1 || h.image_height < 1 || h.image_width > 32768 || h.image_height > 32768) {
+    bad("image", "W,H in [1, 32768]", std::to_string(h.image_width) + "," + std::to_string(h.image_height));
+  }
+  if (!(h.fov_y_deg > 0 && h.fov_y_deg < 180)) bad("fov_y_deg", "degrees in (0, 180)", num(h.fov_y_deg));
+  if (!(h.step >= kMinRayStep && h.step <= kMaxRayStep)) bad("step", "voxels in [0.001, 1000]", num(h.step));
+  if (h.camera.frames < 0) bad("camera.frames", ">= 0", std::to_string(h.camera.frames));
+  if (h.camera.candidates < 1) bad("camera.candidates", ">= 1", std::to_string(h.camera.candidates));
+  if (!(h.camera.max_distance > 0.5) || !std::isfinite(h.camera.max_distance)) {
+    bad("camera.max_distance", "a finite number > 0.5", num(h.camera.max_distance));
+  }
+  if (!(h.camera.max_step > 0) || !std::isfinite(h.camera.max_step)) {
+    bad("camera.max_step", "a finite number > 0", num(h.camera.max_step));
+  }
+  if (h.max_depth < 0 || h.max_depth > kMaxLevel) bad("max_depth", "0..16", std::to_string(h.max_depth));
+  if (h.limits.max_depth < 0 || h.limits.max_depth > 32) {
+    bad("limits.max_depth", "0..32", std::to_string(h.limits.max_depth));
+  }
+  if (h.limits.min_edge < 1) bad("limits.min_edge", ">= 1", std::to_string(h.limits.min_edge));
 }
 
 // The structural checks shared by the writer and the reader; `where` prefixes the messages.
 void check_structure(const std::string& where, const Trace& t) {
+  check_header(where, t.header);
+  if (t.header.camera.frames != t.frames) {
+    fail(where, "header camera.frames is " + std::to_string(t.header.camera.frames) + " but the trace holds " +
+                    std::to_string(t.frames) + " frames");
+  }
   const BrickGrid grid(t.header.volume, t.header.brick_size);
   const auto bricks = static_cast<std::size_t>(grid.brick_count());
   if (t.brick_offset.size() != bricks + 1) {
@@ -206,7 +248,10 @@ void check_structure(const std::string& where, const Trace& t) {
   }
   for (std::size_t b = 0; b < bricks; ++b) {
     const std::int32_t lo = t.brick_offset[b], hi = t.brick_offset[b + 1];
-    if (hi < lo) fail(where, "brick offsets decrease at brick " + std::to_string(b));
+    if (hi <= lo) fail(where, "brick " + std::to_string(b) + " has no boxes (every brick needs its whole-brick box)");
+    if (t.boxes[static_cast<std::size_t>(lo)].depth() != 0) {
+      fail(where, "brick " + std::to_string(b) + "'s first box is not the whole brick");
+    }
     for (std::int32_t i = lo; i < hi; ++i) {
       const JobBox& box = t.boxes[static_cast<std::size_t>(i)];
       if (box.brick.index() != b) {
@@ -232,6 +277,14 @@ void check_structure(const std::string& where, const Trace& t) {
   if (!t.poses.empty() && t.poses.size() != static_cast<std::size_t>(t.frames)) {
     fail(where, "expected no poses or one per frame (" + std::to_string(t.frames) + "), got " +
                     std::to_string(t.poses.size()));
+  }
+  for (std::size_t i = 0; i < t.poses.size(); ++i) {
+    const CameraPose& p = t.poses[i];
+    const bool finite = std::isfinite(p.eye.x) && std::isfinite(p.eye.y) && std::isfinite(p.eye.z) &&
+                        std::isfinite(p.focus.x) && std::isfinite(p.focus.y) && std::isfinite(p.focus.z);
+    if (!finite || (p.eye.x == p.focus.x && p.eye.y == p.focus.y && p.eye.z == p.focus.z)) {
+      fail(where, "pose of frame " + std::to_string(i) + " is not a camera (non-finite, or eye equal to focus)");
+    }
   }
   for (std::size_t i = 0; i < t.cost_ms.size(); ++i) {
     if (!(t.cost_ms[i] >= 0.0f) || !std::isfinite(t.cost_ms[i])) {
@@ -392,6 +445,8 @@ void write_trace(const std::string& path, const Trace& t, CostEncoding encoding)
 }
 
 Trace read_trace(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a trace file");
   std::ifstream f(path, std::ios::binary);
   if (!f) fail(path, "cannot open for reading");
   const std::vector<std::uint8_t> in((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());

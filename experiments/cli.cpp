@@ -1,10 +1,14 @@
 #include "experiments/cli.hpp"
 
+#include <unistd.h>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
+#include <system_error>
 
 #include "experiments/commands.hpp"
 
@@ -77,6 +81,61 @@ Extent3 parse_volume(std::string_view text, std::string_view option) {
   }
   if (dims.size() == 1) return {dims[0], dims[0], dims[0]};
   return {dims[0], dims[1], dims[2]};
+}
+
+void check_out_name(const std::string& option, const std::string& path) {
+  if (path.empty()) throw InputError(option + ": expected a file name, got an empty one");
+  if (path.front() == '-') {
+    throw InputError(option + ": expected a file name, got '" + path + "', an option? (write ./" + path +
+                     " for a file of that name)");
+  }
+}
+
+void check_out_file(const std::string& option, const std::string& path, bool force,
+                    const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  check_out_name(option, path);
+  std::error_code ec;
+  const fs::path p(path);
+  if (fs::is_directory(p, ec)) throw InputError(option + " " + path + ": expected a file, got a directory");
+  const fs::path parent = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec)) {
+    throw InputError(option + " " + path + ": expected a file in an existing directory, got one in " + parent.string() +
+                     ", which is no directory");
+  }
+  const bool exists = fs::exists(p, ec);
+  if (exists) {
+    for (const std::string& in : inputs) {
+      if (fs::equivalent(p, in, ec)) {
+        throw InputError(option + " " + path + ": expected a file other than the input " + in + ", got that file");
+      }
+    }
+    if (!force) throw InputError(option + " " + path + ": the file exists (pass --force to overwrite it)");
+    // Opening to append changes nothing in the file.
+    if (!std::ofstream(p, std::ios::app)) throw InputError(option + " " + path + ": the file cannot be written");
+    return;
+  }
+  const bool made = static_cast<bool>(std::ofstream(p));
+  fs::remove(p, ec);
+  if (!made) throw InputError(option + " " + path + ": no file can be made there");
+}
+
+void write_out_file(const std::string& option, const std::string& path,
+                    const std::function<void(const std::string&)>& write) {
+  namespace fs = std::filesystem;
+  const std::string partial = path + ".partial-" + std::to_string(::getpid());
+  std::error_code ec;
+  try {
+    write(partial);
+  } catch (const std::exception& e) {
+    fs::remove(partial, ec);
+    throw InputError(option + " " + path + ": cannot write the file (" + e.what() + "); nothing was changed");
+  }
+  fs::rename(partial, path, ec);
+  if (ec) {
+    fs::remove(partial, ec);
+    throw InputError(option + " " + path + ": cannot replace the file (" + ec.message() + "); nothing was changed");
+  }
 }
 
 void print_json(const Json& document) {

@@ -3,6 +3,7 @@
 // InputError line, option value checks, the volume syntax X[,Y,Z], JSON on stdout and text tables on stderr.
 #include <boost/program_options.hpp>
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <string_view>
@@ -34,6 +35,19 @@ double option_number(const po::variables_map& vm, const std::string& name, doubl
 
 // "1024" (a cube) or "1024,512,256"; InputError naming `option` otherwise.
 Extent3 parse_volume(std::string_view text, std::string_view option);
+
+// The file an output option (`option`, e.g. "--out") names, checked before any work is done: InputError for an
+// empty name, one that starts with '-' (most likely the next option taken as the value), a directory, a folder that
+// does not exist, a file that is one of `inputs` (even with `force`), an existing file without `force`, and a place
+// where no file can be made. Leaves the file system as it found it.
+void check_out_file(const std::string& option, const std::string& path, bool force,
+                    const std::vector<std::string>& inputs = {});
+// Writes `path` by calling `write` with the name of a new file beside it, which is then renamed over `path`: a
+// failure (InputError naming the option and the file) leaves an earlier file whole and no partial file behind.
+void write_out_file(const std::string& option, const std::string& path,
+                    const std::function<void(const std::string&)>& write);
+// The start of every check of an output path: InputError for an empty one or one that starts with '-'.
+void check_out_name(const std::string& option, const std::string& path);
 
 // One JSON document on stdout, compact, newline-terminated, flushed.
 void print_json(const Json& document);

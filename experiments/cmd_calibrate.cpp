@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 
 #include "core/trace.hpp"
 #include "experiments/cli.hpp"
@@ -42,9 +43,11 @@ int cmd_calibrate(int argc, char** argv) {
       ("subsample", po::value<std::int64_t>()->default_value(SimConfig{}.costs.subsample),
        "the model traces one ray per S x S pixels (default: the simulator's)")
       ("out", po::value<std::string>(), "also write the result as JSON to this file")
+      ("force", "overwrite an existing --out")
       ("json", "print the result as one JSON document on stdout");
   // clang-format on
-  const CommandSpec spec{"calibrate", "--trace FILE [--frames N] [--heldout M] [--subsample S] [--out FILE] [--json]",
+  const CommandSpec spec{"calibrate",
+                         "--trace FILE [--frames N] [--heldout M] [--subsample S] [--out FILE [--force]] [--json]",
                          "Fits cost = alpha*samples + beta*rays + gamma (core's analytic model) to every (frame, box) "
                          "pair of the first N frames of a trace by least squares on the relative error, with "
                          "non-negative coefficients, and by least squares on the absolute error; reports the "
@@ -54,6 +57,8 @@ int cmd_calibrate(int argc, char** argv) {
   po::variables_map vm;
   if (!parse_command_line(spec, options, nullptr, argc, argv, vm)) return 0;
   const std::string path = vm["trace"].as<std::string>();
+  const std::string out = vm.count("out") != 0 ? vm["out"].as<std::string>() : "";
+  if (vm.count("out") != 0) check_out_file("--out", out, vm.count("force") != 0, {path});
   Trace trace;
   try {
     trace = read_trace(path);
@@ -108,9 +113,11 @@ int cmd_calibrate(int argc, char** argv) {
                     {"previous_frame_per_job", error_json(p.per_job)},
                     {"previous_frame_total", error_json(p.per_frame_total)}};
   if (vm.count("out") != 0) {
-    std::ofstream out(vm["out"].as<std::string>());
-    out << result.dump(2) << "\n";
-    if (!out) throw InputError("--out: cannot write " + vm["out"].as<std::string>());
+    write_out_file("--out", out, [&](const std::string& file) {
+      std::ofstream f(file);
+      f << result.dump(2) << "\n";
+      if (!f.flush()) throw std::runtime_error("write failed");
+    });
   }
   if (vm.count("json") != 0) print_json(result);
   return 0;

@@ -36,11 +36,10 @@ int cmd_trace(int argc, char** argv) {
                          "after a warm-up, and writes the trace (format: data/README.md)."};
   po::variables_map vm;
   if (!parse_command_line(spec, options, nullptr, argc, argv, vm)) return 0;
-  const GpuScene scene = read_gpu_scene(vm, "brickyard trace");
   const std::string out = vm["out"].as<std::string>();
-  if (std::filesystem::exists(out) && vm.count("force") == 0) {
-    throw InputError("--out: " + out + " exists (add --force to overwrite it)");
-  }
+  // Before the capture, which can take many minutes: a trace that cannot be written is known now.
+  check_out_file("--out", out, vm.count("force") != 0);
+  const GpuScene scene = read_gpu_scene(vm, "brickyard trace");
   const std::string encoding = vm["encoding"].as<std::string>();
   if (encoding != "float16" && encoding != "float32") {
     throw InputError("--encoding: expected float16 or float32, got '" + encoding + "'");
@@ -99,7 +98,9 @@ int cmd_trace(int argc, char** argv) {
     trace = gpu::capture_trace(params, timer);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_trace(out, trace, encoding == "float16" ? CostEncoding::float16 : CostEncoding::float32);
+  write_out_file("--out", out, [&](const std::string& file) {
+    write_trace(file, trace, encoding == "float16" ? CostEncoding::float16 : CostEncoding::float32);
+  });
   const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(out));
   double root_sum = 0;
   for (std::int32_t f = 0; f < trace.frames; ++f) {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/brick_grid.hpp"
+#include "core/cost_model.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 
@@ -249,7 +250,8 @@ const std::vector<Field>& fields() {
       {"scene.fov_deg",
        [](SimConfig& c, const Json& v, W w, S) { c.scene.fov_y_deg = read_number(v, w, 0.0, true, 179.0); },
        [](const SimConfig& c) { return Json(c.scene.fov_y_deg); }},
-      {"scene.step", [](SimConfig& c, const Json& v, W w, S) { c.scene.step = read_number(v, w, 0.0, true); },
+      {"scene.step",
+       [](SimConfig& c, const Json& v, W w, S) { c.scene.step = read_number(v, w, kMinRayStep, false, kMaxRayStep); },
        [](const SimConfig& c) { return Json(c.scene.step); }},
 
       {"cluster.devices",

@@ -1,7 +1,10 @@
 #include "experiments/gpu_scene_options.hpp"
 
+#include <charconv>
 #include <stdexcept>
+#include <string_view>
 
+#include "core/cost_model.hpp"
 #include "experiments/commands.hpp"
 #include "gpu/device_info.hpp"
 #include "sim/scene.hpp"
@@ -27,10 +30,10 @@ void add_gpu_scene_options(po::options_description& options) {
       ("image", po::value<std::string>()->default_value(std::to_string(scene.image_width) + "," +
                                                         std::to_string(scene.image_height)),
        "image size: N (square) or W,H")
-      ("fov", po::value<double>()->default_value(scene.fov_y_deg), "vertical field of view in degrees")
-      ("step", po::value<double>()->default_value(scene.step), "ray step in voxels")
+      ("fov", po::value<double>()->default_value(scene.fov_y_deg, number_text(scene.fov_y_deg)), "vertical field of view in degrees")
+      ("step", po::value<double>()->default_value(scene.step, number_text(scene.step)), "ray step in voxels, in [0.001, 1000]")
       ("tf", po::value<std::string>()->default_value("ct"), "transfer function: ct, ml or ramp")
-      ("ert", po::value<double>()->default_value(0.99),
+      ("ert", po::value<double>()->default_value(0.99, "0.99"),
        "early ray termination at this accumulated opacity within a job (1 disables it)")
       ("unroll", po::value<std::int64_t>()->default_value(4), "samples fetched per loop iteration: 1, 2, 4 or 8")
       ("kernel-shape", po::value<std::string>()->default_value(gpu::to_string(gpu::kKernelShapes[0])),
@@ -44,9 +47,9 @@ void add_gpu_scene_options(po::options_description& options) {
       ("frames", po::value<std::int64_t>()->default_value(cam.frames), "frames on the camera path")
       ("seed", po::value<std::int64_t>()->default_value(static_cast<std::int64_t>(cam.seed)), "camera path seed")
       ("candidates", po::value<std::int64_t>()->default_value(cam.candidates), "candidate steps per frame")
-      ("max-distance", po::value<double>()->default_value(cam.max_distance),
+      ("max-distance", po::value<double>()->default_value(cam.max_distance, number_text(cam.max_distance)),
        "the eye stays within this many volume diagonals of the centre")
-      ("max-step", po::value<double>()->default_value(cam.max_step), "largest step, in volume diagonals");
+      ("max-step", po::value<double>()->default_value(cam.max_step, number_text(cam.max_step)), "largest step, in volume diagonals");
   // clang-format on
 }
 
@@ -60,6 +63,13 @@ GpuScene read_gpu_scene(const po::variables_map& vm, const std::string& command)
     }
   };
   if (vm.count("volume-file") != 0) {
+    for (const char* given : {"volume", "voxel-type", "source", "volume-seed"}) {
+      if (!vm[given].defaulted()) {
+        throw InputError(std::string("--") + given +
+                         ": expected no procedural volume option with --volume-file (the "
+                         "file gives the size and voxel type), got both");
+      }
+    }
     s.volume_file = vm["volume-file"].as<std::string>();
     s.procedural.reset();
   } else {
@@ -70,22 +80,27 @@ GpuScene read_gpu_scene(const po::variables_map& vm, const std::string& command)
   }
   s.brick_size = option_int(vm, "brick-size", 1, 16382);
   const std::string image = vm["image"].as<std::string>();
-  const auto comma = image.find(',');
-  try {
-    std::size_t used = 0, used2 = 0;
-    s.image_width = std::stoi(image, &used);
-    s.image_height = comma == std::string::npos ? s.image_width : std::stoi(image.substr(comma + 1), &used2);
-    if ((comma == std::string::npos ? used != image.size() : used != comma || comma + 1 + used2 != image.size()) ||
-        s.image_width < 1 || s.image_height < 1 || s.image_width > 32768 || s.image_height > 32768) {
-      throw std::invalid_argument("range");
+  const auto image_size = [&](std::string_view text) {
+    int v = 0;
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() || v < 1 || v > 32768) {
+      throw InputError("--image: expected N or W,H with integers in [1, 32768], got '" + image + "'");
     }
-  } catch (const std::exception&) {
-    throw InputError("--image: expected N or W,H with integers in [1, 32768], got '" + image + "'");
-  }
+    return v;
+  };
+  const auto comma = image.find(',');
+  s.image_width = image_size(std::string_view(image).substr(0, comma));
+  s.image_height = comma == std::string::npos ? s.image_width : image_size(std::string_view(image).substr(comma + 1));
   s.fov_y_deg = option_number(vm, "fov", 0.0, true);
   if (s.fov_y_deg >= 180) throw InputError("--fov: expected degrees in (0, 180), got " + std::to_string(s.fov_y_deg));
-  s.render.step = option_number(vm, "step", 0.0, true);
+  s.render.step = option_number(vm, "step", kMinRayStep, false);
+  if (s.render.step > kMaxRayStep) {
+    throw InputError("--step: expected voxels in [0.001, 1000], got " + number_text(s.render.step));
+  }
   s.render.ert_opacity = option_number(vm, "ert", 0.0, true);
+  if (s.render.ert_opacity > 1) {
+    throw InputError("--ert: expected an opacity in (0, 1] (1 disables it), got " + number_text(s.render.ert_opacity));
+  }
   s.render.tf = wrap([&] { return gpu::make_transfer_function(vm["tf"].as<std::string>(), s.render.step); });
   s.unroll = static_cast<int>(option_int(vm, "unroll", 1, 8));
   if (s.unroll != 1 && s.unroll != 2 && s.unroll != 4 && s.unroll != 8) {

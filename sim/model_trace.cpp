@@ -8,6 +8,7 @@
 #include <string>
 #include <tuple>
 
+#include "core/cost_model.hpp"
 #include "sim/trace_cost_source.hpp"
 
 #if defined(__linux__)
@@ -66,8 +67,8 @@ std::vector<CameraPose> checked_poses(const ModelTraceParams& params) {
   if (params.subsample < 1) {
     throw std::invalid_argument("costs.subsample: expected >= 1, got " + std::to_string(params.subsample));
   }
-  if (!(params.step > 0) || !std::isfinite(params.step)) {
-    throw std::invalid_argument("scene.step: expected > 0, got " + std::to_string(params.step));
+  if (!(params.step >= kMinRayStep && params.step <= kMaxRayStep)) {
+    throw std::invalid_argument("scene.step: expected voxels in [0.001, 1000], got " + std::to_string(params.step));
   }
   (void)BrickGrid(params.volume, params.brick_size);
   std::vector<CameraPose> poses = camera_path(params.camera);
@@ -326,7 +327,9 @@ void ModelBoxTracer::compute_frame(std::int32_t frame, Scratch& s, float* out) c
   std::fill(s.entries.begin(), s.entries.end(), 0);
   for (auto& c : s.crossings) std::fill(c.begin(), c.end(), 0);
   walk_frame<true>(grid_, cam, params_.subsample, params_.step,
-                   WalkCounts{s.stride, s.samples.data(), s.entries.data(),
+                   WalkCounts{s.stride,
+                              s.samples.data(),
+                              s.entries.data(),
                               {s.crossings[0].data(), s.crossings[1].data(), s.crossings[2].data()}});
 
   // Inclusive 3D prefix sums, one grid per counter: P[x][y][z] = sum over cells < (x, y, z).
@@ -390,7 +393,8 @@ ModelTraceBuilder::ModelTraceBuilder(const ModelTraceParams& params)
 void ModelTraceBuilder::compute_frames(std::int32_t begin, std::int32_t end) {
   ModelBoxTracer::Scratch s(tracer_);
   const std::size_t boxes = shape().boxes.size();
-  for (std::int32_t f = begin; f < end; ++f) tracer_.compute_frame(f, s, costs_.get() + static_cast<std::size_t>(f) * boxes);
+  for (std::int32_t f = begin; f < end; ++f)
+    tracer_.compute_frame(f, s, costs_.get() + static_cast<std::size_t>(f) * boxes);
 }
 
 Trace ModelTraceBuilder::trace() const {
@@ -456,8 +460,8 @@ ModelCosts::ModelCosts(const ModelTraceParams& params, std::size_t eager_bytes)
       bricks_(BrickGrid(params.volume, params.brick_size).brick_count()),
       brick_tables_(poses_.size(), static_cast<std::size_t>(bricks_), true) {
   const BrickGrid grid(params.volume, params.brick_size);
-  const std::size_t boxes_estimate =
-      reachable_boxes(grid, BrickId(0), params.limits.max_depth, params.limits).size() * static_cast<std::size_t>(bricks_);
+  const std::size_t boxes_estimate = reachable_boxes(grid, BrickId(0), params.limits.max_depth, params.limits).size() *
+                                     static_cast<std::size_t>(bricks_);
   eager_ = boxes_estimate * (poses_.size() * sizeof(float) + kTracerBytesPerBox) <= eager_bytes;
   std::array<std::vector<std::int64_t>, 3> cuts;
   for (std::size_t a = 0; a < 3; ++a) {
@@ -479,9 +483,9 @@ const float* ModelCosts::brick_costs(std::int32_t frame) {
     const std::array<std::int32_t, 3>& cells = brick_grid_.cells;
     const Camera cam = make_camera(poses_[static_cast<std::size_t>(frame)], params_.fov_y_deg, params_.image_width,
                                    params_.image_height);
-    walk_frame<false>(brick_grid_, cam, params_.subsample, params_.step,
-                      WalkCounts{{1, cells[0], static_cast<std::int64_t>(cells[0]) * cells[1]}, samples.data(),
-                                 entries.data(), {}});
+    walk_frame<false>(
+        brick_grid_, cam, params_.subsample, params_.step,
+        WalkCounts{{1, cells[0], static_cast<std::int64_t>(cells[0]) * cells[1]}, samples.data(), entries.data(), {}});
     for (std::size_t b = 0; b < n; ++b) out[b] = model_cost(params_.coefficients, entries[b], samples[b]);
   });
 }
