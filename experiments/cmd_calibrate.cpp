@@ -1,4 +1,5 @@
 // brickyard calibrate: fit the analytic cost model's α, β, γ to a measured trace.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -39,7 +40,7 @@ int cmd_calibrate(int argc, char** argv) {
       ("trace", po::value<std::string>()->required(), "the trace to fit")
       ("frames", po::value<std::int64_t>()->default_value(gpu::kDefaultFitFrames), "fit on the first N frames")
       ("heldout", po::value<std::int64_t>()->default_value(gpu::kDefaultHeldoutFrames),
-       "report the error on the next M frames too")
+       "report the error on the next M frames too (default: 300, or the frames the trace has left)")
       ("subsample", po::value<std::int64_t>()->default_value(SimConfig{}.costs.subsample),
        "the model traces one ray per S x S pixels (default: the simulator's)")
       ("out", po::value<std::string>(), "also write the result as JSON to this file")
@@ -65,8 +66,12 @@ int cmd_calibrate(int argc, char** argv) {
   } catch (const TraceError& e) {
     throw InputError(e.what());
   }
+  if (trace.frames < 1) throw InputError(path + ": the trace holds no frames to fit to");
   const auto frames = static_cast<int>(option_int(vm, "frames", 1, trace.frames));
-  const auto heldout = static_cast<int>(option_int(vm, "heldout", 0, trace.frames - frames));
+  // Unless given, as many held-out frames as the default or as the trace has left after the fit frames.
+  const auto heldout = vm["heldout"].defaulted()
+                           ? std::min(gpu::kDefaultHeldoutFrames, trace.frames - frames)
+                           : static_cast<int>(option_int(vm, "heldout", 0, trace.frames - frames));
   const auto subsample = static_cast<int>(option_int(vm, "subsample", 1, 4096));
   const gpu::Calibration c = gpu::calibrate(trace, frames, heldout, subsample);
   const gpu::PredictionStats p = gpu::previous_frame_prediction(trace);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include "core/cost_model.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
+#include "sim/simulator.hpp"
 
 namespace brickyard {
 
@@ -456,6 +458,29 @@ JsonWhere where_of(const Origins& origins, std::string_view key, const std::stri
 
 std::string mib_text(std::int64_t bytes) { return fixed(static_cast<double>(bytes) / static_cast<double>(mib(1)), 2); }
 
+// What validate_point needs of a trace, read once per file: the experiments of one run replay few traces, in
+// many points. (Experiments are read on one thread.)
+struct TraceFacts {
+  TraceHeader header;
+  std::int32_t frames{0};
+};
+const TraceFacts& trace_facts(const std::string& path) {
+  // Keyed by the file's size and time too, so that a file written anew is read anew.
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  const auto time = std::filesystem::last_write_time(path, ec).time_since_epoch().count();
+  const std::string key = path + "\n" + std::to_string(size) + "\n" + std::to_string(time);
+  static std::map<std::string, TraceFacts, std::less<>> facts;
+  if (const auto it = facts.find(key); it != facts.end()) return it->second;
+  Trace t;
+  try {
+    t = read_trace(path);
+  } catch (const TraceError& e) {
+    throw InputError(e.what());
+  }
+  return facts.emplace(key, TraceFacts{std::move(t.header), t.frames}).first->second;
+}
+
 // What only a whole point can tell: list lengths against the device count, memory for bricks, the trace file.
 void validate_point(const SimConfig& c, const Origins& origins, const std::string& source) {
   const auto at = [&](std::string_view key) { return where_of(origins, key, source); };
@@ -508,7 +533,15 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
     std::error_code ec;
     if (c.costs.trace_path.empty()) at("costs.trace").fail_text("a trace file for costs.source \"trace\"", "none");
     if (!std::filesystem::is_regular_file(c.costs.trace_path, ec)) {
-      at("costs.trace").fail_text("an existing trace file", "\"" + c.costs.trace_path + "\" (no such file)");
+      const bool dir = std::filesystem::is_directory(c.costs.trace_path, ec);
+      at("costs.trace")
+          .fail_text("an existing trace file",
+                     "\"" + c.costs.trace_path + "\" (" + (dir ? "a directory" : "no such file") + ")");
+    }
+    // Before any point runs: a trace of another scene is named at the key that differs.
+    const TraceFacts& t = trace_facts(c.costs.trace_path);
+    if (const auto m = trace_mismatch(t.header, t.frames, c)) {
+      at(m->key).fail_text(m->trace_value + " as in the trace " + c.costs.trace_path, m->value);
     }
   }
   // The simulator's own checks, in case it knows a rule this schema does not (its message names the field).

@@ -144,6 +144,11 @@ Calibration calibrate(const Trace& trace, int fit_frames, int heldout_frames, in
       (f < fit_frames ? fit_data : held_data).push_back({{stats_out[b].samples, stats_out[b].rays, 1.0}, y});
     }
   }
+  if (fit_data.size() < 3) {
+    throw std::invalid_argument("calibrate: the first " + std::to_string(fit_frames) + " frames hold " +
+                                std::to_string(fit_data.size()) +
+                                " jobs with a measured cost > 0; fitting three coefficients needs at least 3");
+  }
   Calibration c;
   c.fit_frames = fit_frames;
   c.heldout_frames = heldout_frames;

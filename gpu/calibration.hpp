@@ -41,7 +41,7 @@ struct Calibration {
 // Fits on frames [0, fit_frames) and reports the error there and on the next heldout_frames frames, with the model's
 // rays and samples from trace_boxes(camera of the frame, box, header.step, subsample). The cameras are the trace's
 // recorded poses (or the camera path its header describes, when it recorded none). Throws std::invalid_argument for
-// fit_frames < 1, or more frames than the trace has.
+// fit_frames < 1, more frames than the trace has, or fewer than 3 jobs with a measured cost > 0 to fit to.
 Calibration calibrate(const Trace& trace, int fit_frames, int heldout_frames, int subsample);
 
 // The previous frame's measured cost of the same box as the estimate of this frame's, over all frames ≥ 1: per job,

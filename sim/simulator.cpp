@@ -14,8 +14,8 @@
 #include "core/rng.hpp"
 #include "core/trace.hpp"
 #include "sim/frame_engine.hpp"
-#include "sim/number_text.hpp"
 #include "sim/model_trace.hpp"
+#include "sim/number_text.hpp"
 #include "sim/trace_cost_source.hpp"
 
 namespace brickyard {
@@ -28,7 +28,6 @@ constexpr std::uint64_t kNoiseStream = 1;
 constexpr std::int32_t kChunkFrames = 25;
 // The first frame's estimate of every brick ("the same, arbitrary value", Sec. 5.1).
 constexpr double kInitialEstimateMs = 1.0;
-
 
 }  // namespace
 
@@ -114,39 +113,9 @@ namespace {
 
 // A recorded trace must have been captured for this scene and camera path.
 void check_trace_matches(const Trace& trace, const SimConfig& c, const std::string& path) {
-  const TraceHeader& h = trace.header;
-  const auto mismatch = [&](const std::string& field, const std::string& trace_value, const std::string& value) {
-    throw std::invalid_argument(field + ": expected " + trace_value + " as in the trace " + path + ", got " + value);
-  };
-  const auto extent = [](Extent3 e) {
-    return std::to_string(e.x) + "," + std::to_string(e.y) + "," + std::to_string(e.z);
-  };
-  if (!(h.volume == c.scene.volume)) mismatch("scene.volume", extent(h.volume), extent(c.scene.volume));
-  if (h.brick_size != c.scene.brick_size) {
-    mismatch("scene.brick_size", std::to_string(h.brick_size), std::to_string(c.scene.brick_size));
-  }
-  if (h.image_width != c.scene.image_width) {
-    mismatch("scene.image", std::to_string(h.image_width), std::to_string(c.scene.image_width));
-  }
-  if (h.image_height != c.scene.image_height) {
-    mismatch("scene.image", std::to_string(h.image_height), std::to_string(c.scene.image_height));
-  }
-  if (h.fov_y_deg != c.scene.fov_y_deg) mismatch("scene.fov_deg", number_text(h.fov_y_deg), number_text(c.scene.fov_y_deg));
-  if (h.step != c.scene.step) mismatch("scene.step", number_text(h.step), number_text(c.scene.step));
-  if (h.camera.seed != c.camera.seed) {
-    mismatch("camera.seed", std::to_string(h.camera.seed), std::to_string(c.camera.seed));
-  }
-  if (h.camera.candidates != c.camera.candidates) {
-    mismatch("camera.candidates", std::to_string(h.camera.candidates), std::to_string(c.camera.candidates));
-  }
-  if (h.camera.max_distance != c.camera.max_distance) {
-    mismatch("camera.max_distance", number_text(h.camera.max_distance), number_text(c.camera.max_distance));
-  }
-  if (h.camera.max_step != c.camera.max_step) {
-    mismatch("camera.max_step", number_text(h.camera.max_step), number_text(c.camera.max_step));
-  }
-  if (c.camera.frames > trace.frames) {
-    mismatch("camera.frames", "at most " + std::to_string(trace.frames), std::to_string(c.camera.frames));
+  if (const auto m = trace_mismatch(trace.header, trace.frames, c)) {
+    throw std::invalid_argument(m->key + ": expected " + m->trace_value + " as in the trace " + path + ", got " +
+                                m->value);
   }
   const BrickGrid grid(c.scene.volume, c.scene.brick_size);
   if (trace.brick_offset.size() != static_cast<std::size_t>(grid.brick_count()) + 1) {
@@ -414,6 +383,40 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   }
   m.sim_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
+}
+
+std::optional<TraceMismatch> trace_mismatch(const TraceHeader& h, std::int32_t trace_frames, const SimConfig& c) {
+  const auto extent = [](Extent3 e) {
+    return std::to_string(e.x) + "," + std::to_string(e.y) + "," + std::to_string(e.z);
+  };
+  if (!(h.volume == c.scene.volume)) return TraceMismatch{"scene.volume", extent(h.volume), extent(c.scene.volume)};
+  if (h.brick_size != c.scene.brick_size) {
+    return TraceMismatch{"scene.brick_size", std::to_string(h.brick_size), std::to_string(c.scene.brick_size)};
+  }
+  if (h.image_width != c.scene.image_width || h.image_height != c.scene.image_height) {
+    return TraceMismatch{"scene.image", std::to_string(h.image_width) + "x" + std::to_string(h.image_height),
+                         std::to_string(c.scene.image_width) + "x" + std::to_string(c.scene.image_height)};
+  }
+  if (h.fov_y_deg != c.scene.fov_y_deg) {
+    return TraceMismatch{"scene.fov_deg", number_text(h.fov_y_deg), number_text(c.scene.fov_y_deg)};
+  }
+  if (h.step != c.scene.step) return TraceMismatch{"scene.step", number_text(h.step), number_text(c.scene.step)};
+  if (h.camera.seed != c.camera.seed) {
+    return TraceMismatch{"camera.seed", std::to_string(h.camera.seed), std::to_string(c.camera.seed)};
+  }
+  if (h.camera.candidates != c.camera.candidates) {
+    return TraceMismatch{"camera.candidates", std::to_string(h.camera.candidates), std::to_string(c.camera.candidates)};
+  }
+  if (h.camera.max_distance != c.camera.max_distance) {
+    return TraceMismatch{"camera.max_distance", number_text(h.camera.max_distance), number_text(c.camera.max_distance)};
+  }
+  if (h.camera.max_step != c.camera.max_step) {
+    return TraceMismatch{"camera.max_step", number_text(h.camera.max_step), number_text(c.camera.max_step)};
+  }
+  if (c.camera.frames > trace_frames) {
+    return TraceMismatch{"camera.frames", "at most " + std::to_string(trace_frames), std::to_string(c.camera.frames)};
+  }
+  return std::nullopt;
 }
 
 }  // namespace brickyard

@@ -1,7 +1,11 @@
 #pragma once
 // Entry point of the simulator: one point (SimConfig) → RunResult.
+#include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 
+#include "core/trace.hpp"
 #include "sim/scene.hpp"
 
 namespace brickyard {
@@ -22,6 +26,14 @@ class CostCache {
  private:
   std::unique_ptr<Impl> impl_;
 };
+
+// Where a recorded trace does not fit a point: the configuration key, what the trace has, what the point has.
+struct TraceMismatch {
+  std::string key, trace_value, value;
+};
+// The first key in which the scene and camera path of a point differ from those a trace (its header and frame
+// count) was captured for; nullopt when the trace fits.
+std::optional<TraceMismatch> trace_mismatch(const TraceHeader& trace, std::int32_t trace_frames, const SimConfig& c);
 
 // Throws std::invalid_argument naming the field for an inconsistent configuration (e.g. a speed list whose length is
 // not the device count, a memory too small for one brick, a trace that does not match the scene).
