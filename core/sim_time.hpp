@@ -3,7 +3,10 @@
 #include <cmath>
 #include <compare>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace brickyard {
 
@@ -11,9 +14,11 @@ class SimTime {
  public:
   constexpr SimTime() = default;
   static constexpr SimTime from_ns(std::int64_t ns) { return SimTime(ns); }
-  // Rounds to the nearest nanosecond; the one place where a floating-point duration enters simulated time.
-  static SimTime from_ms(double ms) { return SimTime(static_cast<std::int64_t>(std::llround(ms * 1e6))); }
-  static SimTime from_s(double s) { return SimTime(static_cast<std::int64_t>(std::llround(s * 1e9))); }
+  // Rounds to the nearest nanosecond; the one place where a floating-point duration enters simulated time. Throws
+  // std::invalid_argument for a duration that is not finite or beyond ±2^62 ns (146 years), so that no sum of a few
+  // of them wraps around silently.
+  static SimTime from_ms(double ms) { return from_scaled(ms * 1e6); }
+  static SimTime from_s(double s) { return from_scaled(s * 1e9); }
   static constexpr SimTime zero() { return SimTime(0); }
   static constexpr SimTime max() { return SimTime(std::numeric_limits<std::int64_t>::max()); }
 
@@ -22,13 +27,38 @@ class SimTime {
   [[nodiscard]] constexpr double s() const { return static_cast<double>(ns_) * 1e-9; }
 
   constexpr auto operator<=>(const SimTime&) const = default;
-  constexpr SimTime& operator+=(SimTime o) { ns_ += o.ns_; return *this; }
-  constexpr SimTime& operator-=(SimTime o) { ns_ -= o.ns_; return *this; }
-  friend constexpr SimTime operator+(SimTime a, SimTime b) { return SimTime(a.ns_ + b.ns_); }
+  constexpr SimTime& operator+=(SimTime o) {
+    ns_ = checked(ns_, o.ns_);
+    return *this;
+  }
+  constexpr SimTime& operator-=(SimTime o) {
+    ns_ -= o.ns_;
+    return *this;
+  }
+  friend constexpr SimTime operator+(SimTime a, SimTime b) { return SimTime(checked(a.ns_, b.ns_)); }
   friend constexpr SimTime operator-(SimTime a, SimTime b) { return SimTime(a.ns_ - b.ns_); }
 
  private:
   constexpr explicit SimTime(std::int64_t ns) : ns_(ns) {}
+  [[noreturn]] static void overflow(const std::string& what) {
+    throw std::invalid_argument("simulated time: " + what +
+                                " does not fit the simulated clock (146 years in nanoseconds); check the cost "
+                                "coefficients (costs.alpha, beta, gamma) and the network (cluster.network)");
+  }
+  static SimTime from_scaled(double ns) {
+    if (!(std::abs(ns) <= 0x1p62)) {
+      char text[40];
+      std::snprintf(text, sizeof text, "a duration of %.6g ms", ns * 1e-6);
+      overflow(text);
+    }
+    return SimTime(static_cast<std::int64_t>(std::llround(ns)));
+  }
+  static constexpr std::int64_t checked(std::int64_t a, std::int64_t b) {
+    std::int64_t sum = 0;
+    if (__builtin_add_overflow(a, b, &sum))
+      overflow("a time of " + std::to_string(a) + " + " + std::to_string(b) + " ns");
+    return sum;
+  }
   std::int64_t ns_{0};
 };
 

@@ -34,6 +34,12 @@ bool parse_command_line(const CommandSpec& spec, po::options_description& option
       return false;
     }
     po::notify(vm);
+  } catch (const po::invalid_option_value& e) {
+    // Every typed option is a number ("the argument ('abc') for option '--devices' is invalid").
+    throw InputError(command + ": " + e.what() + ": expected a number (see " + command + " --help)");
+  } catch (const po::too_many_positional_options_error& e) {
+    throw InputError(command + ": " + e.what() + ": a stray word, or a value after an option that takes none (see " +
+                     command + " --help)");
   } catch (const po::error& e) {
     throw InputError(command + ": " + e.what() + " (see " + command + " --help)");
   }

@@ -6,11 +6,12 @@
 #include "core/camera.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
+#include "sim/scene.hpp"
 
 namespace brickyard {
 
 int cmd_camera_path(int argc, char** argv) {
-  const CameraPathParams defaults;
+  const CameraPathParams defaults = SimConfig{}.camera;  // the path that `run` and `trace` use by default
   po::options_description options("options", 120, 60);
   // One option per line reads better than what the formatter makes of the chain.
   // clang-format off
@@ -39,7 +40,7 @@ int cmd_camera_path(int argc, char** argv) {
   params.frames = static_cast<int>(option_int(vm, "frames", 1, 100'000'000));
   params.seed = static_cast<std::uint64_t>(option_int(vm, "seed", 0, INT64_MAX));
   params.candidates = static_cast<int>(option_int(vm, "candidates", 1, 1'000'000));
-  params.max_distance = option_number(vm, "max-distance", 0.0, true);
+  params.max_distance = option_number(vm, "max-distance", 0.5, true);
   params.max_step = option_number(vm, "max-step", 0.0, true);
   std::vector<CameraPose> path;
   try {

@@ -117,6 +117,7 @@ int cmd_run(int argc, char** argv) {
   const int threads = static_cast<int>(option_int(vm, "threads", 1, 1024));
   const bool json = vm.count("json") != 0;
   const std::string out_dir = vm.count("out") != 0 ? vm["out"].as<std::string>() : "";
+  if (vm.count("out") != 0) check_out_name("--out", out_dir);  // an empty --out would silently write nothing
   const std::vector<Point> points = expand_points(experiment);
   // After the points are checked, so that bad input leaves no empty directory behind.
   if (!out_dir.empty()) check_out_dir(out_dir, vm.count("force") != 0);

@@ -104,7 +104,21 @@ int cmd_schedule(int argc, char** argv) {
   const std::string path = vm["input"].as<std::string>();
   const bool upload = vm.count("allow-upload") != 0;
   ScheduleInput in = read_jobs(read_json_file(path, path), JsonWhere(path), upload);
-  if (upload) in.problem.upload_cost = option_number(vm, "allow-upload", 0.0, false);
+  if (upload) {
+    in.problem.upload_cost = option_number(vm, "allow-upload", 0.0, false);
+    // Every load is at most the costs' sum on the slowest device plus C for every job: keep that finite too.
+    const double slowest =
+        in.problem.speeds.empty() ? 1.0 : *std::min_element(in.problem.speeds.begin(), in.problem.speeds.end());
+    double total = 0;
+    for (const double c : in.jobs.cost) total += c;
+    const double bound = total / slowest + static_cast<double>(in.jobs.size()) * *in.problem.upload_cost;
+    if (!std::isfinite(bound)) {
+      throw InputError(
+          "--allow-upload: expected a C that keeps every load finite (costs / slowest speed + C per "
+          "job), got " +
+          number_text(*in.problem.upload_cost));
+    }
+  }
 
   Schedule result;
   try {

@@ -695,7 +695,35 @@ void apply_set(Experiment& experiment, const SetOption& option) {
   experiment.overrides.push_back({option.key, option.values.front(), where});
 }
 
+// Whether one key is the other or a section that holds it ("cluster" holds "cluster.devices").
+bool keys_overlap(std::string_view a, std::string_view b) {
+  const auto holds = [](std::string_view section, std::string_view key) {
+    return key.size() > section.size() && key.starts_with(section) && key[section.size()] == '.';
+  };
+  return a == b || holds(a, b) || holds(b, a);
+}
+
+// A swept key and another swept or --set key that overlap would overwrite one another, and a point's params would
+// name a value it did not run with.
+void check_no_overlap(const Experiment& experiment) {
+  const auto& sweep = experiment.sweep;
+  for (std::size_t a = 0; a < sweep.size(); ++a) {
+    const auto clash = [&](const std::string& other, const JsonWhere& other_where) {
+      other_where.fail_text("keys that do not overlap a swept key (" + sweep[a].key + " at " +
+                                sweep[a].where.front().source() + " would be overwritten)",
+                            other);
+    };
+    for (std::size_t b = a + 1; b < sweep.size(); ++b) {
+      if (keys_overlap(sweep[a].key, sweep[b].key)) clash(sweep[b].key, sweep[b].where.front());
+    }
+    for (const auto& o : experiment.overrides) {
+      if (keys_overlap(sweep[a].key, o.key)) clash(o.key, o.where);
+    }
+  }
+}
+
 std::vector<Point> expand_points(const Experiment& experiment) {
+  check_no_overlap(experiment);
   std::size_t count = 1;
   for (const auto& axis : experiment.sweep) {
     count *= axis.values.size();

@@ -4,8 +4,8 @@
 //
 // Defaults are the initialisers of the C++ structs: a point starts from SimConfig{} and every key written in the
 // file, the sweep or a --set overwrites one field. The one exception, costs.model, also sets its preset's
-// coefficients and policy.r_ms where no key writes them (sim/cost_presets.hpp). Unknown keys are refused everywhere; a wrong type or range is
-// the one line "SOURCE: /json/pointer: expected …, got …" (SOURCE is the file, or "--set KEY").
+// coefficients and policy.r_ms where no key writes them (sim/cost_presets.hpp). Unknown keys are refused everywhere; a
+// wrong type or range is the one line "SOURCE: /json/pointer: expected …, got …" (SOURCE is the file, or "--set KEY").
 #include <map>
 #include <string>
 #include <string_view>

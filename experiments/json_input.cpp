@@ -148,6 +148,10 @@ Json parse_json_text(const std::string& text, const std::string& display_name) {
     }
     return true;
   };
+  // nlohmann's lexer takes a NUL byte for the end of the input and would ignore whatever follows it.
+  if (const auto nul = text.find('\0'); nul != std::string::npos) {
+    throw InputError(display_name + ": expected valid JSON, got a NUL byte at byte " + std::to_string(nul + 1));
+  }
   try {
     return Json::parse(text, callback);
   } catch (const Json::exception& e) {

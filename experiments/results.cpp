@@ -1,5 +1,6 @@
 #include "experiments/results.hpp"
 
+#include <unistd.h>
 #include <charconv>
 #include <ctime>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/table1.hpp"
 #include "experiments/version.hpp"
@@ -158,6 +160,7 @@ void write_frames_csv(std::ostream& out, const RunRecord& record) {
 
 void check_out_dir(const std::string& dir, bool force) {
   namespace fs = std::filesystem;
+  check_out_name("--out", dir);
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw InputError("--out " + dir + ": expected a directory, got a file");
@@ -171,7 +174,11 @@ void check_out_dir(const std::string& dir, bool force) {
     fs::create_directories(dir, ec);
     if (ec) throw InputError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
   }
-  const fs::path probe = fs::path(dir) / ".brickyard-write-test";
+  // A probe file of a name nothing else has: never a file of the user's.
+  fs::path probe;
+  for (int i = 0; probe.empty() || fs::exists(probe, ec); ++i) {
+    probe = fs::path(dir) / (".brickyard-write-test-" + std::to_string(::getpid()) + "-" + std::to_string(i));
+  }
   const bool writable = static_cast<bool>(std::ofstream(probe));
   fs::remove(probe, ec);
   if (!writable) {

@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/rng.hpp"
@@ -133,6 +137,32 @@ TEST(EventQueue, ResetEmptiesTheQueueAndRewindsTheClock) {
   EXPECT_EQ(q.now(), SimTime::zero());
   q.push(SimTime::from_ns(1), EventKind::job_done, 3);  // before the old clock: allowed after reset
   EXPECT_EQ(q.pop().a, 3);
+}
+
+}  // namespace
+}  // namespace brickyard
+
+namespace brickyard {
+namespace {
+
+TEST(SimTime, ADurationBeyondTheClockOrASumThatWrapsIsAnErrorNamingTheCosts) {
+  EXPECT_EQ(SimTime::from_ms(1.5).ns(), 1'500'000);
+  EXPECT_EQ(SimTime::from_ms(-2e-6).ns(), -2);
+  EXPECT_EQ(SimTime::from_s(0x1p62 * 1e-9).ns(), std::int64_t{1} << 62);  // the largest accepted
+  for (const double ms : {4.7e12, -4.7e12, std::numeric_limits<double>::infinity(), std::nan("")}) {
+    try {
+      (void)SimTime::from_ms(ms);
+      FAIL() << ms << " ms was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("costs.alpha"), std::string::npos) << e.what();
+    }
+  }
+  const SimTime big = SimTime::from_ns(std::int64_t{1} << 62);
+  EXPECT_EQ((big + SimTime::from_ns((std::int64_t{1} << 62) - 1)).ns(), std::numeric_limits<std::int64_t>::max());
+  EXPECT_THROW((void)(big + big), std::invalid_argument);
+  SimTime t = big;
+  t += big - SimTime::from_ns(1);
+  EXPECT_THROW(t += SimTime::from_ns(1), std::invalid_argument);
 }
 
 }  // namespace
