@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -174,6 +176,72 @@ TEST(Trace, WriterRefusesInconsistentTraces) {
   std::swap(t.boxes[1], t.boxes[2]);
   EXPECT_THROW(write_trace(temp_path("x.bytrace"), t), TraceError);
   std::filesystem::remove(temp_path("x.bytrace"));
+}
+
+TEST(Trace, WriterRefusesATraceWhoseHeaderDisagreesWithItsContent) {
+  Trace t = small_trace();
+  t.header.camera.frames = 4;  // the trace holds 5
+  EXPECT_THROW(write_trace(temp_path("x.bytrace"), t), TraceError);
+  t = small_trace();
+  t.boxes.erase(t.boxes.begin());  // brick 0 without its whole-brick box
+  for (std::size_t b = 1; b < t.brick_offset.size(); ++b) --t.brick_offset[b];
+  t.cost_ms.resize(static_cast<std::size_t>(t.frames) * t.boxes.size());
+  EXPECT_THROW(write_trace(temp_path("x.bytrace"), t), TraceError);
+  t = small_trace();
+  t.poses[2].focus = t.poses[2].eye;
+  EXPECT_THROW(write_trace(temp_path("x.bytrace"), t), TraceError);
+  std::filesystem::remove(temp_path("x.bytrace"));
+}
+
+// Replaces `from` by `to` (of the same length) in the file's text header and writes a valid checksum, as a tool that
+// edits traces might: the reader must still refuse values the rest of brickyard would trip over.
+void edit_header(const std::string& path, const std::string& from, const std::string& to) {
+  ASSERT_EQ(from.size(), to.size());
+  std::string bytes = [&] {
+    std::ifstream f(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  }();
+  const auto at = bytes.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  bytes.replace(at, from.size(), to);
+  const std::uint32_t crc =
+      crc32(std::span(reinterpret_cast<const std::uint8_t*>(bytes.data()) + 40, bytes.size() - 40));
+  std::memcpy(bytes.data() + 36, &crc, 4);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+TEST(Trace, AHeaderValueOutOfRangeIsRefusedNamingTheFileAndTheKey) {
+  const std::string p = temp_path("brickyard_trace_edit.bytrace");
+  const std::vector<std::array<std::string, 3>> cases{
+      {"camera.frames=5\n", "camera.frames=4\n", "header camera.frames is 4 but the trace holds 5 frames"},
+      {"fov_y_deg=30.5\n", "fov_y_deg=0000\n", "header fov_y_deg: expected degrees in (0, 180), got 0"},
+      {"step=0.69999999999999996\n", "step=1.0000000000000e-10\n", "header step: expected voxels in [0.001, 1000]"},
+      {"camera.candidates=7\n", "camera.candidates=0\n", "header camera.candidates: expected >= 1, got 0"},
+      {"camera.max_distance=1.7\n", "camera.max_distance=0.5\n", "header camera.max_distance: expected a finite"},
+      {"voxel_bytes=4\n", "voxel_bytes=3\n", "header voxel_bytes: expected 1, 2 or 4, got 3"},
+      {"image=64,48\n", "image=64,00\n", "header image: expected W,H in [1, 32768], got 64,0"},
+      {"limits.min_edge=4\n", "limits.min_edge=0\n", "header limits.min_edge: expected >= 1, got 0"}};
+  for (const auto& [from, to, message] : cases) {
+    write_trace(p, small_trace());
+    ASSERT_NO_THROW(read_trace(p));
+    edit_header(p, from, to);
+    try {
+      (void)read_trace(p);
+      ADD_FAILURE() << to << " was accepted";
+    } catch (const TraceError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(p + ": " + message, 0), 0u) << e.what();
+    }
+  }
+  std::filesystem::remove(p);
+}
+
+TEST(Trace, ADirectoryIsRefusedAsOne) {
+  try {
+    (void)read_trace(std::filesystem::temp_directory_path().string());
+    FAIL() << "a directory was read as a trace";
+  } catch (const TraceError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory, not a trace file"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Trace, FindsEveryBoxAtItsIndexAndNothingElse) {

@@ -1,0 +1,212 @@
+// Output files of trace, render-frame, calibrate and run: checked before the work, never the input, never an
+// earlier file without --force, never a partial file left behind; and bad values of the GPU half's scene options.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "cli_support.hpp"
+
+namespace brickyard::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using Args = std::vector<std::string>;
+
+// --image last: GpuSceneBadValue drops it where a case gives its own.
+const Args kTinyScene{"--backend", "cpu", "--volume", "16", "--brick-size", "8", "--image", "8"};
+
+Args with(Args a, const Args& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// The names in `dir`, to see that a failed command left nothing behind.
+std::vector<std::string> names_in(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// A tiny trace captured with the CPU reference raycaster.
+std::string tiny_trace(const TempDir& dir) {
+  const CommandResult r =
+      run_brickyard(with(with({"trace"}, kTinyScene), {"--frames", "4", "--min-edge", "2", "--out", "t.bytrace"}),
+                    dir.path().string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return (dir.path() / "t.bytrace").string();
+}
+
+TEST(CalibrateOut, RefusesItsOwnInputEvenWithForceAndLeavesItWhole) {
+  const TempDir dir;
+  const std::string trace = tiny_trace(dir);
+  const std::string before = read_file(trace);
+  const std::string line = expect_input_error(
+      run_brickyard({"calibrate", "--trace", trace, "--frames", "2", "--heldout", "1", "--out", trace, "--force"}));
+  EXPECT_NE(line.find("expected a file other than the input"), std::string::npos) << line;
+  EXPECT_EQ(read_file(trace), before);
+}
+
+TEST(CalibrateOut, AnExistingFileNeedsForceAndIsThenReplacedWhole) {
+  const TempDir dir;
+  const std::string trace = tiny_trace(dir);
+  const std::string out = dir.write("fit.json", "keep me");
+  const Args args{"calibrate", "--trace", trace, "--frames", "2", "--heldout", "1", "--out", out};
+  const std::string line = expect_input_error(run_brickyard(args));
+  EXPECT_NE(line.find("the file exists (pass --force to overwrite it)"), std::string::npos) << line;
+  EXPECT_EQ(read_file(out), "keep me");
+  const CommandResult r = run_brickyard(with(args, {"--force"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(read_file(out));
+  EXPECT_TRUE(doc.contains("recommended"));
+  EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{"fit.json", "t.bytrace"}));  // no partial file
+}
+
+TEST(CalibrateOut, AnUnwritablePlaceIsRefusedBeforeTheReport) {
+  const TempDir dir;
+  const std::string trace = tiny_trace(dir);
+  const std::string line = expect_input_error(
+      run_brickyard({"calibrate", "--trace", trace, "--out", (dir.path() / "no" / "such" / "x.json").string()}));
+  EXPECT_NE(line.find("expected a file in an existing directory"), std::string::npos) << line;
+}
+
+TEST(RenderFrameOut, AnExistingPngNeedsForce) {
+  const TempDir dir;
+  const std::string png = dir.write("f.png", "keep me");
+  const Args args = with(with({"render-frame"}, kTinyScene), {"--out", png});
+  expect_input_error(run_brickyard(args));
+  EXPECT_EQ(read_file(png), "keep me");
+  const CommandResult r = run_brickyard(with(args, {"--force"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_file(png).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{"f.png"}));
+}
+
+struct BadOut {
+  std::string name;
+  std::string out;  // relative to a fresh directory
+  std::string message;
+};
+
+void PrintTo(const BadOut& c, std::ostream* os) { *os << c.name; }
+
+class RenderFrameBadOut : public ::testing::TestWithParam<BadOut> {};
+
+// Before rendering (render-frame exited 1 after rendering before), one line, exit 2, nothing made.
+TEST_P(RenderFrameBadOut, IsOneLineAndLeavesNothing) {
+  const TempDir dir;
+  fs::create_directory(dir.path() / "sub");
+  const std::string line = expect_input_error(
+      run_brickyard(with(with({"render-frame"}, kTinyScene), {"--out", GetParam().out}), dir.path().string()));
+  EXPECT_NE(line.find(GetParam().message), std::string::npos) << line;
+  EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{"sub"}));
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, RenderFrameBadOut,
+                         ::testing::Values(BadOut{"MissingFolder", "no/such/f.png",
+                                                  "expected a file in an existing directory"},
+                                           BadOut{"ADirectory", "sub", "expected a file, got a directory"},
+                                           BadOut{"Empty", "", "expected a file name, got an empty one"},
+                                           BadOut{"AnOption", "--json", "got '--json', an option? (write ./--json"}),
+                         [](const auto& p) { return p.param.name; });
+
+TEST(TraceOut, AnUnwritablePlaceIsRefusedBeforeTheCapture) {
+  const TempDir dir;
+  const CommandResult r = run_brickyard(
+      with(with({"trace"}, kTinyScene), {"--frames", "4", "--out", (dir.path() / "no" / "t.bytrace").string()}));
+  const std::string line = expect_input_error(r);  // one line: no progress of a capture before it
+  EXPECT_NE(line.find("expected a file in an existing directory"), std::string::npos) << line;
+}
+
+struct BadScene {
+  std::string name;
+  Args args;
+  std::string message;
+};
+
+void PrintTo(const BadScene& c, std::ostream* os) { *os << c.name; }
+
+class GpuSceneBadValue : public ::testing::TestWithParam<BadScene> {};
+
+TEST_P(GpuSceneBadValue, IsOneLineNamingTheOption) {
+  const TempDir dir;
+  dir.write("v_8x8x8_uint8.raw", std::string(512, '\x10'));
+  // The scene's own image size unless the case gives one (an option may be given once).
+  Args scene = kTinyScene;
+  if (std::find(GetParam().args.begin(), GetParam().args.end(), "--image") != GetParam().args.end()) {
+    scene.resize(scene.size() - 2);
+  }
+  const std::string line = expect_input_error(
+      run_brickyard(with(with({"render-frame", "--out", "f.png"}, scene), GetParam().args), dir.path().string()));
+  EXPECT_EQ(line.rfind(GetParam().message, 0), 0u) << line;
+  EXPECT_FALSE(fs::exists(dir.path() / "f.png"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, GpuSceneBadValue,
+    ::testing::Values(
+        BadScene{"BackgroundAboveOne", {"--background", "2,0,0"}, "--background: expected r,g,b with each in [0, 1]"},
+        BadScene{"BackgroundNegative", {"--background", "-1,0,0"}, "--background: expected r,g,b with each in [0, 1]"},
+        BadScene{"ErtAboveOne", {"--ert", "1.5"}, "--ert: expected an opacity in (0, 1]"},
+        BadScene{"ImageWithASpace", {"--image", " 32"}, "--image: expected N or W,H"},
+        BadScene{"ImageWithAPlus", {"--image", "+32"}, "--image: expected N or W,H"},
+        BadScene{"ImageWithJunk", {"--image", "32,16x"}, "--image: expected N or W,H"},
+        BadScene{"TinyStep", {"--step", "1e-300"}, "--step: expected a number >= 0.001"},
+        BadScene{"HugeStep", {"--step", "2000"}, "--step: expected voxels in [0.001, 1000]"},
+        BadScene{"VolumeWithAVolumeFile", {"--volume-file", "v_8x8x8_uint8.raw"}, "--volume: expected no procedural"},
+        BadScene{"FramesOfAPath", {"--frames", "3"}, "--frames: expected no frame count"},
+        BadScene{"FrameAndEye", {"--frame", "2", "--eye", "-20,8,8", "--focus", "8,8,8"}, "--frame: expected either"}),
+    [](const auto& p) { return p.param.name; });
+
+TEST(RunOut, AnEmptyOutIsRefusedRatherThanWritingNothing) {
+  const TempDir dir;
+  const std::string file = dir.write("e.json", "{}");
+  const std::string line = expect_input_error(run_brickyard({"run", file, "--frames", "2", "--out", ""}));
+  EXPECT_NE(line.find("--out: expected a file name, got an empty one"), std::string::npos) << line;
+}
+
+TEST(RunOut, ATraceOfAnotherSceneIsRefusedAtItsKeyBeforeAnyPointRunsOrOutIsMade) {
+  const TempDir dir;
+  const fs::path out = dir.path() / "result";
+  const CommandResult r = run_brickyard({"run", std::string(BRICKYARD_SOURCE_DIR) + "/experiments/table1-trace.json",
+                                         "--frames", "2", "--set", "scene.brick_size=256", "--out", out.string()});
+  const std::string line = expect_input_error(r);
+  EXPECT_NE(line.find("--set scene.brick_size: expected 352 as in the trace "), std::string::npos) << line;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RunSweep, KeysThatHoldOneAnotherAreRefused) {
+  const TempDir dir;
+  const std::string file =
+      dir.write("e.json", R"({"sweep": {"cluster.devices": [4, 8], "cluster": [{"devices": 2, "memory_mib": 4096}]}})");
+  const std::string line = expect_input_error(run_brickyard({"run", file, "--frames", "2"}));
+  EXPECT_NE(line.find("expected keys that do not overlap a swept key (cluster.devices"), std::string::npos) << line;
+  const std::string set_line =
+      expect_input_error(run_brickyard({"run", std::string(BRICKYARD_SOURCE_DIR) + "/experiments/table1.json",
+                                        "--frames", "2", "--set", R"(cluster={"devices":2,"memory_mib":4096})"}));
+  EXPECT_EQ(set_line.rfind("--set cluster: expected keys that do not overlap a swept key (cluster.devices", 0), 0u)
+      << set_line;
+}
+
+TEST(JsonInput, ANulByteIsRefusedRatherThanEndingTheDocument) {
+  const TempDir dir;
+  const std::string file = dir.write("j.json", std::string("{\"devices\":2,\"jobs\":[]}\0junk{{", 30));
+  const std::string line = expect_input_error(run_brickyard({"schedule", "--input", file, "--json"}));
+  EXPECT_NE(line.find("expected valid JSON, got a NUL byte at byte 24"), std::string::npos) << line;
+}
+
+TEST(ScheduleUpload, AConstantThatOverflowsTheLoadsIsRefused) {
+  const TempDir dir;
+  const std::string file = dir.write("j.json", R"({"devices": 2, "jobs": [{"cost": 1e308, "holders": []}]})");
+  const std::string line =
+      expect_input_error(run_brickyard({"schedule", "--input", file, "--allow-upload", "1e308", "--json"}));
+  EXPECT_EQ(line.rfind("--allow-upload: expected a C that keeps every load finite", 0), 0u) << line;
+}
+
+}  // namespace
+}  // namespace brickyard::testing
