@@ -219,7 +219,13 @@ RawName parse_raw_file_name(std::string_view path) {
 
 namespace {
 
+void check_regular_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw std::invalid_argument(path + ": is a directory, not a volume file");
+}
+
 std::vector<std::uint8_t> read_bytes(const std::string& path, std::int64_t offset, std::int64_t count) {
+  check_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open for reading");
   in.seekg(0, std::ios::end);
@@ -251,6 +257,7 @@ VoxelType nrrd_type(const std::string& path, const std::string& t) {
 }
 
 HostVolume read_nrrd(const std::string& path) {
+  check_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open for reading");
   std::string line;

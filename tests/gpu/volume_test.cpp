@@ -4,6 +4,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
+#include <string>
 
 #include "gpu/volume.hpp"
 #include "gpu/volume_gen.hpp"
@@ -122,6 +124,20 @@ TEST(VolumeFiles, RawAndNrrdRoundTrip) {
     EXPECT_NE(std::string(e.what()).find("d.nhdr"), std::string::npos);
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(VolumeFiles, ADirectoryNamedLikeAVolumeIsRefusedAsOne) {
+  const auto d = temp_dir("brickyard_volume_dirs");
+  for (const char* name : {"d_8x8x8_uint8.raw", "d.nhdr"}) {
+    std::filesystem::create_directory(d / name);
+    try {
+      (void)read_volume((d / name).string());
+      ADD_FAILURE() << name << " was read";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("is a directory, not a volume file"), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove_all(d);
 }
 
 }  // namespace
