@@ -230,13 +230,17 @@ void check_header(const std::string& where, const TraceHeader& h) {
   if (h.limits.min_edge < 1) bad("limits.min_edge", ">= 1", std::to_string(h.limits.min_edge));
 }
 
+void check_frames(const std::string& where, const TraceHeader& h, std::int32_t frames) {
+  if (h.camera.frames != frames) {
+    fail(where, "header camera.frames is " + std::to_string(h.camera.frames) + " but the trace holds " +
+                    std::to_string(frames) + " frames");
+  }
+}
+
 // The structural checks shared by the writer and the reader; `where` prefixes the messages.
 void check_structure(const std::string& where, const Trace& t) {
   check_header(where, t.header);
-  if (t.header.camera.frames != t.frames) {
-    fail(where, "header camera.frames is " + std::to_string(t.header.camera.frames) + " but the trace holds " +
-                    std::to_string(t.frames) + " frames");
-  }
+  check_frames(where, t.header, t.frames);
   const BrickGrid grid(t.header.volume, t.header.brick_size);
   const auto bricks = static_cast<std::size_t>(grid.brick_count());
   if (t.brick_offset.size() != bricks + 1) {
@@ -444,38 +448,84 @@ void write_trace(const std::string& path, const Trace& t, CostEncoding encoding)
   if (!f) fail(path, "write failed");
 }
 
-Trace read_trace(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a trace file");
-  std::ifstream f(path, std::ios::binary);
-  if (!f) fail(path, "cannot open for reading");
-  const std::vector<std::uint8_t> in((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (in.size() < kFixedBytes) {
-    fail(path, "truncated: " + std::to_string(in.size()) + " bytes is shorter than the 40-byte fixed header");
+namespace {
+
+// What the 40 fixed bytes say, checked against the file's size.
+struct Layout {
+  std::uint32_t encoding{0};
+  std::uint64_t frames{0}, boxes{0}, bricks{0}, poses{0}, header_bytes{0};
+  std::uint64_t boxes_at{0}, offsets_at{0}, poses_at{0}, costs_at{0};
+};
+
+Layout check_layout(const std::string& path, const std::uint8_t* fixed, std::uint64_t file_size) {
+  if (file_size < kFixedBytes) {
+    fail(path, "truncated: " + std::to_string(file_size) + " bytes is shorter than the 40-byte fixed header");
   }
-  if (std::memcmp(in.data(), kMagic, 8) != 0) fail(path, "not a brickyard trace (magic 'BRICKYTR' missing)");
-  const auto u32 = [&](std::size_t off) { return load<std::uint32_t>(in.data() + off); };
+  if (std::memcmp(fixed, kMagic, 8) != 0) fail(path, "not a brickyard trace (magic 'BRICKYTR' missing)");
+  const auto u32 = [&](std::size_t off) { return load<std::uint32_t>(fixed + off); };
   const std::uint32_t version = u32(8);
   if (version != kVersion) {
     fail(path, "trace format version " + std::to_string(version) + ", this brickyard reads version " +
                    std::to_string(kVersion));
   }
-  const std::uint32_t enc = u32(12);
-  if (enc != 1 && enc != 2) fail(path, "unknown cost encoding " + std::to_string(enc) + " (expected 1 or 2)");
-  const std::uint64_t frames = u32(16), boxes = u32(20), bricks = u32(24), poses = u32(28), hdr = u32(32);
-  if (poses != 0 && poses != frames)
-    fail(path, "pose count " + std::to_string(poses) + " is neither 0 nor the frame count");
-  const std::uint64_t cost_size = enc == 1 ? 4 : 2;
-  const std::uint64_t boxes_at = pad8(kFixedBytes + hdr);
-  const std::uint64_t offsets_at = boxes_at + kBoxBytes * boxes;
-  const std::uint64_t poses_at = pad8(offsets_at + 4 * (bricks + 1));
-  const std::uint64_t costs_at = poses_at + kPoseBytes * poses;
-  const std::uint64_t expected = costs_at + cost_size * frames * boxes;
-  if (in.size() != expected) {
-    fail(path, std::string(in.size() < expected ? "truncated" : "too long") + ": the header's sizes (" +
-                   std::to_string(frames) + " frames, " + std::to_string(boxes) + " boxes, " + std::to_string(bricks) +
-                   " bricks) need " + std::to_string(expected) + " bytes, the file has " + std::to_string(in.size()));
+  Layout l;
+  l.encoding = u32(12);
+  if (l.encoding != 1 && l.encoding != 2) {
+    fail(path, "unknown cost encoding " + std::to_string(l.encoding) + " (expected 1 or 2)");
   }
+  l.frames = u32(16), l.boxes = u32(20), l.bricks = u32(24), l.poses = u32(28), l.header_bytes = u32(32);
+  if (l.poses != 0 && l.poses != l.frames)
+    fail(path, "pose count " + std::to_string(l.poses) + " is neither 0 nor the frame count");
+  const std::uint64_t cost_size = l.encoding == 1 ? 4 : 2;
+  l.boxes_at = pad8(kFixedBytes + l.header_bytes);
+  l.offsets_at = l.boxes_at + kBoxBytes * l.boxes;
+  l.poses_at = pad8(l.offsets_at + 4 * (l.bricks + 1));
+  l.costs_at = l.poses_at + kPoseBytes * l.poses;
+  const std::uint64_t expected = l.costs_at + cost_size * l.frames * l.boxes;
+  if (file_size != expected) {
+    fail(path, std::string(file_size < expected ? "truncated" : "too long") + ": the header's sizes (" +
+                   std::to_string(l.frames) + " frames, " + std::to_string(l.boxes) + " boxes, " +
+                   std::to_string(l.bricks) + " bricks) need " + std::to_string(expected) + " bytes, the file has " +
+                   std::to_string(file_size));
+  }
+  return l;
+}
+
+std::ifstream open_trace(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail(path, "is a directory, not a trace file");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) fail(path, "cannot open for reading");
+  return f;
+}
+
+}  // namespace
+
+TraceSummary read_trace_summary(const std::string& path) {
+  std::ifstream f = open_trace(path);
+  std::error_code ec;
+  const auto size = static_cast<std::uint64_t>(std::filesystem::file_size(path, ec));
+  std::array<std::uint8_t, kFixedBytes> fixed{};
+  f.read(reinterpret_cast<char*>(fixed.data()), kFixedBytes);
+  const Layout l = check_layout(path, fixed.data(), f ? size : static_cast<std::uint64_t>(f.gcount()));
+  std::string text(l.header_bytes, '\0');
+  f.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!f) fail(path, "read failed");
+  TraceSummary s{parse_header(path, text), static_cast<std::int32_t>(l.frames)};
+  check_frames(path, s.header, s.frames);
+  return s;
+}
+
+Trace read_trace(const std::string& path) {
+  std::ifstream f = open_trace(path);
+  const std::vector<std::uint8_t> in((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::array<std::uint8_t, kFixedBytes> fixed{};
+  std::memcpy(fixed.data(), in.data(), std::min<std::size_t>(in.size(), kFixedBytes));
+  const Layout l = check_layout(path, fixed.data(), in.size());
+  const std::uint32_t enc = l.encoding;
+  const std::uint64_t frames = l.frames, boxes = l.boxes, bricks = l.bricks, poses = l.poses, hdr = l.header_bytes;
+  const std::uint64_t boxes_at = l.boxes_at, offsets_at = l.offsets_at, poses_at = l.poses_at, costs_at = l.costs_at;
+  const auto u32 = [&](std::size_t off) { return load<std::uint32_t>(in.data() + off); };
   const std::uint32_t crc = crc32(std::span<const std::uint8_t>(in).subspan(kFixedBytes));
   if (crc != u32(36)) fail(path, "checksum mismatch: the file is corrupted");
   Trace t;

@@ -85,6 +85,14 @@ void write_trace(const std::string& path, const Trace& trace, CostEncoding encod
 // Validates magic, version, sizes and checksum; throws TraceError("PATH: what is wrong") otherwise.
 Trace read_trace(const std::string& path);
 
+// A trace's header and frame count without its boxes and costs: magic, version, the sizes against the file's size
+// and the header's values are checked, the checksum is not (read_trace checks it, reading the whole file).
+struct TraceSummary {
+  TraceHeader header;
+  std::int32_t frames{0};
+};
+TraceSummary read_trace_summary(const std::string& path);
+
 // The order of boxes within a brick in a trace: depth, then levels (x, y, z), then indices (x, y, z).
 bool trace_box_less(const JobBox& a, const JobBox& b);
 

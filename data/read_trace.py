@@ -63,4 +63,5 @@ if __name__ == "__main__":
     print(f"brick_size={t['header']['brick_size']}")
     if len(t["poses"]):
         print("eye0=" + ",".join(repr(float(v)) for v in t["poses"][0, 0]))
-    print(f"gpu={t['header']['gpu']}")
+    for key in ("gpu", "driver", "cuda", "date", "command"):  # one line each: backslashes and newlines escaped
+        print(f"{key}=" + t["header"][key].replace("\\", "\\\\").replace("\n", "\\n"))

@@ -458,27 +458,21 @@ JsonWhere where_of(const Origins& origins, std::string_view key, const std::stri
 
 std::string mib_text(std::int64_t bytes) { return fixed(static_cast<double>(bytes) / static_cast<double>(mib(1)), 2); }
 
-// What validate_point needs of a trace, read once per file: the experiments of one run replay few traces, in
-// many points. (Experiments are read on one thread.)
-struct TraceFacts {
-  TraceHeader header;
-  std::int32_t frames{0};
-};
-const TraceFacts& trace_facts(const std::string& path) {
+// What validate_point needs of a trace, its header and frame count, read once per file (the points of a sweep
+// replay few traces). Experiments are read on one thread.
+const TraceSummary& trace_summary(const std::string& path) {
   // Keyed by the file's size and time too, so that a file written anew is read anew.
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   const auto time = std::filesystem::last_write_time(path, ec).time_since_epoch().count();
   const std::string key = path + "\n" + std::to_string(size) + "\n" + std::to_string(time);
-  static std::map<std::string, TraceFacts, std::less<>> facts;
-  if (const auto it = facts.find(key); it != facts.end()) return it->second;
-  Trace t;
+  static std::map<std::string, TraceSummary, std::less<>> summaries;
+  if (const auto it = summaries.find(key); it != summaries.end()) return it->second;
   try {
-    t = read_trace(path);
+    return summaries.emplace(key, read_trace_summary(path)).first->second;
   } catch (const TraceError& e) {
     throw InputError(e.what());
   }
-  return facts.emplace(key, TraceFacts{std::move(t.header), t.frames}).first->second;
 }
 
 // What only a whole point can tell: list lengths against the device count, memory for bricks, the trace file.
@@ -539,7 +533,7 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
                      "\"" + c.costs.trace_path + "\" (" + (dir ? "a directory" : "no such file") + ")");
     }
     // Before any point runs: a trace of another scene is named at the key that differs.
-    const TraceFacts& t = trace_facts(c.costs.trace_path);
+    const TraceSummary& t = trace_summary(c.costs.trace_path);
     if (const auto m = trace_mismatch(t.header, t.frames, c)) {
       at(m->key).fail_text(m->trace_value + " as in the trace " + c.costs.trace_path, m->value);
     }

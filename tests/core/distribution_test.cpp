@@ -659,7 +659,12 @@ TEST(PaperSetup, OptimisingRaisesTheMeanMinimumBrickDistanceOverSeeds) {  // cri
       (void)optimize_distribution(grid, dist, Objective::spread);
       for (const auto& list : dist.bricks_of) after += min_distance(grid, list);
     }
-    EXPECT_GT(after, before) << devices << " devices";
+    // Means over devices and seeds: exactly 1 before (every device starts with adjacent bricks), and after
+    // optimisation above it but by little (measured 1.0124 with 4 devices, 1.0057 with 8).
+    const double n = 100.0 * devices;
+    EXPECT_EQ(before / n, 1.0) << devices << " devices";
+    EXPECT_GT(after / n, 1.0) << devices << " devices";
+    EXPECT_LT(after / n, 1.02) << devices << " devices";
   }
 }
 

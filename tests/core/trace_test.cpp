@@ -235,6 +235,31 @@ TEST(Trace, AHeaderValueOutOfRangeIsRefusedNamingTheFileAndTheKey) {
   std::filesystem::remove(p);
 }
 
+TEST(Trace, TheSummaryReadsTheHeaderAndFrameCountWithoutTheCosts) {
+  const Trace t = small_trace();
+  const std::string p = temp_path("brickyard_trace_summary.bytrace");
+  write_trace(p, t);
+  const TraceSummary s = read_trace_summary(p);
+  EXPECT_EQ(s.frames, t.frames);
+  expect_same_header(s.header, t.header);
+  // The checksum is read_trace's to check: a flipped cost byte passes here and not there.
+  {
+    std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(-1, std::ios::end);
+    f.put('\x7f');
+  }
+  EXPECT_NO_THROW((void)read_trace_summary(p));
+  EXPECT_THROW((void)read_trace(p), TraceError);
+  // Sizes and header values are checked.
+  std::filesystem::resize_file(p, std::filesystem::file_size(p) - 1);
+  EXPECT_THROW((void)read_trace_summary(p), TraceError);
+  write_trace(p, t);
+  edit_header(p, "camera.frames=5\n", "camera.frames=4\n");
+  EXPECT_THROW((void)read_trace_summary(p), TraceError);
+  EXPECT_THROW((void)read_trace_summary(temp_path("brickyard_no_such_trace.bytrace")), TraceError);
+  std::filesystem::remove(p);
+}
+
 TEST(Trace, ADirectoryIsRefusedAsOne) {
   try {
     (void)read_trace(std::filesystem::temp_directory_path().string());
@@ -352,6 +377,11 @@ TEST(TracePythonReader, ReadsTheSameNumbersWithNumpy) {
                 std::to_string(t.boxes.back().level[1]) + "," + std::to_string(t.boxes.back().level[2]));
   EXPECT_EQ(kv["brick_size"], "20");
   EXPECT_EQ(kv["eye0"], "-10.0,3.0,4.0");
+  EXPECT_EQ(kv["gpu"], "Test GPU");
+  EXPECT_EQ(kv["driver"], "1.0");
+  EXPECT_EQ(kv["cuda"], "13.0");
+  EXPECT_EQ(kv["date"], "2026-12-13T00:00:00Z");
+  EXPECT_EQ(kv["command"], "brickyard trace --out 'a b'\\nsecond line \\\\ backslash");  // escaped, one line
   std::filesystem::remove(p);
   std::filesystem::remove(out);
 }
