@@ -10,12 +10,18 @@
 
 namespace brickyard {
 
+// A duration or time beyond what SimTime holds: the costs or the network of the configuration are far out.
+class SimTimeOverflow : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
 class SimTime {
  public:
   constexpr SimTime() = default;
   static constexpr SimTime from_ns(std::int64_t ns) { return SimTime(ns); }
   // Rounds to the nearest nanosecond; the one place where a floating-point duration enters simulated time. Throws
-  // std::invalid_argument for a duration that is not finite or beyond ±2^62 ns (146 years), so that no sum of a few
+  // SimTimeOverflow for a duration that is not finite or beyond ±2^62 ns (146 years), so that no sum of a few
   // of them wraps around silently.
   static SimTime from_ms(double ms) { return from_scaled(ms * 1e6); }
   static SimTime from_s(double s) { return from_scaled(s * 1e9); }
@@ -41,9 +47,7 @@ class SimTime {
  private:
   constexpr explicit SimTime(std::int64_t ns) : ns_(ns) {}
   [[noreturn]] static void overflow(const std::string& what) {
-    throw std::invalid_argument("simulated time: " + what +
-                                " does not fit the simulated clock (146 years in nanoseconds); check the cost "
-                                "coefficients (costs.alpha, beta, gamma) and the network (cluster.network)");
+    throw SimTimeOverflow("simulated time: " + what + " does not fit the simulated clock (146 years in nanoseconds)");
   }
   static SimTime from_scaled(double ns) {
     if (!(std::abs(ns) <= 0x1p62)) {

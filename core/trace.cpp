@@ -223,7 +223,8 @@ void check_header(const std::string& where, const TraceHeader& h) {
   if (!(h.camera.max_step > 0) || !std::isfinite(h.camera.max_step)) {
     bad("camera.max_step", "a finite number > 0", num(h.camera.max_step));
   }
-  if (h.max_depth < 0 || h.max_depth > kMaxLevel) bad("max_depth", "0..16", std::to_string(h.max_depth));
+  // Levels summed over the axes, as policy.max_depth (each box's per-axis levels are checked against kMaxLevel).
+  if (h.max_depth < 0 || h.max_depth > 32) bad("max_depth", "0..32", std::to_string(h.max_depth));
   if (h.limits.max_depth < 0 || h.limits.max_depth > 32) {
     bad("limits.max_depth", "0..32", std::to_string(h.limits.max_depth));
   }

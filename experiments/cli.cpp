@@ -1,9 +1,11 @@
 #include "experiments/cli.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -97,50 +99,94 @@ void check_out_name(const std::string& option, const std::string& path) {
   }
 }
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// The file an output path stands for: the path itself, or what its symbolic links name, followed to the end (a
+// dangling link names a file to create), so that writing replaces the file and keeps the links.
+fs::path out_target(const std::string& option, const fs::path& path) {
+  fs::path p = path;
+  std::error_code ec;
+  for (int hops = 0; fs::is_symlink(fs::symlink_status(p, ec)); ++hops) {
+    if (hops == 40) throw InputError(option + " " + path.string() + ": expected a file, got a loop of links");
+    const fs::path to = fs::read_symlink(p, ec);
+    p = to.is_absolute() ? to : p.parent_path() / to;
+  }
+  return p;
+}
+
+// A new file in `dir` that no one else has: mkstemp's name, created empty. Empty when none can be made.
+std::string new_temporary(const fs::path& dir) {
+  std::string name = (dir / ".brickyard-out-XXXXXX").string();
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) return {};
+  ::close(fd);
+  return name;
+}
+
+fs::path parent_of(const fs::path& p) { return p.has_parent_path() ? p.parent_path() : fs::path("."); }
+
+}  // namespace
+
 void check_out_file(const std::string& option, const std::string& path, bool force,
                     const std::vector<std::string>& inputs) {
-  namespace fs = std::filesystem;
   check_out_name(option, path);
   std::error_code ec;
-  const fs::path p(path);
-  if (fs::is_directory(p, ec)) throw InputError(option + " " + path + ": expected a file, got a directory");
-  const fs::path parent = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  if (!fs::is_directory(parent, ec)) {
-    throw InputError(option + " " + path + ": expected a file in an existing directory, got one in " + parent.string() +
+  const fs::path target = out_target(option, path);
+  const std::string shown = option + " " + path;
+  if (fs::is_directory(target, ec)) throw InputError(shown + ": expected a file, got a directory");
+  const fs::path dir = parent_of(target);
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(shown + ": expected a file in an existing directory, got one in " + dir.string() +
                      ", which is no directory");
   }
-  const bool exists = fs::exists(p, ec);
-  if (exists) {
+  if (fs::exists(target, ec)) {
     for (const std::string& in : inputs) {
-      if (fs::equivalent(p, in, ec)) {
-        throw InputError(option + " " + path + ": expected a file other than the input " + in + ", got that file");
+      if (fs::equivalent(target, in, ec)) {
+        throw InputError(shown + ": expected a file other than the input " + in + ", got that file");
       }
     }
-    if (!force) throw InputError(option + " " + path + ": the file exists (pass --force to overwrite it)");
-    // Opening to append changes nothing in the file.
-    if (!std::ofstream(p, std::ios::app)) throw InputError(option + " " + path + ": the file cannot be written");
-    return;
+    if (!fs::is_regular_file(target, ec)) {
+      throw InputError(shown + ": expected a regular file, got a special file (leave out " + option +
+                       " to write none)");
+    }
+    if (!force) throw InputError(shown + ": the file exists (pass --force to overwrite it)");
   }
-  const bool made = static_cast<bool>(std::ofstream(p));
-  fs::remove(p, ec);
-  if (!made) throw InputError(option + " " + path + ": no file can be made there");
+  // The file is written beside its target and renamed over it: that needs a new file in the directory.
+  const std::string probe = new_temporary(dir);
+  if (probe.empty()) throw InputError(shown + ": no file can be made in " + dir.string());
+  fs::remove(probe, ec);
 }
 
 void write_out_file(const std::string& option, const std::string& path,
                     const std::function<void(const std::string&)>& write) {
-  namespace fs = std::filesystem;
-  const std::string partial = path + ".partial-" + std::to_string(::getpid());
-  std::error_code ec;
+  const fs::path target = out_target(option, path);
+  const std::string shown = option + " " + path;
+  const std::string partial = new_temporary(parent_of(target));
+  if (partial.empty()) throw InputError(shown + ": no file can be made in " + parent_of(target).string());
+  std::error_code ignored;
   try {
     write(partial);
   } catch (const std::exception& e) {
-    fs::remove(partial, ec);
-    throw InputError(option + " " + path + ": cannot write the file (" + e.what() + "); nothing was changed");
+    fs::remove(partial, ignored);
+    throw InputError(shown + ": cannot write the file (" + e.what() + "); nothing was changed");
   }
-  fs::rename(partial, path, ec);
+  // A file mkstemp made is private to its owner; the result gets the permissions a new file gets.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  fs::permissions(partial, static_cast<fs::perms>(0666 & ~mask), ignored);
+  std::error_code ec;
+  fs::rename(partial, target, ec);
   if (ec) {
-    fs::remove(partial, ec);
-    throw InputError(option + " " + path + ": cannot replace the file (" + ec.message() + "); nothing was changed");
+    // A target that cannot be replaced (a file mounted on its own) can still be written over.
+    std::error_code copy_ec;
+    fs::copy_file(partial, target, fs::copy_options::overwrite_existing, copy_ec);
+    fs::remove(partial, ignored);
+    if (copy_ec) {
+      throw InputError(shown + ": cannot replace the file (" + ec.message() + ") or write over it (" +
+                       copy_ec.message() + ")");
+    }
   }
 }
 

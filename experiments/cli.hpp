@@ -38,12 +38,14 @@ Extent3 parse_volume(std::string_view text, std::string_view option);
 
 // The file an output option (`option`, e.g. "--out") names, checked before any work is done: InputError for an
 // empty name, one that starts with '-' (most likely the next option taken as the value), a directory, a folder that
-// does not exist, a file that is one of `inputs` (even with `force`), an existing file without `force`, and a place
-// where no file can be made. Leaves the file system as it found it.
+// does not exist, a file that is one of `inputs` (even with `force`), a special file (a device, a pipe), an existing
+// file without `force`, and a directory where no file can be made. Symbolic links are followed: the file they name
+// is the one written, and the links stay. Leaves the file system as it found it.
 void check_out_file(const std::string& option, const std::string& path, bool force,
                     const std::vector<std::string>& inputs = {});
-// Writes `path` by calling `write` with the name of a new file beside it, which is then renamed over `path`: a
-// failure (InputError naming the option and the file) leaves an earlier file whole and no partial file behind.
+// Writes `path` by calling `write` with the name of a new file (mkstemp's) beside it, which is then renamed over
+// `path` (or, where that cannot be replaced, copied over it): a failure while writing (InputError naming the option
+// and the file) leaves an earlier file whole and no partial file behind.
 void write_out_file(const std::string& option, const std::string& path,
                     const std::function<void(const std::string&)>& write);
 // The start of every check of an output path: InputError for an empty one or one that starts with '-'.

@@ -61,7 +61,7 @@ int cmd_render_frame(int argc, char** argv) {
   po::variables_map vm;
   if (!parse_command_line(spec, options, nullptr, argc, argv, vm)) return 0;
   const std::string out = vm["out"].as<std::string>();
-  check_out_file("--out", out, vm.count("force") != 0);
+  check_out_file("--out", out, vm.count("force") != 0, scene_input_files(vm));
   GpuScene scene = read_gpu_scene(vm, "brickyard render-frame");
   CameraPose pose;
   if (!vm["frames"].defaulted()) {

@@ -2,11 +2,13 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/sim_time.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/config.hpp"
@@ -120,7 +122,16 @@ int cmd_run(int argc, char** argv) {
   if (vm.count("out") != 0) check_out_name("--out", out_dir);  // an empty --out would silently write nothing
   const std::vector<Point> points = expand_points(experiment);
   // After the points are checked, so that bad input leaves no empty directory behind.
-  if (!out_dir.empty()) check_out_dir(out_dir, vm.count("force") != 0);
+  const bool made_out_dir = !out_dir.empty() && check_out_dir(out_dir, vm.count("force") != 0);
+  // A run that fails leaves no empty --out behind (nor one that only the write check saw).
+  struct RemoveIfEmpty {
+    std::string dir;
+    bool armed;
+    ~RemoveIfEmpty() {
+      std::error_code ec;
+      if (armed && std::filesystem::is_empty(dir, ec)) std::filesystem::remove(dir, ec);
+    }
+  } out_guard{out_dir, made_out_dir};
   std::vector<std::string> command_line{"brickyard"};
   for (int i = 0; i < argc; ++i) command_line.emplace_back(argv[i]);
 
@@ -128,6 +139,7 @@ int cmd_run(int argc, char** argv) {
   std::optional<MpiSession> mpi;
   if (launched_as_mpi_rank()) mpi.emplace();
   const bool root = !mpi || mpi->rank() == 0;
+  out_guard.armed = out_guard.armed && root;  // rank 0 alone writes the results
   const int ranks = mpi ? mpi->size() : 1;
 
   const bool tty = isatty(STDERR_FILENO) != 0;
@@ -149,7 +161,13 @@ int cmd_run(int argc, char** argv) {
               << " ms, frame " << fixed(r.metrics.mean_frame_ms, 2) << " ms, " << fixed(r.metrics.sim_wall_s, 3) << " s"
               << std::endl;
   };
-  const std::vector<PointResult> results = mpi ? run_points_mpi(points, run, *mpi) : run_points(points, run);
+  std::vector<PointResult> results;
+  try {
+    results = mpi ? run_points_mpi(points, run, *mpi) : run_points(points, run);
+  } catch (const SimTimeOverflow& e) {
+    throw InputError(experiment.source + ": " + e.what() +
+                     "; check the cost coefficients (costs.alpha, beta, gamma) and the network (cluster.network)");
+  }
   bar.finish();
   if (!root) return sigint.interrupted() ? 130 : 0;
 

@@ -38,7 +38,7 @@ int cmd_trace(int argc, char** argv) {
   if (!parse_command_line(spec, options, nullptr, argc, argv, vm)) return 0;
   const std::string out = vm["out"].as<std::string>();
   // Before the capture, which can take many minutes: a trace that cannot be written is known now.
-  check_out_file("--out", out, vm.count("force") != 0);
+  check_out_file("--out", out, vm.count("force") != 0, scene_input_files(vm));
   const GpuScene scene = read_gpu_scene(vm, "brickyard trace");
   const std::string encoding = vm["encoding"].as<std::string>();
   if (encoding != "float16" && encoding != "float32") {

@@ -689,29 +689,48 @@ void apply_set(Experiment& experiment, const SetOption& option) {
   experiment.overrides.push_back({option.key, option.values.front(), where});
 }
 
-// Whether one key is the other or a section that holds it ("cluster" holds "cluster.devices").
-bool keys_overlap(std::string_view a, std::string_view b) {
-  const auto holds = [](std::string_view section, std::string_view key) {
-    return key.size() > section.size() && key.starts_with(section) && key[section.size()] == '.';
-  };
-  return a == b || holds(a, b) || holds(b, a);
+// Whether a value given for `section` writes the key `rest` below it ("devices", "network.latency_us"): sweeping
+// a section writes only the keys its values name, and leaves the others as they were.
+bool writes_key(const Json& value, std::string_view rest) {
+  const Json* node = &value;
+  while (true) {
+    const auto dot = rest.find('.');
+    const std::string part(rest.substr(0, dot));
+    if (!node->is_object() || !node->contains(part)) return false;
+    if (dot == std::string_view::npos) return true;
+    node = &(*node)[part];
+    rest = rest.substr(dot + 1);
+  }
 }
 
-// A swept key and another swept or --set key that overlap would overwrite one another, and a point's params would
-// name a value it did not run with.
+// Whether values of key `a` write key `b` or values of `b` write `a` (one is a section holding the other).
+bool overwrites(std::string_view a, const std::vector<Json>& a_values, std::string_view b,
+                const std::vector<Json>& b_values) {
+  const auto holds = [](std::string_view section, const std::vector<Json>& values, std::string_view key) {
+    if (key.size() <= section.size() || !key.starts_with(section) || key[section.size()] != '.') return false;
+    return std::any_of(values.begin(), values.end(),
+                       [&](const Json& v) { return writes_key(v, key.substr(section.size() + 1)); });
+  };
+  return holds(a, a_values, b) || holds(b, b_values, a);
+}
+
+// A swept key and another swept or --set key of which one writes the other would overwrite one another, and a
+// point's params would name a value it did not run with.
 void check_no_overlap(const Experiment& experiment) {
   const auto& sweep = experiment.sweep;
   for (std::size_t a = 0; a < sweep.size(); ++a) {
     const auto clash = [&](const std::string& other, const JsonWhere& other_where) {
-      other_where.fail_text("keys that do not overlap a swept key (" + sweep[a].key + " at " +
+      other_where.fail_text("keys that do not write a swept key (" + sweep[a].key + " at " +
                                 sweep[a].where.front().source() + " would be overwritten)",
                             other);
     };
     for (std::size_t b = a + 1; b < sweep.size(); ++b) {
-      if (keys_overlap(sweep[a].key, sweep[b].key)) clash(sweep[b].key, sweep[b].where.front());
+      if (overwrites(sweep[a].key, sweep[a].values, sweep[b].key, sweep[b].values)) {
+        clash(sweep[b].key, sweep[b].where.front());
+      }
     }
     for (const auto& o : experiment.overrides) {
-      if (keys_overlap(sweep[a].key, o.key)) clash(o.key, o.where);
+      if (overwrites(sweep[a].key, sweep[a].values, o.key, {o.value})) clash(o.key, o.where);
     }
   }
 }

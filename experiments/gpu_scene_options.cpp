@@ -145,6 +145,16 @@ GpuScene read_gpu_scene(const po::variables_map& vm, const std::string& command)
   return s;
 }
 
+std::vector<std::string> scene_input_files(const po::variables_map& vm) {
+  if (vm.count("volume-file") == 0) return {};
+  const std::string file = vm["volume-file"].as<std::string>();
+  try {
+    return gpu::volume_files(file);
+  } catch (const std::invalid_argument&) {
+    return {file};  // read_gpu_scene names what is wrong with it
+  }
+}
+
 SceneRaycaster make_scene_raycaster(const GpuScene& s) {
   const BrickGrid grid(s.volume, s.brick_size);
   SceneRaycaster r;

@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/brick_grid.hpp"
 #include "core/camera.hpp"
@@ -37,6 +38,8 @@ void add_gpu_scene_options(po::options_description& options);
 // Reads them back; InputError one-liners for bad values. A --volume-file sets volume and voxel type from the file's
 // name or NRRD header.
 GpuScene read_gpu_scene(const po::variables_map& vm, const std::string& command);
+// The files the scene options read (--volume-file and a detached NRRD header's data file), which no output may be.
+std::vector<std::string> scene_input_files(const po::variables_map& vm);
 
 // The raycaster of the scene: exactly one of the two is set (the GPU one when use_gpu).
 struct SceneRaycaster {

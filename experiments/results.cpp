@@ -158,10 +158,11 @@ void write_frames_csv(std::ostream& out, const RunRecord& record) {
   }
 }
 
-void check_out_dir(const std::string& dir, bool force) {
+bool check_out_dir(const std::string& dir, bool force) {
   namespace fs = std::filesystem;
   check_out_name("--out", dir);
   std::error_code ec;
+  bool created = false;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw InputError("--out " + dir + ": expected a directory, got a file");
     for (const char* name : kResultFiles) {
@@ -173,6 +174,7 @@ void check_out_dir(const std::string& dir, bool force) {
   } else {
     fs::create_directories(dir, ec);
     if (ec) throw InputError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
+    created = true;
   }
   // A probe file of a name nothing else has: never a file of the user's.
   fs::path probe;
@@ -184,6 +186,7 @@ void check_out_dir(const std::string& dir, bool force) {
   if (!writable) {
     throw InputError("--out " + dir + ": expected a writable directory, got one where no file can be made");
   }
+  return created;
 }
 
 void write_results(const std::string& dir, const RunRecord& record, const Json& summary) {

@@ -35,8 +35,9 @@ void write_frames_csv(std::ostream& out, const RunRecord& record);
 
 // InputError unless `dir` can take a new result: absent, or a directory without an earlier summary.json,
 // frames.csv or config.json (any of them may be overwritten with force). Creates the directory and checks that a
-// file can be written there, so that a run never computes results it then cannot keep.
-void check_out_dir(const std::string& dir, bool force);
+// file can be written there, so that a run never computes results it then cannot keep. Returns whether it created
+// the directory (a run that then fails removes it again).
+bool check_out_dir(const std::string& dir, bool force);
 
 // Writes DIR/summary.json, DIR/frames.csv and DIR/config.json, each through a temporary file and a rename.
 void write_results(const std::string& dir, const RunRecord& record, const Json& summary);

@@ -221,7 +221,8 @@ namespace {
 
 void check_regular_file(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw std::invalid_argument(path + ": is a directory, not a volume file");
+  if (std::filesystem::is_directory(path, ec))
+    throw std::invalid_argument(path + ": is a directory, not a volume file");
 }
 
 std::vector<std::uint8_t> read_bytes(const std::string& path, std::int64_t offset, std::int64_t count) {
@@ -256,7 +257,14 @@ VoxelType nrrd_type(const std::string& path, const std::string& t) {
   throw std::invalid_argument(path + ": NRRD type '" + t + "' is not supported (expected uchar, ushort or float)");
 }
 
-HostVolume read_nrrd(const std::string& path) {
+// A NRRD header: the volume's extent and type (no voxels), and where its voxels are.
+struct NrrdHeader {
+  HostVolume volume;
+  std::string data_file;  // empty: attached, from data_offset of the header file on
+  std::int64_t data_offset{0};
+};
+
+NrrdHeader read_nrrd_header(const std::string& path) {
   check_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open for reading");
@@ -264,9 +272,9 @@ HostVolume read_nrrd(const std::string& path) {
   if (!std::getline(in, line) || line.rfind("NRRD", 0) != 0) {
     throw std::invalid_argument(path + ": expected a NRRD header starting with 'NRRD000X'");
   }
-  HostVolume vol;
+  NrrdHeader h;
+  HostVolume& vol = h.volume;
   bool have_type = false, have_sizes = false;
-  std::string data_file;
   bool big_endian = false;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -294,32 +302,44 @@ HostVolume read_nrrd(const std::string& path) {
     } else if (key == "endian") {
       big_endian = value == "big";
     } else if (key == "data file" || key == "datafile") {
-      data_file = value;
+      h.data_file = (std::filesystem::path(path).parent_path() / value).string();
     }
   }
   if (!have_type || !have_sizes) throw std::invalid_argument(path + ": NRRD header lacks 'type' or 'sizes'");
   if (big_endian && vol.type != VoxelType::uint8) {
     throw std::invalid_argument(path + ": big-endian NRRD data is not supported");
   }
-  const std::int64_t count = vol.extent.volume() * voxel_bytes(vol.type);
-  if (data_file.empty()) {
-    vol.bytes = read_bytes(path, static_cast<std::int64_t>(in.tellg()), count);
-  } else {
-    const auto p = std::filesystem::path(path).parent_path() / data_file;
-    vol.bytes = read_bytes(p.string(), 0, count);
-  }
-  return vol;
+  h.data_offset = h.data_file.empty() ? static_cast<std::int64_t>(in.tellg()) : 0;
+  return h;
+}
+
+HostVolume read_nrrd(const std::string& path) {
+  NrrdHeader h = read_nrrd_header(path);
+  const std::int64_t count = h.volume.extent.volume() * voxel_bytes(h.volume.type);
+  h.volume.bytes = read_bytes(h.data_file.empty() ? path : h.data_file, h.data_offset, count);
+  return std::move(h.volume);
+}
+
+bool is_nrrd(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".nhdr" || ext == ".nrrd";
 }
 
 }  // namespace
 
 HostVolume read_volume(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".nhdr" || ext == ".nrrd") return read_nrrd(path);
+  if (is_nrrd(path)) return read_nrrd(path);
   const RawName n = parse_raw_file_name(path);
   HostVolume vol{n.extent, n.type, {}};
   vol.bytes = read_bytes(path, 0, n.extent.volume() * voxel_bytes(n.type));
   return vol;
+}
+
+std::vector<std::string> volume_files(const std::string& path) {
+  if (!is_nrrd(path)) return {path};
+  const NrrdHeader h = read_nrrd_header(path);
+  if (h.data_file.empty()) return {path};
+  return {path, h.data_file};
 }
 
 std::string write_volume(const std::string& dir, const std::string& name, const HostVolume& volume) {

@@ -73,6 +73,9 @@ RawName parse_raw_file_name(std::string_view path);
 // be 3D, `encoding: raw`, little endian for multi-byte types. Throws std::invalid_argument naming the file and the
 // problem (size mismatch, unsupported field, unreadable file).
 HostVolume read_volume(const std::string& path);
+// The files read_volume reads for `path`: the file itself and, for a detached NRRD header, its data file. Throws as
+// read_volume for a header it cannot read.
+std::vector<std::string> volume_files(const std::string& path);
 // Writes `dir/name_XxYxZ_TYPE.raw` and, beside it, `dir/name_XxYxZ_TYPE.nhdr` pointing at it; returns the raw path.
 std::string write_volume(const std::string& dir, const std::string& name, const HostVolume& volume);
 

@@ -2,6 +2,7 @@
 // earlier file without --force, never a partial file left behind; and bad values of the GPU half's scene options.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -67,7 +68,7 @@ TEST(CalibrateOut, AnExistingFileNeedsForceAndIsThenReplacedWhole) {
   EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{"fit.json", "t.bytrace"}));  // no partial file
 }
 
-TEST(CalibrateOut, AnUnwritablePlaceIsRefusedBeforeTheReport) {
+TEST(CalibrateOut, AMissingFolderIsRefusedBeforeTheReport) {
   const TempDir dir;
   const std::string trace = tiny_trace(dir);
   const std::string line = expect_input_error(
@@ -85,6 +86,60 @@ TEST(RenderFrameOut, AnExistingPngNeedsForce) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_file(png).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   EXPECT_EQ(names_in(dir.path()), (std::vector<std::string>{"f.png"}));
+}
+
+TEST(CalibrateOut, ANewFileGetsTheUsualPermissionsAndALinkIsWrittenThrough) {
+  const TempDir dir;
+  const std::string trace = tiny_trace(dir);
+  const Args fit{"calibrate", "--trace", trace, "--frames", "2", "--heldout", "1", "--out"};
+  ASSERT_EQ(run_brickyard(with(fit, {(dir.path() / "new.json").string()})).exit_code, 0);
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  EXPECT_EQ(static_cast<unsigned>(fs::status(dir.path() / "new.json").permissions() & fs::perms::all),
+            0666u & ~static_cast<unsigned>(mask));
+  // A link to an existing file: the file is replaced, the link stays a link.
+  const std::string real = dir.write("real.json", "old");
+  fs::create_symlink("real.json", dir.path() / "link.json");
+  ASSERT_EQ(run_brickyard(with(fit, {(dir.path() / "link.json").string(), "--force"})).exit_code, 0);
+  EXPECT_TRUE(fs::is_symlink(dir.path() / "link.json"));
+  EXPECT_TRUE(nlohmann::json::parse(read_file(real)).contains("recommended"));
+  // A dangling link: the file it names is made.
+  fs::create_symlink("made.json", dir.path() / "dangling.json");
+  ASSERT_EQ(run_brickyard(with(fit, {(dir.path() / "dangling.json").string()})).exit_code, 0);
+  EXPECT_TRUE(fs::is_symlink(dir.path() / "dangling.json"));
+  EXPECT_TRUE(nlohmann::json::parse(read_file(dir.path() / "made.json")).contains("recommended"));
+  // A link to the input is the input.
+  fs::create_symlink(trace, dir.path() / "trace-link.bytrace");
+  expect_input_error(run_brickyard(with(fit, {(dir.path() / "trace-link.bytrace").string(), "--force"})));
+}
+
+TEST(CalibrateOut, ASpecialFileIsRefusedAndLeftAlone) {
+  const TempDir dir;
+  const std::string trace = tiny_trace(dir);
+  const fs::path fifo = dir.path() / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string line = expect_input_error(run_brickyard(
+      {"calibrate", "--trace", trace, "--frames", "2", "--heldout", "1", "--out", fifo.string(), "--force"}));
+  EXPECT_NE(line.find("expected a regular file, got a special file"), std::string::npos) << line;
+  EXPECT_TRUE(fs::is_fifo(fifo));
+}
+
+TEST(RenderFrameOut, TheVolumeFileAndADetachedHeadersDataFileAreInputs) {
+  const TempDir dir;
+  const std::string raw = dir.write("v_8x8x8_uint8.raw", std::string(512, '\x40'));
+  const std::string nhdr = dir.write("v.nhdr",
+                                     "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8 8 8\nencoding: raw\n"
+                                     "data file: v_8x8x8_uint8.raw\n");
+  for (const std::string& volume : {raw, nhdr}) {
+    const std::string line =
+        expect_input_error(run_brickyard({"render-frame", "--backend", "cpu", "--volume-file", volume, "--brick-size",
+                                          "4", "--image", "8", "--out", raw, "--force"}));
+    EXPECT_NE(line.find("expected a file other than the input"), std::string::npos) << line;
+    EXPECT_EQ(read_file(raw), std::string(512, '\x40'));
+  }
+  const CommandResult ok = run_brickyard({"render-frame", "--backend", "cpu", "--volume-file", nhdr, "--brick-size",
+                                          "4", "--image", "8", "--out", (dir.path() / "f.png").string()});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
 }
 
 struct BadOut {
@@ -115,7 +170,7 @@ INSTANTIATE_TEST_SUITE_P(Cases, RenderFrameBadOut,
                                            BadOut{"AnOption", "--json", "got '--json', an option? (write ./--json"}),
                          [](const auto& p) { return p.param.name; });
 
-TEST(TraceOut, AnUnwritablePlaceIsRefusedBeforeTheCapture) {
+TEST(TraceOut, AMissingFolderIsRefusedBeforeTheCapture) {
   const TempDir dir;
   const CommandResult r = run_brickyard(
       with(with({"trace"}, kTinyScene), {"--frames", "4", "--out", (dir.path() / "no" / "t.bytrace").string()}));
@@ -185,12 +240,39 @@ TEST(RunSweep, KeysThatHoldOneAnotherAreRefused) {
   const std::string file =
       dir.write("e.json", R"({"sweep": {"cluster.devices": [4, 8], "cluster": [{"devices": 2, "memory_mib": 4096}]}})");
   const std::string line = expect_input_error(run_brickyard({"run", file, "--frames", "2"}));
-  EXPECT_NE(line.find("expected keys that do not overlap a swept key (cluster.devices"), std::string::npos) << line;
+  EXPECT_NE(line.find("expected keys that do not write a swept key (cluster.devices"), std::string::npos) << line;
   const std::string set_line =
       expect_input_error(run_brickyard({"run", std::string(BRICKYARD_SOURCE_DIR) + "/experiments/table1.json",
                                         "--frames", "2", "--set", R"(cluster={"devices":2,"memory_mib":4096})"}));
-  EXPECT_EQ(set_line.rfind("--set cluster: expected keys that do not overlap a swept key (cluster.devices", 0), 0u)
+  EXPECT_EQ(set_line.rfind("--set cluster: expected keys that do not write a swept key (cluster.devices", 0), 0u)
       << set_line;
+}
+
+TEST(RunSweep, ASectionSweepThatLeavesAKeyAloneLetsASetWriteIt) {
+  // hetero.json sweeps `cluster` with values that name speeds and memory, not reserve_mib.
+  const CommandResult r = run_brickyard({"run", std::string(BRICKYARD_SOURCE_DIR) + "/experiments/hetero.json",
+                                         "--frames", "2", "--set", "cluster.reserve_mib=256", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const auto& p : nlohmann::json::parse(r.out)["points"]) EXPECT_TRUE(p.contains("metrics"));
+}
+
+TEST(RunOut, ASimulatedClockOverflowNamesTheFileAndTheKeysAndLeavesNoOut) {
+  const TempDir dir;
+  const std::string file = dir.write("e.json", "{}");
+  const fs::path out = dir.path() / "result";
+  const std::string line = expect_input_error(
+      run_brickyard({"run", file, "--frames", "2", "--set", "costs.alpha=1e12", "--out", out.string()}));
+  EXPECT_EQ(line.rfind(file + ": simulated time: a duration of ", 0), 0u) << line;
+  EXPECT_NE(line.find("check the cost coefficients (costs.alpha, beta, gamma)"), std::string::npos) << line;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RunOut, AMismatchShowsBothNumbersInFull) {
+  const std::string line =
+      expect_input_error(run_brickyard({"run", std::string(BRICKYARD_SOURCE_DIR) + "/experiments/table1-trace.json",
+                                        "--frames", "2", "--set", "scene.fov_deg=30.0000001"}));
+  EXPECT_NE(line.find(": expected 30 as in the trace "), std::string::npos) << line;
+  EXPECT_NE(line.find(", got 30.0000001"), std::string::npos) << line;
 }
 
 TEST(JsonInput, ANulByteIsRefusedRatherThanEndingTheDocument) {

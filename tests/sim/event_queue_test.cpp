@@ -145,7 +145,7 @@ TEST(EventQueue, ResetEmptiesTheQueueAndRewindsTheClock) {
 namespace brickyard {
 namespace {
 
-TEST(SimTime, ADurationBeyondTheClockOrASumThatWrapsIsAnErrorNamingTheCosts) {
+TEST(SimTime, ADurationBeyondTheClockOrASumThatWrapsIsAnError) {
   EXPECT_EQ(SimTime::from_ms(1.5).ns(), 1'500'000);
   EXPECT_EQ(SimTime::from_ms(-2e-6).ns(), -2);
   EXPECT_EQ(SimTime::from_s(0x1p62 * 1e-9).ns(), std::int64_t{1} << 62);  // the largest accepted
@@ -153,16 +153,16 @@ TEST(SimTime, ADurationBeyondTheClockOrASumThatWrapsIsAnErrorNamingTheCosts) {
     try {
       (void)SimTime::from_ms(ms);
       FAIL() << ms << " ms was accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("costs.alpha"), std::string::npos) << e.what();
+    } catch (const SimTimeOverflow& e) {
+      EXPECT_NE(std::string(e.what()).find("does not fit the simulated clock"), std::string::npos) << e.what();
     }
   }
   const SimTime big = SimTime::from_ns(std::int64_t{1} << 62);
   EXPECT_EQ((big + SimTime::from_ns((std::int64_t{1} << 62) - 1)).ns(), std::numeric_limits<std::int64_t>::max());
-  EXPECT_THROW((void)(big + big), std::invalid_argument);
+  EXPECT_THROW((void)(big + big), SimTimeOverflow);
   SimTime t = big;
   t += big - SimTime::from_ns(1);
-  EXPECT_THROW(t += SimTime::from_ns(1), std::invalid_argument);
+  EXPECT_THROW(t += SimTime::from_ns(1), SimTimeOverflow);
 }
 
 }  // namespace
