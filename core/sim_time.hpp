@@ -24,6 +24,7 @@ class SimTime {
   // SimTimeOverflow for a duration that is not finite or beyond ±2^62 ns (146 years), so that no sum of a few
   // of them wraps around silently.
   static SimTime from_ms(double ms) { return from_scaled(ms * 1e6); }
+  static SimTime from_ns_rounded(double ns) { return from_scaled(ns); }
   static SimTime from_s(double s) { return from_scaled(s * 1e9); }
   static constexpr SimTime zero() { return SimTime(0); }
   static constexpr SimTime max() { return SimTime(std::numeric_limits<std::int64_t>::max()); }

@@ -1,7 +1,10 @@
 #include "experiments/cli.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -116,13 +119,24 @@ fs::path out_target(const std::string& option, const fs::path& path) {
   return p;
 }
 
-// A new file in `dir` that no one else has: mkstemp's name, created empty. Empty when none can be made.
-std::string new_temporary(const fs::path& dir) {
-  std::string name = (dir / ".brickyard-out-XXXXXX").string();
-  const int fd = ::mkstemp(name.data());
-  if (fd < 0) return {};
-  ::close(fd);
-  return name;
+// A new, empty file beside `target` that no one else has (O_EXCL), named after it so that one left by a killed run
+// says whose it was: ".NAME.brickyard-PID-N". Created with mode 0666, which the umask narrows as for any new file.
+// Empty when none can be made.
+std::string new_temporary(const fs::path& dir, const fs::path& target) {
+  static std::atomic<unsigned> counter{0};
+  const std::string base = target.filename().string().substr(0, 100);  // well inside NAME_MAX with the suffix
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const std::string name =
+        (dir / ("." + base + ".brickyard-" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1))))
+            .string();
+    const int fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::close(fd);
+      return name;
+    }
+    if (errno != EEXIST) return {};
+  }
+  return {};
 }
 
 fs::path parent_of(const fs::path& p) { return p.has_parent_path() ? p.parent_path() : fs::path("."); }
@@ -154,7 +168,7 @@ void check_out_file(const std::string& option, const std::string& path, bool for
     if (!force) throw InputError(shown + ": the file exists (pass --force to overwrite it)");
   }
   // The file is written beside its target and renamed over it: that needs a new file in the directory.
-  const std::string probe = new_temporary(dir);
+  const std::string probe = new_temporary(dir, target);
   if (probe.empty()) throw InputError(shown + ": no file can be made in " + dir.string());
   fs::remove(probe, ec);
 }
@@ -163,7 +177,7 @@ void write_out_file(const std::string& option, const std::string& path,
                     const std::function<void(const std::string&)>& write) {
   const fs::path target = out_target(option, path);
   const std::string shown = option + " " + path;
-  const std::string partial = new_temporary(parent_of(target));
+  const std::string partial = new_temporary(parent_of(target), target);
   if (partial.empty()) throw InputError(shown + ": no file can be made in " + parent_of(target).string());
   std::error_code ignored;
   try {
@@ -172,21 +186,19 @@ void write_out_file(const std::string& option, const std::string& path,
     fs::remove(partial, ignored);
     throw InputError(shown + ": cannot write the file (" + e.what() + "); nothing was changed");
   }
-  // A file mkstemp made is private to its owner; the result gets the permissions a new file gets.
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  fs::permissions(partial, static_cast<fs::perms>(0666 & ~mask), ignored);
+  // A file that is replaced keeps its mode and, where this process may set it, its owner.
+  struct stat st {};
+  if (::stat(target.c_str(), &st) == 0) {
+    ::chmod(partial.c_str(), st.st_mode & 07777);
+    if (::chown(partial.c_str(), st.st_uid, st.st_gid) != 0) {
+      // Not ours to give away: the file then belongs to whoever wrote it, as any rewritten file would.
+    }
+  }
   std::error_code ec;
   fs::rename(partial, target, ec);
   if (ec) {
-    // A target that cannot be replaced (a file mounted on its own) can still be written over.
-    std::error_code copy_ec;
-    fs::copy_file(partial, target, fs::copy_options::overwrite_existing, copy_ec);
     fs::remove(partial, ignored);
-    if (copy_ec) {
-      throw InputError(shown + ": cannot replace the file (" + ec.message() + ") or write over it (" +
-                       copy_ec.message() + ")");
-    }
+    throw InputError(shown + ": cannot replace the file (" + ec.message() + "); nothing was changed");
   }
 }
 

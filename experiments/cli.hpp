@@ -43,9 +43,9 @@ Extent3 parse_volume(std::string_view text, std::string_view option);
 // is the one written, and the links stay. Leaves the file system as it found it.
 void check_out_file(const std::string& option, const std::string& path, bool force,
                     const std::vector<std::string>& inputs = {});
-// Writes `path` by calling `write` with the name of a new file (mkstemp's) beside it, which is then renamed over
-// `path` (or, where that cannot be replaced, copied over it): a failure while writing (InputError naming the option
-// and the file) leaves an earlier file whole and no partial file behind.
+// Writes `path` by calling `write` with the name of a new file beside it (".NAME.brickyard-PID-N"), which is then
+// renamed over `path`, keeping the mode (and where allowed the owner) of the file it replaces: a failure (InputError
+// naming the option and the file) leaves an earlier file whole and no partial file behind.
 void write_out_file(const std::string& option, const std::string& path,
                     const std::function<void(const std::string&)>& write);
 // The start of every check of an output path: InputError for an empty one or one that starts with '-'.

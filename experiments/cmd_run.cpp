@@ -1,6 +1,7 @@
 // brickyard run: every point of an experiment's sweep through the simulator, and the result files.
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "core/sim_time.hpp"
+#include "core/trace.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/config.hpp"
@@ -122,16 +124,17 @@ int cmd_run(int argc, char** argv) {
   if (vm.count("out") != 0) check_out_name("--out", out_dir);  // an empty --out would silently write nothing
   const std::vector<Point> points = expand_points(experiment);
   // After the points are checked, so that bad input leaves no empty directory behind.
-  const bool made_out_dir = !out_dir.empty() && check_out_dir(out_dir, vm.count("force") != 0);
-  // A run that fails leaves no empty --out behind (nor one that only the write check saw).
+  // The experiment file and the traces it replays are inputs: no result file may replace them, even with --force.
+  std::vector<std::string> inputs{vm["file"].as<std::string>()};
+  for (const Point& p : points) {
+    if (p.config.costs.source == CostSourceKind::trace) inputs.push_back(p.config.costs.trace_path);
+  }
+  const std::string made = out_dir.empty() ? "" : check_out_dir(out_dir, vm.count("force") != 0, inputs);
+  // A run that fails leaves no empty --out behind (nor the parents it made).
   struct RemoveIfEmpty {
-    std::string dir;
-    bool armed;
-    ~RemoveIfEmpty() {
-      std::error_code ec;
-      if (armed && std::filesystem::is_empty(dir, ec)) std::filesystem::remove(dir, ec);
-    }
-  } out_guard{out_dir, made_out_dir};
+    std::string dir, outermost;
+    ~RemoveIfEmpty() { remove_made_dirs(dir, outermost); }
+  } out_guard{out_dir, made};
   std::vector<std::string> command_line{"brickyard"};
   for (int i = 0; i < argc; ++i) command_line.emplace_back(argv[i]);
 
@@ -139,7 +142,7 @@ int cmd_run(int argc, char** argv) {
   std::optional<MpiSession> mpi;
   if (launched_as_mpi_rank()) mpi.emplace();
   const bool root = !mpi || mpi->rank() == 0;
-  out_guard.armed = out_guard.armed && root;  // rank 0 alone writes the results
+  if (!root) out_guard.outermost.clear();  // rank 0 alone writes the results
   const int ranks = mpi ? mpi->size() : 1;
 
   const bool tty = isatty(STDERR_FILENO) != 0;
@@ -161,12 +164,31 @@ int cmd_run(int argc, char** argv) {
               << " ms, frame " << fixed(r.metrics.mean_frame_ms, 2) << " ms, " << fixed(r.metrics.sim_wall_s, 3) << " s"
               << std::endl;
   };
+  const auto run_all = [&] {
+    try {
+      return mpi ? run_points_mpi(points, run, *mpi) : run_points(points, run);
+    } catch (const SimTimeOverflow& e) {
+      throw InputError(experiment.source + ": " + e.what() +
+                       "; check the cost coefficients (costs.alpha, beta, gamma), the network (cluster.network) and "
+                       "the effects' parameters");
+    }
+  };
   std::vector<PointResult> results;
-  try {
-    results = mpi ? run_points_mpi(points, run, *mpi) : run_points(points, run);
-  } catch (const SimTimeOverflow& e) {
-    throw InputError(experiment.source + ": " + e.what() +
-                     "; check the cost coefficients (costs.alpha, beta, gamma) and the network (cluster.network)");
+  if (!mpi) {
+    results = run_all();
+  } else {
+    // Under mpirun an error on one rank would leave the others waiting for its results: print it and end the job.
+    try {
+      results = run_all();
+    } catch (const std::exception& e) {
+      const bool input = dynamic_cast<const InputError*>(&e) != nullptr ||
+                         dynamic_cast<const std::invalid_argument*>(&e) != nullptr ||
+                         dynamic_cast<const TraceError*>(&e) != nullptr;
+      std::string line = input ? e.what() : std::string("brickyard run: internal error: ") + e.what();
+      std::replace(line.begin(), line.end(), '\n', ' ');
+      std::cerr << line << std::endl;
+      mpi->abort(input ? 2 : 1);
+    }
   }
   bar.finish();
   if (!root) return sigint.interrupted() ? 130 : 0;

@@ -683,35 +683,40 @@ void apply_set(Experiment& experiment, const SetOption& option) {
     return;
   }
   if (option.values.size() > 1) {
+    // A later --set wins: an earlier one-value --set of the key it now sweeps would overwrite the sweep.
+    std::erase_if(experiment.overrides, [&](const Override& o) { return o.key == option.key; });
     experiment.sweep.push_back({option.key, option.values, std::vector<JsonWhere>(option.values.size(), where)});
     return;
   }
   experiment.overrides.push_back({option.key, option.values.front(), where});
 }
 
-// Whether a value given for `section` writes the key `rest` below it ("devices", "network.latency_us"): sweeping
-// a section writes only the keys its values name, and leaves the others as they were.
-bool writes_key(const Json& value, std::string_view rest) {
-  const Json* node = &value;
-  while (true) {
-    const auto dot = rest.find('.');
-    const std::string part(rest.substr(0, dot));
-    if (!node->is_object() || !node->contains(part)) return false;
-    if (dot == std::string_view::npos) return true;
-    node = &(*node)[part];
-    rest = rest.substr(dot + 1);
+// The keys a value given for `key` writes: itself for a field; for a section, the keys its object value names, down
+// to the fields (a section given something else than an object writes all of it, and fails later).
+void written_keys(const std::string& key, const Json& value, std::vector<std::string>& out) {
+  if (is_section(key) && value.is_object()) {
+    for (const auto& [child, child_value] : value.items()) written_keys(key + "." + child, child_value, out);
+    return;
   }
+  out.push_back(key);
 }
 
-// Whether values of key `a` write key `b` or values of `b` write `a` (one is a section holding the other).
-bool overwrites(std::string_view a, const std::vector<Json>& a_values, std::string_view b,
+// Whether some value of key `a` and some value of key `b` write the same key, or one writes a key that holds the
+// other's (the field `effects` holds every effects.NAME.PARAM).
+bool overwrites(const std::string& a, const std::vector<Json>& a_values, const std::string& b,
                 const std::vector<Json>& b_values) {
-  const auto holds = [](std::string_view section, const std::vector<Json>& values, std::string_view key) {
-    if (key.size() <= section.size() || !key.starts_with(section) || key[section.size()] != '.') return false;
-    return std::any_of(values.begin(), values.end(),
-                       [&](const Json& v) { return writes_key(v, key.substr(section.size() + 1)); });
+  std::vector<std::string> wa, wb;
+  for (const Json& v : a_values) written_keys(a, v, wa);
+  for (const Json& v : b_values) written_keys(b, v, wb);
+  const auto holds = [](std::string_view outer, std::string_view inner) {
+    return inner.size() > outer.size() && inner.starts_with(outer) && inner[outer.size()] == '.';
   };
-  return holds(a, a_values, b) || holds(b, b_values, a);
+  for (const std::string& x : wa) {
+    for (const std::string& y : wb) {
+      if (x == y || holds(x, y) || holds(y, x)) return true;
+    }
+  }
+  return false;
 }
 
 // A swept key and another swept or --set key of which one writes the other would overwrite one another, and a

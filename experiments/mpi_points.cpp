@@ -133,6 +133,11 @@ MpiSession::MpiSession() {
 
 MpiSession::~MpiSession() { MPI_Finalize(); }
 
+void MpiSession::abort(int code) const {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code);  // MPI_Abort does not return; should it, this rank still ends
+}
+
 std::vector<PointResult> run_points_mpi(const std::vector<Point>& points, const RunnerOptions& options,
                                         const MpiSession& mpi) {
   const std::vector<std::size_t> mine = points_of_rank(points.size(), mpi.rank(), mpi.size());
@@ -149,6 +154,7 @@ std::vector<PointResult> run_points_mpi(const std::vector<Point>& points, const 
 
 MpiSession::MpiSession() { throw std::logic_error("brickyard was built without MPI"); }
 MpiSession::~MpiSession() = default;
+void MpiSession::abort(int code) const { std::_Exit(code); }
 std::vector<PointResult> run_points_mpi(const std::vector<Point>& points, const RunnerOptions& options,
                                         const MpiSession&) {
   return run_points(points, options);

@@ -22,6 +22,9 @@ class MpiSession {
   MpiSession& operator=(const MpiSession&) = delete;
   [[nodiscard]] int rank() const { return rank_; }
   [[nodiscard]] int size() const { return size_; }
+  // Ends every rank of the job with `code` (MPI_Abort): for an error on one rank, which the others would wait for
+  // forever (in a receive, or in MPI_Finalize).
+  [[noreturn]] void abort(int code) const;
 
  private:
   int rank_{0};

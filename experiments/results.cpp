@@ -7,6 +7,7 @@
 #include <fstream>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 #include <system_error>
 
 #include "experiments/cli.hpp"
@@ -39,17 +40,12 @@ void put_number(std::string& line, double v) {
 }
 
 void write_file(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp =
-      path.parent_path() / std::string(".").append(path.filename().string()).append(".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  write_out_file("--out", path.string(), [&](const std::string& file) {
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
     out << text;
     out.flush();
-    if (!out) throw InputError(tmp.string() + ": cannot write (expected a writable --out directory)");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(path.string() + ": cannot write (" + ec.message() + ")");
+    if (!out) throw std::runtime_error("write failed");
+  });
 }
 
 // Where the point's job costs came from: the trace, or the model's preset and the coefficients it ran with (explicit
@@ -158,11 +154,11 @@ void write_frames_csv(std::ostream& out, const RunRecord& record) {
   }
 }
 
-bool check_out_dir(const std::string& dir, bool force) {
+std::string check_out_dir(const std::string& dir, bool force, const std::vector<std::string>& inputs) {
   namespace fs = std::filesystem;
   check_out_name("--out", dir);
   std::error_code ec;
-  bool created = false;
+  std::string created;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw InputError("--out " + dir + ": expected a directory, got a file");
     for (const char* name : kResultFiles) {
@@ -170,23 +166,31 @@ bool check_out_dir(const std::string& dir, bool force) {
         throw InputError("--out " + dir + ": expected a directory without an earlier result, got one with " + name +
                          " (pass --force to overwrite it)");
       }
+      // Each result file as write_out_file will find it: links followed, not an input, not a special file.
+      check_out_file("--out", (fs::path(dir) / name).string(), true, inputs);
     }
   } else {
+    // The outermost directory this makes, so that a failed run can remove all it made.
+    for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+      created = p.string();
+      if (p == p.parent_path()) break;
+    }
     fs::create_directories(dir, ec);
     if (ec) throw InputError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
-    created = true;
-  }
-  // A probe file of a name nothing else has: never a file of the user's.
-  fs::path probe;
-  for (int i = 0; probe.empty() || fs::exists(probe, ec); ++i) {
-    probe = fs::path(dir) / (".brickyard-write-test-" + std::to_string(::getpid()) + "-" + std::to_string(i));
-  }
-  const bool writable = static_cast<bool>(std::ofstream(probe));
-  fs::remove(probe, ec);
-  if (!writable) {
-    throw InputError("--out " + dir + ": expected a writable directory, got one where no file can be made");
+    check_out_file("--out", (fs::path(dir) / kResultFiles[0]).string(), false);  // a file can be made there
   }
   return created;
+}
+
+void remove_made_dirs(const std::string& dir, const std::string& outermost) {
+  namespace fs = std::filesystem;
+  if (outermost.empty()) return;
+  std::error_code ec;
+  for (fs::path p = fs::absolute(dir, ec); fs::is_directory(p, ec) && fs::is_empty(p, ec); p = p.parent_path()) {
+    const bool last = p == fs::path(outermost);
+    fs::remove(p, ec);
+    if (last || ec) break;
+  }
 }
 
 void write_results(const std::string& dir, const RunRecord& record, const Json& summary) {

@@ -33,11 +33,13 @@ Json config_record_json(const RunRecord& record, const std::string& date);
 // frames.csv: one row per finished point and frame.
 void write_frames_csv(std::ostream& out, const RunRecord& record);
 
-// InputError unless `dir` can take a new result: absent, or a directory without an earlier summary.json,
-// frames.csv or config.json (any of them may be overwritten with force). Creates the directory and checks that a
-// file can be written there, so that a run never computes results it then cannot keep. Returns whether it created
-// the directory (a run that then fails removes it again).
-bool check_out_dir(const std::string& dir, bool force);
+// InputError unless `dir` can take a new result: absent, or a directory whose summary.json, frames.csv and
+// config.json pass check_out_file (none exists without force, none is one of `inputs` even with it, links are
+// followed). Creates the directory and checks that a file can be made there, so that a run never computes results it
+// then cannot keep. Returns the outermost directory it created ("" when none), for remove_made_dirs.
+std::string check_out_dir(const std::string& dir, bool force, const std::vector<std::string>& inputs);
+// After a failed run: removes `dir` and its parents up to `outermost` (what check_out_dir made) while they are empty.
+void remove_made_dirs(const std::string& dir, const std::string& outermost);
 
 // Writes DIR/summary.json, DIR/frames.csv and DIR/config.json, each through a temporary file and a rename.
 void write_results(const std::string& dir, const RunRecord& record, const Json& summary);

@@ -158,9 +158,8 @@ void FrameEngine::maybe_composite(SimTime t) {
   if (!params_.compositing || composite_started_ || devices_done_ < params_.devices) return;
   if (params_.image_transfer && images_arrived_ < images_expected_) return;
   composite_started_ = true;
-  const auto ns =
-      static_cast<std::int64_t>(std::llround(params_.ns_per_pixel_layer * static_cast<double>(layer_pixels_)));
-  queue_.push(t + SimTime::from_ns(ns), EventKind::composite_done);
+  const SimTime ns = SimTime::from_ns_rounded(params_.ns_per_pixel_layer * static_cast<double>(layer_pixels_));
+  queue_.push(t + ns, EventKind::composite_done);
 }
 
 void FrameEngine::send(std::int32_t src, std::int32_t dst, std::int64_t bytes, MessageKind kind, std::int32_t upload,
@@ -227,7 +226,7 @@ void FrameEngine::reschedule(std::int32_t node, SimTime t) {
   }
   const double remaining = std::max(0.0, link.active.front().finish - link.virtual_bytes);
   const double ns = std::ceil(remaining * static_cast<double>(link.active.size()) / params_.bytes_per_ns);
-  queue_.set_timer(timer, t + SimTime::from_ns(static_cast<std::int64_t>(ns)), EventKind::link_done, node);
+  queue_.set_timer(timer, t + SimTime::from_ns_rounded(ns), EventKind::link_done, node);
 }
 
 void FrameEngine::data_sent(std::int32_t message, SimTime t) {

@@ -133,7 +133,7 @@ EngineParams engine_params(const SimConfig& c) {
   const EffectsParams& e = c.effects;
   EngineParams p;
   p.devices = c.cluster.devices;
-  p.latency = SimTime::from_ns(std::llround(c.cluster.network.latency_us * 1e3));
+  p.latency = SimTime::from_ns_rounded(c.cluster.network.latency_us * 1e3);
   p.bytes_per_ns = c.cluster.network.bandwidth_gbps / 8.0;
   if (e.image_transfer) {
     p.image_transfer = true;
@@ -334,7 +334,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     if (effects.scheduler_time) {
       plan.start = effects.scheduler_time->measured
                        ? SimTime::from_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(sched_wall).count())
-                       : SimTime::from_ns(std::llround(effects.scheduler_time->ns_per_job * static_cast<double>(n)));
+                       : SimTime::from_ns_rounded(effects.scheduler_time->ns_per_job * static_cast<double>(n));
     }
     const FrameOutcome& out = engine.run(plan);
 

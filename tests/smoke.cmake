@@ -182,6 +182,11 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
                    -P ${CMAKE_CURRENT_LIST_FILE})
   set_tests_properties(smoke.mpi PROPERTIES LABELS "smoke;mpi" TIMEOUT 300
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  # An error on one rank ends the job with exit 2 rather than a hang.
+  add_test(NAME smoke.mpi_failure
+           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/mpi_failure_smoke.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:brickyard>)
+  set_tests_properties(smoke.mpi_failure PROPERTIES LABELS "smoke;mpi" TIMEOUT 200
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endif()
 
 # Plots: each script draws from the summary a smoke test wrote. Skipped (exit 77) without python3 + matplotlib.

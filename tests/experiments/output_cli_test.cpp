@@ -275,6 +275,81 @@ TEST(RunOut, AMismatchShowsBothNumbersInFull) {
   EXPECT_NE(line.find(", got 30.0000001"), std::string::npos) << line;
 }
 
+const std::string kTinyRun =
+    R"({"scene": {"volume": 256, "voxel_bytes": 1, "brick_size": 128, "image": [64, 64]},
+        "cluster": {"devices": 2, "memory_mib": 1024}, "camera": {"frames": 3}, "costs": {"model": "gtx285"}})";
+
+TEST(RunOut, ResultFilesNeverReplaceTheExperimentFileAndFollowLinks) {
+  const TempDir dir;
+  fs::create_directory(dir.path() / "r");
+  const std::string file = dir.write("r/config.json", kTinyRun);
+  const std::string line =
+      expect_input_error(run_brickyard({"run", file, "--out", (dir.path() / "r").string(), "--force"}));
+  EXPECT_NE(line.find("expected a file other than the input"), std::string::npos) << line;
+  EXPECT_EQ(read_file(file), kTinyRun);
+  // summary.json a link to a file elsewhere: the file is written, the link stays.
+  const std::string e = dir.write("e.json", kTinyRun);
+  fs::create_directory(dir.path() / "s");
+  const std::string kept = dir.write("kept.json", "old");
+  fs::create_symlink(kept, dir.path() / "s" / "summary.json");
+  ASSERT_EQ(run_brickyard({"run", e, "--out", (dir.path() / "s").string(), "--force"}).exit_code, 0);
+  EXPECT_TRUE(fs::is_symlink(dir.path() / "s" / "summary.json"));
+  EXPECT_TRUE(nlohmann::json::parse(read_file(kept)).contains("points"));
+}
+
+TEST(RunOut, AReplacedResultKeepsItsModeAndAFailedRunRemovesEveryFolderItMade) {
+  const TempDir dir;
+  const std::string e = dir.write("e.json", kTinyRun);
+  const fs::path out = dir.path() / "r";
+  ASSERT_EQ(run_brickyard({"run", e, "--out", out.string()}).exit_code, 0);
+  fs::permissions(out / "summary.json", fs::perms::owner_read | fs::perms::owner_write);
+  ASSERT_EQ(run_brickyard({"run", e, "--out", out.string(), "--force"}).exit_code, 0);
+  EXPECT_EQ(fs::status(out / "summary.json").permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+  const fs::path nested = dir.path() / "n1" / "n2" / "n3";
+  expect_input_error(run_brickyard({"run", e, "--set", "costs.alpha=1e12", "--out", nested.string()}));
+  EXPECT_FALSE(fs::exists(dir.path() / "n1"));
+}
+
+TEST(RunSweep, ALaterSetOfTheSameKeyWinsAndSweeps) {
+  const TempDir dir;
+  const std::string e = dir.write("e.json", kTinyRun);
+  const CommandResult r = run_brickyard({"run", e, "--set", "camera.frames=3", "--set", "camera.frames=5,7", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto points = nlohmann::json::parse(r.out)["points"];
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0]["params"]["camera.frames"], 5);
+  EXPECT_EQ(points[0]["metrics"]["frames"], 5);
+  EXPECT_EQ(points[1]["metrics"]["frames"], 7);
+}
+
+TEST(RunSweep, TheEffectsListWritesEveryEffectParameter) {
+  const TempDir dir;
+  const std::string e = dir.write("e.json", R"({"effects": ["image_transfer", "compositing"],
+                    "sweep": {"effects.compositing.ns_per_pixel_layer": [1, 100000]}})");
+  const std::string line =
+      expect_input_error(run_brickyard({"run", e, "--frames", "2", "--set", R"(effects=["compositing"])"}));
+  EXPECT_EQ(line.rfind("--set effects: expected keys that do not write a swept key", 0), 0u) << line;
+}
+
+TEST(RunSweep, SectionsThatWriteDifferentKeysOfOneSectionMayBeSweptTogether) {
+  const TempDir dir;
+  const std::string e = dir.write("e.json", kTinyRun);
+  const fs::path out = dir.path() / "r";
+  const CommandResult r =
+      run_brickyard({"run", e, "--frames", "2", "--set",
+                     R"(cluster={"network":{"bandwidth_gbps":1}},{"network":{"bandwidth_gbps":100}})", "--set",
+                     R"(cluster.network={"latency_us":5})", "--set", "cluster.reserve_mib=64", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto config = nlohmann::json::parse(read_file(out / "config.json"));
+  ASSERT_EQ(config["points"].size(), 2u);
+  for (const auto& p : config["points"]) {
+    EXPECT_EQ(p["config"]["cluster"]["network"]["latency_us"], 5.0) << p;
+    EXPECT_EQ(p["config"]["cluster"]["reserve_mib"], 64) << p;
+  }
+  EXPECT_EQ(config["points"][1]["config"]["cluster"]["network"]["bandwidth_gbps"], 100.0);
+}
+
 TEST(JsonInput, ANulByteIsRefusedRatherThanEndingTheDocument) {
   const TempDir dir;
   const std::string file = dir.write("j.json", std::string("{\"devices\":2,\"jobs\":[]}\0junk{{", 30));
