@@ -147,8 +147,13 @@ void check_out_file(const std::string& option, const std::string& path, bool for
                     const std::vector<std::string>& inputs) {
   check_out_name(option, path);
   std::error_code ec;
-  const fs::path target = out_target(option, path);
   const std::string shown = option + " " + path;
+  // What the path is, links followed by the system (which also knows /proc's links, as /dev/stdout's to a pipe).
+  const fs::file_status followed = fs::status(path, ec);
+  if (fs::exists(followed) && !fs::is_regular_file(followed) && !fs::is_directory(followed)) {
+    throw InputError(shown + ": expected a regular file, got a special file (a device, a pipe or a socket)");
+  }
+  const fs::path target = out_target(option, path);
   if (fs::is_directory(target, ec)) throw InputError(shown + ": expected a file, got a directory");
   const fs::path dir = parent_of(target);
   if (!fs::is_directory(dir, ec)) {
@@ -160,10 +165,6 @@ void check_out_file(const std::string& option, const std::string& path, bool for
       if (fs::equivalent(target, in, ec)) {
         throw InputError(shown + ": expected a file other than the input " + in + ", got that file");
       }
-    }
-    if (!fs::is_regular_file(target, ec)) {
-      throw InputError(shown + ": expected a regular file, got a special file (leave out " + option +
-                       " to write none)");
     }
     if (!force) throw InputError(shown + ": the file exists (pass --force to overwrite it)");
   }
