@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -143,6 +144,15 @@ fs::path parent_of(const fs::path& p) { return p.has_parent_path() ? p.parent_pa
 
 }  // namespace
 
+void check_dir_takes_files(const std::string& shown, const std::string& dir) {
+  const std::string probe = new_temporary(dir, "probe");
+  if (probe.empty()) {
+    throw InputError(shown + ": no file can be made in " + dir + " (" + std::strerror(errno) + ")");
+  }
+  std::error_code ec;
+  fs::remove(probe, ec);
+}
+
 void check_out_file(const std::string& option, const std::string& path, bool force,
                     const std::vector<std::string>& inputs) {
   check_out_name(option, path);
@@ -169,17 +179,18 @@ void check_out_file(const std::string& option, const std::string& path, bool for
     if (!force) throw InputError(shown + ": the file exists (pass --force to overwrite it)");
   }
   // The file is written beside its target and renamed over it: that needs a new file in the directory.
-  const std::string probe = new_temporary(dir, target);
-  if (probe.empty()) throw InputError(shown + ": no file can be made in " + dir.string());
-  fs::remove(probe, ec);
+  check_dir_takes_files(shown, dir.string());
 }
 
-void write_out_file(const std::string& option, const std::string& path,
+void write_out_file(const std::string& option, const std::string& path, bool replace,
                     const std::function<void(const std::string&)>& write) {
   const fs::path target = out_target(option, path);
   const std::string shown = option + " " + path;
   const std::string partial = new_temporary(parent_of(target), target);
-  if (partial.empty()) throw InputError(shown + ": no file can be made in " + parent_of(target).string());
+  if (partial.empty()) {
+    throw InputError(shown + ": no file can be made in " + parent_of(target).string() + " (" + std::strerror(errno) +
+                     ")");
+  }
   std::error_code ignored;
   try {
     write(partial);
@@ -189,18 +200,36 @@ void write_out_file(const std::string& option, const std::string& path,
   }
   // A file that is replaced keeps its mode and, where this process may set it, its owner.
   struct stat st {};
-  if (::stat(target.c_str(), &st) == 0) {
+  if (replace && ::stat(target.c_str(), &st) == 0) {
     ::chmod(partial.c_str(), st.st_mode & 07777);
     if (::chown(partial.c_str(), st.st_uid, st.st_gid) != 0) {
       // Not ours to give away: the file then belongs to whoever wrote it, as any rewritten file would.
     }
   }
-  std::error_code ec;
-  fs::rename(partial, target, ec);
-  if (ec) {
-    fs::remove(partial, ignored);
-    throw InputError(shown + ": cannot replace the file (" + ec.message() + "); nothing was changed");
+  if (replace) {
+    std::error_code ec;
+    fs::rename(partial, target, ec);
+    if (ec) {
+      fs::remove(partial, ignored);
+      throw InputError(shown + ": cannot replace the file (" + ec.message() + "); nothing was changed");
+    }
+    return;
   }
+  // Without --force a file that appeared since the check (another run) is not replaced: the new one is kept aside.
+  if (::renameat2(AT_FDCWD, partial.c_str(), AT_FDCWD, target.c_str(), RENAME_NOREPLACE) == 0) return;
+  if (errno == EINVAL || errno == ENOSYS) {  // a file system without it: a hard link does the same, where it can
+    if (::link(partial.c_str(), target.c_str()) == 0) {
+      fs::remove(partial, ignored);
+      return;
+    }
+  }
+  if (errno == EEXIST) {
+    throw InputError(shown + ": the file appeared while this ran (another run?); this result is in " + partial +
+                     " (pass --force to overwrite)");
+  }
+  const std::string why = std::strerror(errno);
+  fs::remove(partial, ignored);
+  throw InputError(shown + ": cannot create the file (" + why + ")");
 }
 
 void print_json(const Json& document) {

@@ -43,11 +43,15 @@ Extent3 parse_volume(std::string_view text, std::string_view option);
 // is the one written, and the links stay. Leaves the file system as it found it.
 void check_out_file(const std::string& option, const std::string& path, bool force,
                     const std::vector<std::string>& inputs = {});
-// Writes `path` by calling `write` with the name of a new file beside it (".NAME.brickyard-PID-N"), which is then
-// renamed over `path`, keeping the mode (and where allowed the owner) of the file it replaces: a failure (InputError
-// naming the option and the file) leaves an earlier file whole and no partial file behind.
-void write_out_file(const std::string& option, const std::string& path,
+// Writes `path` by calling `write` with the name of a new file beside it (".NAME.brickyard-PID-N"), which then
+// becomes `path`: renamed over it when `replace` (keeping the mode, and where allowed the owner, of the file it
+// replaces), else only if no file has appeared there since check_out_file (another run): then the new file is kept
+// aside and named in the error. A failure (InputError naming the option and the file) leaves an earlier file whole
+// and no partial file behind.
+void write_out_file(const std::string& option, const std::string& path, bool replace,
                     const std::function<void(const std::string&)>& write);
+// InputError("SHOWN: no file can be made in DIR (why)") unless a new file can be made in `dir`.
+void check_dir_takes_files(const std::string& shown, const std::string& dir);
 // The start of every check of an output path: InputError for an empty one or one that starts with '-'.
 void check_out_name(const std::string& option, const std::string& path);
 

@@ -118,7 +118,7 @@ int cmd_calibrate(int argc, char** argv) {
                     {"previous_frame_per_job", error_json(p.per_job)},
                     {"previous_frame_total", error_json(p.per_frame_total)}};
   if (vm.count("out") != 0) {
-    write_out_file("--out", out, [&](const std::string& file) {
+    write_out_file("--out", out, vm.count("force") != 0, [&](const std::string& file) {
       std::ofstream f(file);
       f << result.dump(2) << "\n";
       if (!f.flush()) throw std::runtime_error("write failed");

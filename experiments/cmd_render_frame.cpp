@@ -89,7 +89,7 @@ int cmd_render_frame(int argc, char** argv) {
   const std::vector<gpu::JobSpec> jobs = gpu::brick_jobs(grid);
   const gpu::Image img =
       rc.gpu ? rc.gpu->render_frame(cam, jobs) : rc.cpu->render_frame(cam, jobs, scene.render, gpu::Precision::single);
-  write_out_file("--out", out, [&](const std::string& file) {
+  write_out_file("--out", out, vm.count("force") != 0, [&](const std::string& file) {
     gpu::write_png(file, img, {static_cast<float>(bg.x), static_cast<float>(bg.y), static_cast<float>(bg.z), 1.0f});
   });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -129,12 +129,7 @@ int cmd_run(int argc, char** argv) {
   for (const Point& p : points) {
     if (p.config.costs.source == CostSourceKind::trace) inputs.push_back(p.config.costs.trace_path);
   }
-  const std::string made = out_dir.empty() ? "" : check_out_dir(out_dir, vm.count("force") != 0, inputs);
-  // A run that fails leaves no empty --out behind (nor the parents it made).
-  struct RemoveIfEmpty {
-    std::string dir, outermost;
-    ~RemoveIfEmpty() { remove_made_dirs(dir, outermost); }
-  } out_guard{out_dir, made};
+  if (!out_dir.empty()) check_out_dir(out_dir, vm.count("force") != 0, inputs);
   std::vector<std::string> command_line{"brickyard"};
   for (int i = 0; i < argc; ++i) command_line.emplace_back(argv[i]);
 
@@ -142,7 +137,6 @@ int cmd_run(int argc, char** argv) {
   std::optional<MpiSession> mpi;
   if (launched_as_mpi_rank()) mpi.emplace();
   const bool root = !mpi || mpi->rank() == 0;
-  if (!root) out_guard.outermost.clear();  // rank 0 alone writes the results
   const int ranks = mpi ? mpi->size() : 1;
 
   const bool tty = isatty(STDERR_FILENO) != 0;
@@ -195,7 +189,7 @@ int cmd_run(int argc, char** argv) {
 
   RunRecord record{experiment, points, results, command_line, threads, ranks, sigint.interrupted()};
   const Json summary = summary_json(record);
-  if (!out_dir.empty()) write_results(out_dir, record, summary);
+  if (!out_dir.empty()) write_results(out_dir, record, summary, vm.count("force") != 0);
   if (json) {
     print_json(summary);
   } else {

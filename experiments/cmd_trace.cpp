@@ -98,7 +98,7 @@ int cmd_trace(int argc, char** argv) {
     trace = gpu::capture_trace(params, timer);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_out_file("--out", out, [&](const std::string& file) {
+  write_out_file("--out", out, vm.count("force") != 0, [&](const std::string& file) {
     write_trace(file, trace, encoding == "float16" ? CostEncoding::float16 : CostEncoding::float32);
   });
   const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(out));

@@ -39,8 +39,8 @@ void put_number(std::string& line, double v) {
   line.append(buffer, ec == std::errc() ? end : buffer);
 }
 
-void write_file(const std::filesystem::path& path, const std::string& text) {
-  write_out_file("--out", path.string(), [&](const std::string& file) {
+void write_file(const std::filesystem::path& path, const std::string& text, bool replace) {
+  write_out_file("--out", path.string(), replace, [&](const std::string& file) {
     std::ofstream out(file, std::ios::binary | std::ios::trunc);
     out << text;
     out.flush();
@@ -154,11 +154,10 @@ void write_frames_csv(std::ostream& out, const RunRecord& record) {
   }
 }
 
-std::string check_out_dir(const std::string& dir, bool force, const std::vector<std::string>& inputs) {
+void check_out_dir(const std::string& dir, bool force, const std::vector<std::string>& inputs) {
   namespace fs = std::filesystem;
   check_out_name("--out", dir);
   std::error_code ec;
-  std::string created;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw InputError("--out " + dir + ": expected a directory, got a file");
     for (const char* name : kResultFiles) {
@@ -169,41 +168,41 @@ std::string check_out_dir(const std::string& dir, bool force, const std::vector<
       // Each result file as write_out_file will find it: links followed, not an input, not a special file.
       check_out_file("--out", (fs::path(dir) / name).string(), true, inputs);
     }
-  } else {
-    // The outermost directory this makes, so that a failed run can remove all it made.
-    for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
-      created = p.string();
-      if (p == p.parent_path()) break;
+    return;
+  }
+  // Nothing is made before the run (a failed run leaves nothing behind): the nearest existing folder must take a
+  // new one, and the names below it must be names a folder can have.
+  fs::path p = fs::absolute(dir, ec).lexically_normal();
+  std::vector<std::string> below;
+  while (!p.empty() && !fs::exists(p, ec)) {
+    if (p.has_filename()) below.push_back(p.filename().string());
+    if (p == p.parent_path()) break;
+    p = p.parent_path();
+  }
+  if (!fs::is_directory(p, ec)) {
+    throw InputError("--out " + dir + ": expected a directory to make in an existing one, got " + p.string() +
+                     ", which is no directory");
+  }
+  for (const std::string& name : below) {
+    if (name.size() > 255) {
+      throw InputError("--out " + dir + ": expected folder names of at most 255 bytes, got one of " +
+                       std::to_string(name.size()));
     }
-    fs::create_directories(dir, ec);
-    if (ec) throw InputError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
-    check_out_file("--out", (fs::path(dir) / kResultFiles[0]).string(), false);  // a file can be made there
   }
-  return created;
+  check_dir_takes_files("--out " + dir, p.string());
 }
 
-void remove_made_dirs(const std::string& dir, const std::string& outermost) {
-  namespace fs = std::filesystem;
-  if (outermost.empty()) return;
-  std::error_code ec;
-  for (fs::path p = fs::absolute(dir, ec); fs::is_directory(p, ec) && fs::is_empty(p, ec); p = p.parent_path()) {
-    const bool last = p == fs::path(outermost);
-    fs::remove(p, ec);
-    if (last || ec) break;
-  }
-}
-
-void write_results(const std::string& dir, const RunRecord& record, const Json& summary) {
+void write_results(const std::string& dir, const RunRecord& record, const Json& summary, bool force) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
   std::ostringstream csv;
   write_frames_csv(csv, record);
-  write_file(fs::path(dir) / "frames.csv", csv.str());
-  write_file(fs::path(dir) / "config.json", config_record_json(record, utc_now()).dump(2) + "\n");
+  write_file(fs::path(dir) / "frames.csv", csv.str(), force);
+  write_file(fs::path(dir) / "config.json", config_record_json(record, utc_now()).dump(2) + "\n", force);
   // The summary last: its presence says the other two are complete.
-  write_file(fs::path(dir) / "summary.json", summary.dump(2) + "\n");
+  write_file(fs::path(dir) / "summary.json", summary.dump(2) + "\n", force);
 }
 
 std::string utc_now() {

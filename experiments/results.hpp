@@ -33,16 +33,15 @@ Json config_record_json(const RunRecord& record, const std::string& date);
 // frames.csv: one row per finished point and frame.
 void write_frames_csv(std::ostream& out, const RunRecord& record);
 
-// InputError unless `dir` can take a new result: absent, or a directory whose summary.json, frames.csv and
-// config.json pass check_out_file (none exists without force, none is one of `inputs` even with it, links are
-// followed). Creates the directory and checks that a file can be made there, so that a run never computes results it
-// then cannot keep. Returns the outermost directory it created ("" when none), for remove_made_dirs.
-std::string check_out_dir(const std::string& dir, bool force, const std::vector<std::string>& inputs);
-// After a failed run: removes `dir` and its parents up to `outermost` (what check_out_dir made) while they are empty.
-void remove_made_dirs(const std::string& dir, const std::string& outermost);
+// InputError unless `dir` can take a new result: a directory whose summary.json, frames.csv and config.json pass
+// check_out_file (none exists without force, none is one of `inputs` even with it, links are followed), or a
+// directory that does not exist yet, where the nearest existing one can take new files. Makes nothing, so that a run
+// that fails leaves nothing behind, and a run never computes results it then cannot keep.
+void check_out_dir(const std::string& dir, bool force, const std::vector<std::string>& inputs);
 
-// Writes DIR/summary.json, DIR/frames.csv and DIR/config.json, each through a temporary file and a rename.
-void write_results(const std::string& dir, const RunRecord& record, const Json& summary);
+// Writes DIR/summary.json, DIR/frames.csv and DIR/config.json, each through write_out_file (replacing an earlier
+// file only with force), making DIR first.
+void write_results(const std::string& dir, const RunRecord& record, const Json& summary, bool force);
 
 // The current UTC time as ISO 8601 ("2025-01-31T12:00:00Z").
 std::string utc_now();

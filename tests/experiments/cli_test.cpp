@@ -376,8 +376,7 @@ TEST(Schedule, NestingDeeperThanTheLimitIsOneLineNotAStackOverflow) {
 
 TEST(Schedule, ADirectoryAsInputIsNamedAsOne) {
   TempDir dir;
-  const std::string line =
-      expect_input_error(run_brickyard({"schedule", "--input", dir.path().string(), "--json"}));
+  const std::string line = expect_input_error(run_brickyard({"schedule", "--input", dir.path().string(), "--json"}));
   EXPECT_EQ(line, dir.path().string() + ": expected a JSON file, got a directory");
 }
 
@@ -395,12 +394,12 @@ TEST_P(StrayArgument, IsRefusedInsteadOfIgnored) {
   EXPECT_NE(line.find("too many positional options"), std::string::npos) << line;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Cli, StrayArgument,
-    ::testing::Values(std::vector<std::string>{"distribute", "--volume", "8", "--brick-size", "4", "--devices", "2",
-                                               "--bricks-per-device", "8", "--json"},
-                      std::vector<std::string>{"schedule", "--input", "JOBS", "--json"},
-                      std::vector<std::string>{"camera-path", "--frames", "2", "--json"}));
+INSTANTIATE_TEST_SUITE_P(Cli, StrayArgument,
+                         ::testing::Values(std::vector<std::string>{"distribute", "--volume", "8", "--brick-size", "4",
+                                                                    "--devices", "2", "--bricks-per-device", "8",
+                                                                    "--json"},
+                                           std::vector<std::string>{"schedule", "--input", "JOBS", "--json"},
+                                           std::vector<std::string>{"camera-path", "--frames", "2", "--json"}));
 
 TEST(Schedule, MalformedJsonNamesTheFileAndTheSyntaxError) {
   TempDir dir;
@@ -424,8 +423,9 @@ TEST(Schedule, AnUnknownSchedulerNamesTheOption) {
 // ---- camera-path
 
 TEST(CameraPath, EyeStaysOutsideFocusInsideAndStepsAreBounded) {
-  const json doc = parse_stdout<json>(run_brickyard({"camera-path", "--frames", "300", "--seed", "7", "--volume",
-                                               "200,100,50", "--max-step", "0.02", "--max-distance", "1.5", "--json"}));
+  const json doc =
+      parse_stdout<json>(run_brickyard({"camera-path", "--frames", "300", "--seed", "7", "--volume", "200,100,50",
+                                        "--max-step", "0.02", "--max-distance", "1.5", "--json"}));
   const auto& frames = doc["frames"];
   ASSERT_EQ(frames.size(), 300u);
   const double size[3] = {200, 100, 50};

@@ -350,6 +350,35 @@ TEST(RunSweep, SectionsThatWriteDifferentKeysOfOneSectionMayBeSweptTogether) {
   EXPECT_EQ(config["points"][1]["config"]["cluster"]["network"]["bandwidth_gbps"], 100.0);
 }
 
+struct Overflow {
+  std::string name;
+  std::string experiment;
+};
+
+void PrintTo(const Overflow& c, std::ostream* os) { *os << c.name; }
+
+class SimulatedClockOverflow : public ::testing::TestWithParam<Overflow> {};
+
+// Every place a duration enters simulated time is checked: each of these used to wrap to a negative time.
+TEST_P(SimulatedClockOverflow, IsOneLineNamingTheFile) {
+  const TempDir dir;
+  const std::string file = dir.write("e.json", GetParam().experiment);
+  const std::string line = expect_input_error(run_brickyard({"run", file, "--frames", "2"}));
+  EXPECT_EQ(line.rfind(file + ": simulated time: ", 0), 0u) << line;
+  EXPECT_NE(line.find("does not fit the simulated clock"), std::string::npos) << line;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, SimulatedClockOverflow,
+    ::testing::Values(
+        Overflow{"Latency", R"({"cluster": {"network": {"latency_us": 1e300}}, "effects": ["image_transfer"]})"},
+        Overflow{"Bandwidth", R"({"cluster": {"network": {"bandwidth_gbps": 1e-200}}, "effects": ["image_transfer"]})"},
+        Overflow{"Compositing",
+                 R"({"effects": ["image_transfer", {"name": "compositing", "ns_per_pixel_layer": 1e300}]})"},
+        Overflow{"SchedulerTime", R"({"effects": [{"name": "scheduler_time", "ns_per_job": 1e300}]})"},
+        Overflow{"JobCost", R"({"costs": {"alpha": 1e12}})"}),
+    [](const auto& p) { return p.param.name; });
+
 TEST(JsonInput, ANulByteIsRefusedRatherThanEndingTheDocument) {
   const TempDir dir;
   const std::string file = dir.write("j.json", std::string("{\"devices\":2,\"jobs\":[]}\0junk{{", 30));

@@ -19,8 +19,8 @@ namespace {
 using json = nlohmann::ordered_json;
 using testing::CommandResult;
 using testing::expect_input_error;
-using testing::parse_stdout;
 using testing::lines_of;
+using testing::parse_stdout;
 using testing::read_file;
 using testing::run_brickyard;
 using testing::TempDir;
@@ -330,7 +330,9 @@ TEST(Run, AnOutDirectoryThatCannotBeMadeFailsBeforeAnyPointRuns) {
   const std::string out = blocker + "/sub";
   const std::string line = expect_input_error(
       run_brickyard({"run", dir.write("exp.json", tiny_experiment().dump()), "--out", out, "--json"}));
-  EXPECT_EQ(line.rfind("--out " + out + ": cannot create the directory", 0), 0U) << line;
+  EXPECT_EQ(line, "--out " + out + ": expected a directory to make in an existing one, got " + blocker +
+                      ", which is no directory");
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace

@@ -127,7 +127,8 @@ TEST(Table1TraceFindings, ThePreviousFramePredictsTheNextFramesTotalWithinAFewPe
   double previous = 0;
   for (std::int32_t f = 0; f < t.frames; ++f) {
     double total = 0;  // whole bricks: the first box of every brick is the brick itself
-    for (std::size_t b = 0; b + 1 < t.brick_offset.size(); ++b) total += t.cost(f, static_cast<std::size_t>(t.brick_offset[b]));
+    for (std::size_t b = 0; b + 1 < t.brick_offset.size(); ++b)
+      total += t.cost(f, static_cast<std::size_t>(t.brick_offset[b]));
     if (f > 0) change.push_back(std::abs(total / previous - 1));
     previous = total;
   }
