@@ -165,6 +165,10 @@ void check_out_file(const std::string& option, const std::string& path, bool for
   }
   const fs::path target = out_target(option, path);
   if (fs::is_directory(target, ec)) throw InputError(shown + ": expected a file, got a directory");
+  if (target.filename().string().size() > 255) {  // NAME_MAX of Linux file systems: known now, not after the work
+    throw InputError(shown + ": expected a file name of at most 255 bytes, got one of " +
+                     std::to_string(target.filename().string().size()));
+  }
   const fs::path dir = parent_of(target);
   if (!fs::is_directory(dir, ec)) {
     throw InputError(shown + ": expected a file in an existing directory, got one in " + dir.string() +

@@ -167,7 +167,9 @@ INSTANTIATE_TEST_SUITE_P(Cases, RenderFrameBadOut,
                                                   "expected a file in an existing directory"},
                                            BadOut{"ADirectory", "sub", "expected a file, got a directory"},
                                            BadOut{"Empty", "", "expected a file name, got an empty one"},
-                                           BadOut{"AnOption", "--json", "got '--json', an option? (write ./--json"}),
+                                           BadOut{"AnOption", "--json", "got '--json', an option? (write ./--json"},
+                                           BadOut{"ANameTooLong", std::string(300, 'f') + ".png",
+                                                  "expected a file name of at most 255 bytes, got one of 304"}),
                          [](const auto& p) { return p.param.name; });
 
 TEST(TraceOut, AMissingFolderIsRefusedBeforeTheCapture) {
