@@ -108,8 +108,6 @@ std::string header_text(const TraceHeader& h) {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw TraceError(path + ": " + what); }
 
-void check_header(const std::string& where, const TraceHeader& h);
-
 // Parses "a,b,c" into n integers.
 template <std::size_t N>
 std::array<std::int64_t, N> parse_ints(const std::string& path, const std::string& key, const std::string& v) {
@@ -192,7 +190,6 @@ TraceHeader parse_header(const std::string& path, const std::string& text) {
   h.max_depth = static_cast<int>(get_int("max_depth"));
   h.limits.max_depth = static_cast<int>(get_int("limits.max_depth"));
   h.limits.min_edge = get_int("limits.min_edge");
-  check_header(path, h);
   return h;
 }
 
@@ -513,6 +510,7 @@ TraceSummary read_trace_summary(const std::string& path) {
   f.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (!f) fail(path, "read failed");
   TraceSummary s{parse_header(path, text), static_cast<std::int32_t>(l.frames)};
+  check_header(path, s.header);
   check_frames(path, s.header, s.frames);
   return s;
 }
@@ -520,9 +518,7 @@ TraceSummary read_trace_summary(const std::string& path) {
 Trace read_trace(const std::string& path) {
   std::ifstream f = open_trace(path);
   const std::vector<std::uint8_t> in((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  std::array<std::uint8_t, kFixedBytes> fixed{};
-  std::memcpy(fixed.data(), in.data(), std::min<std::size_t>(in.size(), kFixedBytes));
-  const Layout l = check_layout(path, fixed.data(), in.size());
+  const Layout l = check_layout(path, in.data(), in.size());  // reads the fixed bytes only once the size allows
   const std::uint32_t enc = l.encoding;
   const std::uint64_t frames = l.frames, boxes = l.boxes, bricks = l.bricks, poses = l.poses, hdr = l.header_bytes;
   const std::uint64_t boxes_at = l.boxes_at, offsets_at = l.offsets_at, poses_at = l.poses_at, costs_at = l.costs_at;

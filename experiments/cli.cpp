@@ -16,6 +16,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "core/trace.hpp"
 #include "experiments/commands.hpp"
 
 namespace brickyard {
@@ -236,6 +237,22 @@ void write_out_file(const std::string& option, const std::string& path, bool rep
   throw InputError(shown + ": cannot create the file (" + why + ")");
 }
 
+void print_error_line(std::string message) {
+  for (char& c : message) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  std::cerr << message << std::endl;
+}
+
+int report_error(std::string_view command, const std::exception& e) {
+  const bool input = dynamic_cast<const InputError*>(&e) != nullptr ||
+                     dynamic_cast<const std::invalid_argument*>(&e) != nullptr ||
+                     dynamic_cast<const TraceError*>(&e) != nullptr;
+  print_error_line(input ? std::string(e.what())
+                         : "brickyard " + std::string(command) + ": internal error: " + e.what());
+  return input ? 2 : 1;
+}
+
 void print_json(const Json& document) {
   const std::string text = document.dump(-1, ' ', false, Json::error_handler_t::replace);
   std::fwrite(text.data(), 1, text.size(), stdout);
@@ -262,12 +279,6 @@ void TextTable::print(std::ostream& out) const {
   };
   line(headers_);
   for (const auto& row : rows_) line(row);
-}
-
-std::string number_text(double value) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return ec == std::errc() ? std::string(buffer, end) : std::to_string(value);
 }
 
 std::string fixed(double value, int decimals) {

@@ -3,6 +3,7 @@
 // InputError line, option value checks, the volume syntax X[,Y,Z], JSON on stdout and text tables on stderr.
 #include <boost/program_options.hpp>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include "core/brick_grid.hpp"
 #include "experiments/json_input.hpp"
+#include "sim/number_text.hpp"  // number_text: defaults in --help and numbers in messages
 
 namespace brickyard {
 
@@ -55,6 +57,13 @@ void check_dir_takes_files(const std::string& shown, const std::string& dir);
 // The start of every check of an output path: InputError for an empty one or one that starts with '-'.
 void check_out_name(const std::string& option, const std::string& path);
 
+// One line on stderr, whatever the message holds (line breaks become spaces).
+void print_error_line(std::string message);
+// Prints the line for an exception that escaped `brickyard COMMAND` and returns the exit code: bad input
+// (InputError, std::invalid_argument, TraceError) is its own message and 2, anything else "brickyard COMMAND:
+// internal error: …" and 1.
+int report_error(std::string_view command, const std::exception& e);
+
 // One JSON document on stdout, compact, newline-terminated, flushed.
 void print_json(const Json& document);
 
@@ -69,9 +78,6 @@ class TextTable {
   std::vector<std::string> headers_;
   std::vector<std::vector<std::string>> rows_;
 };
-
-// The shortest text that reads back as `value` ("0.03", not 0.029999999999999999): for defaults in --help.
-std::string number_text(double value);
 
 // A number with a fixed count of decimals ("12.35"); "-" for NaN.
 std::string fixed(double value, int decimals);

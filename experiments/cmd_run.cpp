@@ -1,7 +1,6 @@
 // brickyard run: every point of an experiment's sweep through the simulator, and the result files.
 #include <unistd.h>
 
-#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -10,7 +9,6 @@
 #include <vector>
 
 #include "core/sim_time.hpp"
-#include "core/trace.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/config.hpp"
@@ -121,15 +119,13 @@ int cmd_run(int argc, char** argv) {
   const int threads = static_cast<int>(option_int(vm, "threads", 1, 1024));
   const bool json = vm.count("json") != 0;
   const std::string out_dir = vm.count("out") != 0 ? vm["out"].as<std::string>() : "";
-  if (vm.count("out") != 0) check_out_name("--out", out_dir);  // an empty --out would silently write nothing
   const std::vector<Point> points = expand_points(experiment);
-  // After the points are checked, so that bad input leaves no empty directory behind.
   // The experiment file and the traces it replays are inputs: no result file may replace them, even with --force.
   std::vector<std::string> inputs{vm["file"].as<std::string>()};
   for (const Point& p : points) {
     if (p.config.costs.source == CostSourceKind::trace) inputs.push_back(p.config.costs.trace_path);
   }
-  if (!out_dir.empty()) check_out_dir(out_dir, vm.count("force") != 0, inputs);
+  if (vm.count("out") != 0) check_out_dir(out_dir, vm.count("force") != 0, inputs);  // "" too: it is refused
   std::vector<std::string> command_line{"brickyard"};
   for (int i = 0; i < argc; ++i) command_line.emplace_back(argv[i]);
 
@@ -175,13 +171,7 @@ int cmd_run(int argc, char** argv) {
     try {
       results = run_all();
     } catch (const std::exception& e) {
-      const bool input = dynamic_cast<const InputError*>(&e) != nullptr ||
-                         dynamic_cast<const std::invalid_argument*>(&e) != nullptr ||
-                         dynamic_cast<const TraceError*>(&e) != nullptr;
-      std::string line = input ? e.what() : std::string("brickyard run: internal error: ") + e.what();
-      std::replace(line.begin(), line.end(), '\n', ' ');
-      std::cerr << line << std::endl;
-      mpi->abort(input ? 2 : 1);
+      mpi->abort(report_error("run", e));
     }
   }
   bar.finish();

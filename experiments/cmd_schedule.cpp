@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include "core/scheduler.hpp"
@@ -18,8 +19,10 @@ struct ScheduleInput {
   JobSet jobs;
 };
 
-// JOBS.json: {"devices": D, "jobs": [{"cost": c, "holders": [device ids]}, ...], "speeds": [per device]}.
-ScheduleInput read_jobs(const Json& doc, const JsonWhere& where, bool upload_allowed) {
+// JOBS.json: {"devices": D, "jobs": [{"cost": c, "holders": [device ids]}, ...], "speeds": [per device]}. With
+// `upload_cost` (--allow-upload C) a job may have no holder.
+ScheduleInput read_jobs(const Json& doc, const JsonWhere& where, std::optional<double> upload_cost) {
+  const bool upload_allowed = upload_cost.has_value();
   read_object(doc, where);
   check_keys(doc, where, {"devices", "jobs", "speeds"});
   if (!doc.contains("devices")) where.fail_text("an object with \"devices\" and \"jobs\"", "no \"devices\"");
@@ -72,6 +75,14 @@ ScheduleInput read_jobs(const Json& doc, const JsonWhere& where, bool upload_all
     jobs_at.fail_text("costs whose sum divided by the smallest speed is a finite number",
                       "a sum that overflows a double");
   }
+  // With uploads, C on every job at most.
+  if (upload_cost && !std::isfinite(total / slowest + static_cast<double>(in.jobs.size()) * *upload_cost)) {
+    throw InputError(
+        "--allow-upload: expected a C that keeps every load finite (costs / slowest speed + C per "
+        "job), got " +
+        number_text(*upload_cost));
+  }
+  in.problem.upload_cost = upload_cost;
   return in;
 }
 
@@ -102,23 +113,9 @@ int cmd_schedule(int argc, char** argv) {
     throw InputError(std::string("--scheduler: ") + e.what());
   }
   const std::string path = vm["input"].as<std::string>();
-  const bool upload = vm.count("allow-upload") != 0;
+  const std::optional<double> upload =
+      vm.count("allow-upload") != 0 ? std::optional(option_number(vm, "allow-upload", 0.0, false)) : std::nullopt;
   ScheduleInput in = read_jobs(read_json_file(path, path), JsonWhere(path), upload);
-  if (upload) {
-    in.problem.upload_cost = option_number(vm, "allow-upload", 0.0, false);
-    // Every load is at most the costs' sum on the slowest device plus C for every job: keep that finite too.
-    const double slowest =
-        in.problem.speeds.empty() ? 1.0 : *std::min_element(in.problem.speeds.begin(), in.problem.speeds.end());
-    double total = 0;
-    for (const double c : in.jobs.cost) total += c;
-    const double bound = total / slowest + static_cast<double>(in.jobs.size()) * *in.problem.upload_cost;
-    if (!std::isfinite(bound)) {
-      throw InputError(
-          "--allow-upload: expected a C that keeps every load finite (costs / slowest speed + C per "
-          "job), got " +
-          number_text(*in.problem.upload_cost));
-    }
-  }
 
   Schedule result;
   try {

@@ -2,11 +2,10 @@
 #include <array>
 #include <exception>
 #include <iostream>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
-#include "core/trace.hpp"
+#include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/version.hpp"
 
@@ -45,14 +44,6 @@ void usage(std::ostream& out) {
   out << "\n  --help        this text\n  --version     the brickyard version\n";
 }
 
-// One line, whatever the message holds.
-void error_line(std::string message) {
-  for (char& c : message) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  std::cerr << message << std::endl;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,20 +64,11 @@ int main(int argc, char** argv) {
     if (s.name != first) continue;
     try {
       return s.run(argc - 1, argv + 1);
-    } catch (const brickyard::InputError& e) {
-      error_line(e.what());
-      return 2;
-    } catch (const std::invalid_argument& e) {
-      error_line(e.what());
-      return 2;
-    } catch (const brickyard::TraceError& e) {
-      error_line(e.what());
-      return 2;
     } catch (const std::exception& e) {
-      error_line("brickyard " + std::string(first) + ": internal error: " + e.what());
-      return 1;
+      return brickyard::report_error(first, e);
     }
   }
-  error_line("brickyard: expected a subcommand (one of " + names() + "), got '" + std::string(first) + "'");
+  brickyard::print_error_line("brickyard: expected a subcommand (one of " + names() + "), got '" + std::string(first) +
+                              "'");
   return 2;
 }

@@ -219,14 +219,14 @@ RawName parse_raw_file_name(std::string_view path) {
 
 namespace {
 
-void check_regular_file(const std::string& path) {
+void refuse_directory(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw std::invalid_argument(path + ": is a directory, not a volume file");
 }
 
 std::vector<std::uint8_t> read_bytes(const std::string& path, std::int64_t offset, std::int64_t count) {
-  check_regular_file(path);
+  refuse_directory(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open for reading");
   in.seekg(0, std::ios::end);
@@ -265,7 +265,7 @@ struct NrrdHeader {
 };
 
 NrrdHeader read_nrrd_header(const std::string& path) {
-  check_regular_file(path);
+  refuse_directory(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open for reading");
   std::string line;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "../sim/uneven_model_scene.hpp"
 #include "core/brick_grid.hpp"
 #include "core/camera.hpp"
 #include "core/job_tree.hpp"
@@ -114,19 +115,7 @@ TEST(Calibrate, WithoutHeldOutFramesRecommendsTheFitWithTheSmallerMedianErrorOnT
 // coefficients, rounded to float) is fitted back to those coefficients, by both fits, with a relative error on every
 // job of float rounding, on the fit frames and the held-out ones.
 TEST(Calibrate, FitsBackTheCoefficientsOfATraceMadeByTheModel) {
-  ModelTraceParams p;
-  p.volume = {64, 48, 40};
-  p.brick_size = 24;
-  p.image_width = 40;
-  p.image_height = 30;
-  p.fov_y_deg = 40;
-  p.step = 0.75;
-  p.camera.volume = p.volume;
-  p.camera.frames = 10;
-  p.camera.max_distance = 1.5;
-  p.subsample = 2;
-  p.limits = {2, 3};
-  p.coefficients = {1e-3, 2e-2, 0.5};
+  const ModelTraceParams p = uneven_model_params(24, 2, {1e-3, 2e-2, 0.5}, 10);
   const Trace t = model_trace(p);
   const gpu::Calibration c = gpu::calibrate(t, 6, 4, p.subsample);
   for (const CostCoefficients& k : {c.relative, c.absolute}) {

@@ -20,14 +20,12 @@ TEST(TraceLayout, TimesEveryBoxOnceRoundRobinOverTheBricks) {
   }
 }
 
-TEST(CaptureTrace, WritesAReadableTraceWithOneCostPerFrameAndBox) {
-  const Extent3 vol{24, 24, 24};
-  const HostVolume v = generate_volume({ProceduralKind::shells, 1}, vol, VoxelType::uint8);
-  const BrickGrid grid(vol, 12);
-  const CpuRaycaster rc(v, grid);
+// 8 cube bricks of 12 in 24³, 3 frames of 24×16, every box within 2 levels.
+constexpr Extent3 kVol{24, 24, 24};
+CaptureParams small_capture(int warmup_frames) {
   CaptureParams p;
   p.header.gpu = "cpu";
-  p.header.volume = vol;
+  p.header.volume = kVol;
   p.header.voxel_bytes = 1;
   p.header.brick_size = 12;
   p.header.image_width = 24;
@@ -38,7 +36,15 @@ TEST(CaptureTrace, WritesAReadableTraceWithOneCostPerFrameAndBox) {
   p.header.max_depth = 2;
   p.header.limits.max_depth = 2;
   p.header.limits.min_edge = 2;  // 12 → 6 → 3
-  p.warmup_frames = 0;
+  p.warmup_frames = warmup_frames;
+  return p;
+}
+
+TEST(CaptureTrace, WritesAReadableTraceWithOneCostPerFrameAndBox) {
+  const HostVolume v = generate_volume({ProceduralKind::shells, 1}, kVol, VoxelType::uint8);
+  const BrickGrid grid(kVol, 12);
+  const CpuRaycaster rc(v, grid);
+  CaptureParams p = small_capture(0);
   int calls = 0;
   p.progress = [&calls](int done, int total) {
     ++calls;
@@ -81,22 +87,11 @@ class LabellingTimer final : public JobTimer {
 };
 
 TEST(CaptureTrace, StoresEveryTimingUnderTheBoxAndFrameItWasMeasuredFor) {
-  const Extent3 vol{24, 24, 24};
-  CaptureParams p;
-  p.header.volume = vol;
-  p.header.brick_size = 12;
-  p.header.image_width = 8;
-  p.header.image_height = 8;
-  p.header.fov_y_deg = 40;
-  p.header.camera.frames = 3;
-  p.header.max_depth = 2;
-  p.header.limits.max_depth = 2;
-  p.header.limits.min_edge = 2;
-  p.warmup_frames = 2;  // calls 0 and 1 are the warm-up; frame f is call f + 2
+  const CaptureParams p = small_capture(2);  // calls 0 and 1 are the warm-up; frame f is call f + 2
   LabellingTimer timer;
   const Trace t = capture_trace(p, timer);
   ASSERT_EQ(t.frames, 3);
-  const BrickGrid grid(vol, 12);
+  const BrickGrid grid(kVol, 12);
   ASSERT_GT(t.boxes.size(), 8u);
   std::set<float> labels;
   for (std::size_t b = 0; b < t.boxes.size(); ++b)
