@@ -2,24 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
+#include "core/number_text.hpp"
+
 namespace brickyard {
-
-namespace {
-
-// A double as an error message shows it: "0.03", "1e+308" (std::to_string writes 309 digits for the latter).
-std::string number_text(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
-
-}  // namespace
 
 double Camera::pixel_scale() const {
   return 2.0 * std::tan(0.5 * fov_y_deg * std::numbers::pi / 180.0) / static_cast<double>(height);

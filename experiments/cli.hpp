@@ -12,7 +12,7 @@
 
 #include "core/brick_grid.hpp"
 #include "experiments/json_input.hpp"
-#include "sim/number_text.hpp"  // number_text: defaults in --help and numbers in messages
+#include "core/number_text.hpp"  // number_text: defaults in --help and numbers in messages
 
 namespace brickyard {
 

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/number_text.hpp"
 #include "experiments/commands.hpp"
 
 namespace brickyard {
@@ -65,13 +66,6 @@ bool integral_value(const Json& v, std::int64_t& out) {
     return true;
   }
   return false;
-}
-
-std::string number_text(double v) {
-  std::ostringstream s;
-  s.precision(15);
-  s << v;
-  return s.str();
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/number_text.hpp"
+#include "core/number_text.hpp"
 
 namespace brickyard {
 

@@ -15,7 +15,7 @@
 #include "core/trace.hpp"
 #include "sim/frame_engine.hpp"
 #include "sim/model_trace.hpp"
-#include "sim/number_text.hpp"
+#include "core/number_text.hpp"
 #include "sim/trace_cost_source.hpp"
 
 namespace brickyard {
