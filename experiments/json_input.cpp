@@ -184,8 +184,13 @@ std::int64_t read_int(const Json& value, const JsonWhere& where, std::int64_t lo
 }
 
 std::uint64_t read_seed(const Json& value, const JsonWhere& where) {
-  if (value.is_number_unsigned()) return value.get<std::uint64_t>();
-  return static_cast<std::uint64_t>(read_int(value, where, 0, std::numeric_limits<std::int64_t>::max()));
+  // The range of the command line's --seed and of a trace header's camera.seed, so that every seed a file names can
+  // also be given on the command line and stored in a trace.
+  std::int64_t v = 0;
+  if (!integral_value(value, v) || v < 0) {
+    where.fail("an integer in [0, " + std::to_string(std::numeric_limits<std::int64_t>::max()) + "]", value);
+  }
+  return static_cast<std::uint64_t>(v);
 }
 
 double read_number(const Json& value, const JsonWhere& where, double lo, bool lo_open, double hi) {

@@ -97,12 +97,22 @@ TEST(ExperimentSchema, TheResolvedConfigurationParsesBackToItself) {
     "cluster": {"devices": 2, "memory_mib": [10, 20], "speeds": [1, 3]},
     "effects": ["device_speeds", "image_transfer", {"name": "compositing", "ns_per_pixel_layer": 1.5},
                 {"name": "scheduler_time", "measured": true}, "timing_broadcast", "brick_upload", "estimate_noise"],
-    "camera": {"seed": 18446744073709551615}
+    "camera": {"seed": 9223372036854775807}
   })");
   const Json resolved = config_to_json(e.base);
   const Experiment back = parse_experiment(resolved, "resolved.json", "");
   EXPECT_EQ(config_to_json(back.base), resolved);
-  EXPECT_EQ(back.base.camera.seed, 18446744073709551615ULL);
+  EXPECT_EQ(back.base.camera.seed, 9223372036854775807ULL);
+}
+
+// Seeds take the range of the command line's --seed and of a trace header, [0, 2^63 - 1], in every key that has one.
+TEST(ExperimentSchema, ASeedAboveTwoToTheSixtyThreeMinusOneIsRefusedWithItsRange) {
+  for (const char* text : {R"({"seed": 9223372036854775808})", R"({"camera": {"seed": 18446744073709551615}})",
+                           R"({"seed": -1})", R"({"camera": {"seed": 1.5}})"}) {
+    EXPECT_NE(error_of([&] { parse(text); }).find("expected an integer in [0, 9223372036854775807]"), std::string::npos)
+        << text << ": " << error_of([&] { parse(text); });
+  }
+  EXPECT_EQ(parse(R"({"seed": 9.0})").base.seed, 9u);
 }
 
 TEST(ExperimentSchema, SweepKeysCrossInFileOrderWithTheFirstVaryingSlowest) {
