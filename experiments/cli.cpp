@@ -42,8 +42,15 @@ bool parse_command_line(const CommandSpec& spec, po::options_description& option
     }
     po::notify(vm);
   } catch (const po::invalid_option_value& e) {
-    // Every typed option is a number ("the argument ('abc') for option '--devices' is invalid").
-    throw InputError(command + ": " + e.what() + ": expected a number (see " + command + " --help)");
+    // Every typed option is a number ("the argument ('abc') for option '--devices' is invalid"): an integer one
+    // also refuses fractions and integers beyond 64 bits, which its message says. Its own range is checked later.
+    std::string name = e.get_option_name();
+    name.erase(0, name.find_first_not_of('-'));
+    const po::option_description* option = options.find_nothrow(name, false);
+    const bool integer =
+        option != nullptr && dynamic_cast<const po::typed_value<std::int64_t>*>(option->semantic().get()) != nullptr;
+    throw InputError(command + ": " + e.what() + ": expected " +
+                     (integer ? "an integer of at most 64 bits" : "a number") + " (see " + command + " --help)");
   } catch (const po::too_many_positional_options_error& e) {
     throw InputError(command + ": " + e.what() + ": a stray word, or a value after an option that takes none (see " +
                      command + " --help)");

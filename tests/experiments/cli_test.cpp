@@ -228,6 +228,22 @@ INSTANTIATE_TEST_SUITE_P(
             {"--volume", "1024", "--brick-size", "352", "--devices", "4", "--bricks-per-device", "10", "--seed", "-1"},
             "--seed"}));
 
+// A value that is no number of the option's type says which type: integer options refuse fractions and integers
+// beyond 64 bits (the option's own range, e.g. --seed >= 0, is checked after parsing).
+TEST(CliBadInput, AValueOfTheWrongTypeNamesTheTypeTheOptionTakes) {
+  const std::string integer = "expected an integer of at most 64 bits";
+  for (const char* value : {"1.5", "9223372036854775808", "four"}) {
+    const std::string line = expect_input_error(run_brickyard({"camera-path", "--frames", "2", "--seed", value}));
+    EXPECT_NE(line.find("'--seed'"), std::string::npos) << line;
+    EXPECT_NE(line.find(integer), std::string::npos) << line;
+  }
+  const std::string line = expect_input_error(run_brickyard({"camera-path", "--frames", "2", "--max-step", "fast"}));
+  EXPECT_NE(line.find("'--max-step' is invalid: expected a number (see brickyard camera-path --help)"),
+            std::string::npos)
+      << line;
+  EXPECT_EQ(line.find("integer"), std::string::npos) << line;
+}
+
 // ---- schedule
 
 struct Schedule {
