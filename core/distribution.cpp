@@ -48,8 +48,11 @@ void check_options(const OptimizeOptions& options) {
     throw std::invalid_argument("optimize rel_tolerance: expected a finite value >= 0, got " +
                                 std::to_string(options.rel_tolerance));
   }
-  if (options.max_work < 0) {
-    throw std::invalid_argument("optimize max_work: expected >= 0, got " + std::to_string(options.max_work));
+  for (const auto& [name, value] :
+       {std::pair{"max_work", options.max_work}, std::pair{"max_table_entries", options.max_table_entries},
+        std::pair{"max_table_additions", options.max_table_additions}}) {
+    if (value < 0)
+      throw std::invalid_argument(std::string("optimize ") + name + ": expected >= 0, got " + std::to_string(value));
   }
 }
 
@@ -554,15 +557,32 @@ OptimizeStats optimize_distribution(const BrickGrid& grid, Distribution& dist, O
                                     const OptimizeOptions& options) {
   check_options(options);
   check_distribution(dist, grid.brick_count());  // before the move, so a bad input is left as it was
+  const auto brick_count = static_cast<std::int64_t>(grid.brick_count());
+  OptimizeStats stats;
+  // A swap trades a brick only one device of the pair holds; where every device holds every brick there is none.
+  std::int64_t held = 0;
+  bool full = true;
+  for (const auto& list : dist.bricks_of) {
+    held += static_cast<std::int64_t>(list.size());
+    full = full && static_cast<std::int64_t>(list.size()) == brick_count;
+  }
+  if (full) {
+    stats.converged = true;
+    return stats;
+  }
+  // devices × bricks > max ⟺ devices > max / bricks for integers: the products are never formed, so cannot overflow.
+  const auto devices = static_cast<std::int64_t>(dist.bricks_of.size());
+  if (devices > options.max_table_entries / brick_count || held > options.max_table_additions / brick_count) {
+    stats.table_too_large = true;
+    return stats;
+  }
   QualityTracker tracker(grid, std::move(dist));
   const int device_count = tracker.device_count();
-  const auto brick_count = static_cast<std::int64_t>(grid.brick_count());
   const std::int64_t pairs_per_pass = std::int64_t{device_count} * (device_count - 1) / 2;
   // Round-robin tournament (circle method) over an even number of seats; an odd count leaves one seat empty.
   const int seats = device_count + (device_count % 2);
   std::vector<std::int64_t> last_change(static_cast<std::size_t>(device_count), -1);
   std::int64_t visit = 0;
-  OptimizeStats stats;
   while (true) {
     ++stats.rounds;
     bool swapped = false;
@@ -595,6 +615,16 @@ OptimizeStats optimize_distribution(const BrickGrid& grid, Distribution& dist, O
   stats.converged = true;
   dist = std::move(tracker).release();
   return stats;
+}
+
+std::string describe(const OptimizeStats& stats, const OptimizeOptions& options) {
+  if (stats.table_too_large) {
+    return "not run: its table of devices x bricks would pass " + std::to_string(options.max_table_entries) +
+           " entries or " + std::to_string(options.max_table_additions) +
+           " additions, so the distribution is Listing 1's (larger bricks or fewer devices bring it within reach)";
+  }
+  return std::to_string(stats.rounds) + " rounds, " + std::to_string(stats.swaps) + " swaps" +
+         (stats.converged ? "" : ", stopped at its work budget: the distribution is partly optimised");
 }
 
 Distribution distribute(const BrickGrid& grid, const DistributionParams& params, OptimizeStats* stats) {

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -57,6 +58,14 @@ struct OptimizeOptions {
   // few seconds of swaps (1024 devices × 32768 bricks: about 15k swaps per 2^30) with a valid, partly optimised
   // distribution and OptimizeStats::converged == false.
   std::int64_t max_work{std::int64_t{1} << 31};
+  // Bounds on the table that Listing 2 builds before its first swap (QualityTracker): its entries (devices × bricks,
+  // 8 bytes each) and the additions that fill it (bricks held in all × bricks). Past either, Listing 2 does not run:
+  // the distribution stays as Listing 1 made it and OptimizeStats::table_too_large is set, instead of hours of set-up
+  // or more memory than the machine has (1024³ voxels in 8³ bricks on 4 devices holding 500k bricks each: 4.4e12
+  // additions). The defaults, 2^28 entries (2 GiB) and 2^36 additions (well under a minute), leave room for the
+  // largest scene above (1024 devices × 96 of 32768 bricks: 2^25 entries, 3.2e9 additions, about 2 s).
+  std::int64_t max_table_entries{std::int64_t{1} << 28};
+  std::int64_t max_table_additions{std::int64_t{1} << 36};
 };
 
 struct OptimizeStats {
@@ -64,8 +73,13 @@ struct OptimizeStats {
   std::int64_t swaps{0};           // swaps applied
   std::int64_t pairs_searched{0};  // device pairs whose best swap was searched (unchanged pairs are skipped)
   std::int64_t work{0};            // elementary steps spent, see OptimizeOptions::max_work
-  bool converged{false};           // a full pass made no swap (false: max_work ran out first)
+  bool converged{false};           // a full pass made no swap, or no swap exists (every device holds every brick)
+  bool table_too_large{false};     // Listing 2 did not run: its table passes a bound of OptimizeOptions
 };
+
+// How Listing 2 ended, for people: "3 rounds, 52 swaps", with ", stopped at its work budget" where it did not
+// converge, or "not run: its table ... would pass 268435456 entries or 68719476736 additions" (the bounds of options).
+std::string describe(const OptimizeStats& stats, const OptimizeOptions& options = {});
 
 // Listing 2 with the best swap per device pair, evaluated by incremental Eq. 1 deltas (QualityTracker); passes
 // over all device pairs until one makes no swap. Pairs are visited in round-robin tournament order (every device

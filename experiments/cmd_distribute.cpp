@@ -1,6 +1,7 @@
 // brickyard distribute: Listing 1 + Listing 2 for one configuration, and the quality of the result.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <limits>
 #include <stdexcept>
@@ -105,6 +106,18 @@ int cmd_distribute(int argc, char** argv) {
   const Distribution dist = distribute(grid, params, &stats);
   const int bricks = grid.brick_count();
 
+  // Eq. 1 and the minimum distance visit every pair of a device's bricks: for millions of bricks that is long.
+  double pairs = 0;
+  for (const auto& held : dist.bricks_of) {
+    const auto n = static_cast<double>(held.size());
+    pairs += 0.5 * n * (n - 1);
+  }
+  if (pairs > 1e9) {
+    char count[32];
+    std::snprintf(count, sizeof count, "%.2g", pairs);
+    std::cerr << "brickyard distribute: evaluating Eq. 1 and the minimum distance over " << count
+              << " brick pairs, which can take minutes (3.3e+10 took 9 minutes on a 2-core machine)" << std::endl;
+  }
   std::vector<double> quality;
   quality.reserve(static_cast<std::size_t>(devices));
   for (const auto& held : dist.bricks_of) quality.push_back(device_quality(grid, held));
@@ -151,7 +164,7 @@ int cmd_distribute(int argc, char** argv) {
   std::cerr << "\nredundancy (Eq. 3) " << fixed(redundancy, 4) << ", copies per brick "
             << *std::min_element(copies.begin(), copies.end()) << ".." << max_copies(dist, bricks)
             << ", bricks on no device " << dropped << ", total quality " << fixed(total_quality, 3) << '\n';
-  if (params.optimize) std::cerr << "Listing 2: " << stats.rounds << " rounds, " << stats.swaps << " swaps\n";
+  if (params.optimize) std::cerr << "Listing 2: " << describe(stats) << '\n';
   return 0;
 }
 

@@ -177,6 +177,11 @@ int cmd_run(int argc, char** argv) {
   bar.finish();
   if (!root) return sigint.interrupted() ? 130 : 0;
 
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (!results[i].finished || results[i].result.listing2.converged) continue;
+    std::cerr << "note: point " << i << " (" << params_line(points[i].params)
+              << "): Listing 2: " << describe(results[i].result.listing2) << std::endl;
+  }
   RunRecord record{experiment, points, results, command_line, threads, ranks, sigint.interrupted()};
   const Json summary = summary_json(record);
   if (!out_dir.empty()) write_results(out_dir, record, summary, vm.count("force") != 0);

@@ -72,6 +72,9 @@ std::vector<std::uint8_t> encode(const std::vector<PointResult>& results, const 
                     {"metrics",
                      {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame,
                       m.frames, m.events, m.sim_wall_s}},
+                    {"listing2",
+                     {r.listing2.rounds, r.listing2.swaps, r.listing2.pairs_searched, r.listing2.work,
+                      r.listing2.converged, r.listing2.table_too_large}},
                     {"effects", r.effects},
                     {"reproducible", r.reproducible},
                     {"frames", frames_json(r.frames)}});
@@ -92,6 +95,14 @@ void decode(const std::vector<std::uint8_t>& bytes, std::vector<PointResult>& re
     m.frames = v[5].get<std::int64_t>();
     m.events = v[6].get<std::int64_t>();
     m.sim_wall_s = v[7].get<double>();
+    const Json& l = item["listing2"];
+    OptimizeStats& stats = p.result.listing2;
+    stats.rounds = l[0].get<int>();
+    stats.swaps = l[1].get<std::int64_t>();
+    stats.pairs_searched = l[2].get<std::int64_t>();
+    stats.work = l[3].get<std::int64_t>();
+    stats.converged = l[4].get<bool>();
+    stats.table_too_large = l[5].get<bool>();
     p.result.effects = item["effects"].get<std::vector<std::string>>();
     p.result.reproducible = item["reproducible"].get<bool>();
     p.result.frames = frames_from(item["frames"]);

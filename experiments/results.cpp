@@ -80,6 +80,10 @@ Json summary_json(const RunRecord& record) {
     point["camera_seed"] = p.config.camera.seed;
     point["r_ms"] = p.config.policy.r_ms;
     point["costs"] = costs_json(p.config.costs);
+    point["listing2"] = {{"converged", r.listing2.converged},
+                         {"table_too_large", r.listing2.table_too_large},
+                         {"rounds", r.listing2.rounds},
+                         {"swaps", r.listing2.swaps}};
     if (!r.reproducible) point["reproducible"] = false;  // a measured wall time entered the results
     points.push_back(std::move(point));
   }

@@ -166,6 +166,7 @@ struct RunResult {
   RunMetrics metrics;
   std::vector<FrameRecord> frames;  // filled when RunOptions::keep_frames
   Distribution distribution;
+  OptimizeStats listing2;            // how Listing 2 ended: converged, cut at its work budget, or not run (its table)
   std::vector<std::string> effects;  // enabled effect names
   bool reproducible{true};           // false when a measured wall time entered the results (scheduler_time.measured)
 };

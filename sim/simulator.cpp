@@ -183,7 +183,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     dp.capacity.push_back(bricks_per_device(mib(memory), mib(cluster.reserve_mib), brick_bytes));
   }
   RunResult result;
-  result.distribution = distribute(grid, dp);
+  result.distribution = distribute(grid, dp, &result.listing2);
   result.effects = effects.enabled();
   result.metrics.redundancy = redundancy_factor(result.distribution, bricks);
   const std::vector<std::vector<DeviceId>> holders = holders_of(result.distribution, bricks);

@@ -43,7 +43,7 @@ if(CMAKE_SCRIPT_MODE_FILE)
     foreach(i RANGE ${last})
       foreach(path "index" "params" "effects" "metrics|mean_max_render_ms" "metrics|mean_min_render_ms"
                    "metrics|mean_frame_ms" "metrics|redundancy" "metrics|jobs_per_frame" "metrics|frames"
-                   "metrics|events")
+                   "metrics|events" "listing2")
         string(REPLACE "|" ";" keys "${path}")
         string(JSON a GET "${out}" points ${i} ${keys})
         string(JSON b GET "${mpi_out}" points ${i} ${keys})

@@ -540,6 +540,51 @@ TEST(Optimization, ASmallWorkBudgetStopsEarlyWithAValidBetterDistribution) {
   expect_well_formed(cut, 216);
 }
 
+// The table's bounds are checked before it is built: one entry or one addition over either bound and Listing 2 does
+// not run, at the bound it runs as without bounds. Here 6 devices × 64 bricks = 384 entries, 120 held × 64 = 7680
+// additions.
+TEST(Optimization, ATableOverItsBoundsIsNotBuiltAndTheDistributionStaysAsListingOneMadeIt) {
+  const BrickGrid grid = grid_of(4, 4, 4);
+  Rng rng(3);
+  const Distribution start = initial_distribution(64, std::vector<int>(6, 20), true, rng);
+  Distribution unbounded = start;
+  const auto free_stats = optimize_distribution(grid, unbounded, Objective::spread);
+  ASSERT_TRUE(free_stats.converged);
+  ASSERT_GT(free_stats.swaps, 0);
+  EXPECT_FALSE(free_stats.table_too_large);
+  for (const OptimizeOptions& over :
+       {OptimizeOptions{.max_table_entries = 383}, OptimizeOptions{.max_table_additions = 7679}}) {
+    Distribution dist = start;
+    const auto stats = optimize_distribution(grid, dist, Objective::spread, over);
+    EXPECT_TRUE(stats.table_too_large);
+    EXPECT_FALSE(stats.converged);
+    EXPECT_EQ(stats.rounds, 0);
+    EXPECT_EQ(stats.work, 0);
+    EXPECT_EQ(dist.bricks_of, start.bricks_of);
+  }
+  Distribution at = start;
+  const auto at_stats =
+      optimize_distribution(grid, at, Objective::spread, {.max_table_entries = 384, .max_table_additions = 7680});
+  EXPECT_FALSE(at_stats.table_too_large);
+  EXPECT_EQ(at_stats.swaps, free_stats.swaps);
+  EXPECT_EQ(at.bricks_of, unbounded.bricks_of);
+}
+
+// Where every device holds every brick no swap exists: Listing 2 is done at once, whatever the bounds (so that
+// 1024³ in 8³ bricks, 2M bricks, on devices with room for all of them is not refused as too large a table).
+TEST(Optimization, EveryDeviceHoldingEveryBrickIsConvergedWithoutATable) {
+  const BrickGrid grid = grid_of(3, 3, 3);
+  Rng rng(5);
+  Distribution dist = initial_distribution(27, std::vector<int>(4, 27), true, rng);
+  ASSERT_EQ(redundancy_factor(dist, 27), 4.0);
+  const Distribution before = dist;
+  const auto stats = optimize_distribution(grid, dist, Objective::cluster, {.max_table_entries = 0});
+  EXPECT_TRUE(stats.converged);
+  EXPECT_FALSE(stats.table_too_large);
+  EXPECT_EQ(stats.swaps, 0);
+  EXPECT_EQ(dist.bricks_of, before.bricks_of);
+}
+
 TEST(Optimization, RejectsBadOptionsAndLeavesTheInputAlone) {
   const BrickGrid grid = grid_of(2, 2, 1);
   Distribution dist{{{BrickId(1), BrickId(0)}}};
@@ -548,6 +593,10 @@ TEST(Optimization, RejectsBadOptionsAndLeavesTheInputAlone) {
   Distribution ok{{{BrickId(0)}, {BrickId(1)}}};
   EXPECT_THROW((void)optimize_distribution(grid, ok, Objective::spread, {.rel_tolerance = -1}), std::invalid_argument);
   EXPECT_THROW((void)optimize_distribution(grid, ok, Objective::spread, {.max_work = -1}), std::invalid_argument);
+  EXPECT_THROW((void)optimize_distribution(grid, ok, Objective::spread, {.max_table_entries = -1}),
+               std::invalid_argument);
+  EXPECT_THROW((void)optimize_distribution(grid, ok, Objective::spread, {.max_table_additions = -1}),
+               std::invalid_argument);
 }
 
 class Variants : public ::testing::TestWithParam<int> {};  // devices; each test runs two seeds

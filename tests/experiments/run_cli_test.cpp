@@ -71,6 +71,38 @@ TEST(Run, TheSummaryHasOnePointPerSweepValueWithEveryDocumentedMetric) {
   }
 }
 
+// Every point says how Listing 2 ended. 64 bricks on 8 devices of 13 bricks converge after swaps, silently (the tiny
+// scene's devices hold every brick: no swap exists, 0 rounds). 512³ voxels in 8³ bricks (262144) on two devices of
+// 300 MiB (180k bricks each) would need a table of 9.4e10 additions, past the bound of 2^36: it is not built
+// (before, the set-up alone took minutes), the distribution stays Listing 1's, and stderr says so.
+TEST(Run, EveryPointSaysHowListingTwoEndedAndATableTooLargeIsNotBuilt) {
+  TempDir dir;
+  const json spread = json::parse(R"({"scene": {"volume": 128, "brick_size": 32, "image": [16, 16]},
+                                     "cluster": {"devices": 8, "memory_mib": 1, "reserve_mib": 0},
+                                     "camera": {"frames": 1}})");
+  const CommandResult small = run_brickyard({"run", dir.write("spread.json", spread.dump()), "--json"});
+  ASSERT_EQ(small.exit_code, 0) << small.err;
+  const json l = json::parse(small.out)["points"][0]["listing2"];
+  EXPECT_EQ(l["converged"], true) << l;
+  EXPECT_EQ(l["table_too_large"], false) << l;
+  EXPECT_GE(l["rounds"].get<int>(), 2) << l;  // the last pass makes no swap
+  EXPECT_GT(l["swaps"].get<int>(), 0) << l;
+  EXPECT_EQ(small.err.find("Listing 2"), std::string::npos) << small.err;
+  const json full = run_json(dir, tiny_experiment())["points"][0]["listing2"];
+  EXPECT_EQ(full, json::parse(R"({"converged": true, "table_too_large": false, "rounds": 0, "swaps": 0})"));
+  const json big = json::parse(R"({"scene": {"volume": 512, "voxel_bytes": 1, "brick_size": 8, "image": [16, 16]},
+                                  "cluster": {"devices": 2, "memory_mib": 300}, "camera": {"frames": 1}})");
+  const CommandResult r = run_brickyard({"run", dir.write("big.json", big.dump()), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json p = json::parse(r.out)["points"][0];
+  EXPECT_EQ(p["listing2"], json::parse(R"({"converged": false, "table_too_large": true, "rounds": 0, "swaps": 0})"));
+  EXPECT_GT(p["metrics"]["redundancy"].get<double>(), 1.0);
+  EXPECT_NE(r.err.find("note: point 0 ((no sweep)): Listing 2: not run: its table of devices x bricks would pass "
+                       "268435456 entries or 68719476736 additions"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(Run, SetWithSeveralValuesAddsAnAxisThatCrossesTheFilesSweep) {
   TempDir dir;
   const json s = run_json(dir, tiny_experiment(), {"--set", "policy.variant=standard,no-redundancy"});
