@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "core/brick_grid.hpp"
-#include "experiments/json_input.hpp"
 #include "core/number_text.hpp"  // number_text: defaults in --help and numbers in messages
+#include "experiments/json_input.hpp"
 
 namespace brickyard {
 

@@ -24,7 +24,6 @@ constexpr std::array<VariantName, 6> kVariants{{
     {PolicyVariant::cluster_no_split, "cluster-no-split"},
 }};
 
-
 [[noreturn]] void fail(const std::string& field, const std::string& expected, const std::string& got) {
   throw std::invalid_argument(field + ": expected " + expected + ", got " + got);
 }
@@ -37,7 +36,9 @@ void require_at_least(double v, double lo, const std::string& field) {
   require(std::isfinite(v) && v >= lo, field, ">= " + number_text(lo), number_text(v));
 }
 
-void require_positive(double v, const std::string& field) { require(std::isfinite(v) && v > 0, field, "> 0", number_text(v)); }
+void require_positive(double v, const std::string& field) {
+  require(std::isfinite(v) && v > 0, field, "> 0", number_text(v));
+}
 
 }  // namespace
 

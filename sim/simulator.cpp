@@ -11,11 +11,11 @@
 #include <string>
 #include <utility>
 
+#include "core/number_text.hpp"
 #include "core/rng.hpp"
 #include "core/trace.hpp"
 #include "sim/frame_engine.hpp"
 #include "sim/model_trace.hpp"
-#include "core/number_text.hpp"
 #include "sim/trace_cost_source.hpp"
 
 namespace brickyard {
