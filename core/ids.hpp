@@ -31,5 +31,7 @@ using FrameIndex = StrongId<struct FrameIndexTag>;
 
 template <class Tag, class Rep>
 struct std::hash<brickyard::StrongId<Tag, Rep>> {
-  std::size_t operator()(const brickyard::StrongId<Tag, Rep>& id) const noexcept { return std::hash<Rep>{}(id.value()); }
+  std::size_t operator()(const brickyard::StrongId<Tag, Rep>& id) const noexcept {
+    return std::hash<Rep>{}(id.value());
+  }
 };

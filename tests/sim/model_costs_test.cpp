@@ -68,8 +68,8 @@ TEST_P(ModelCostsMatchTheEagerTrace, SamplesAndRaysAreTraceBoxes) {
   ModelBoxTracer::Scratch scratch(samples.boxes());
   std::int64_t seen = 0;
   for (std::int32_t f = 0; f < samples.frames(); ++f) {
-    const Camera cam = make_camera(samples.poses()[static_cast<std::size_t>(f)], p.fov_y_deg, p.image_width,
-                                   p.image_height);
+    const Camera cam =
+        make_camera(samples.poses()[static_cast<std::size_t>(f)], p.fov_y_deg, p.image_width, p.image_height);
     trace_boxes(cam, world, p.step, p.subsample, want);
     const float* bs = samples.brick_costs(f);
     const float* br = rays.brick_costs(f);
