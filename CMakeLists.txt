@@ -15,7 +15,7 @@ option(BRICKYARD_BENCH "Build brickyard_bench (needs Google Benchmark)" ON)
 option(BRICKYARD_TESTS "Build the GoogleTest suites" ON)
 option(BRICKYARD_TF_PAIRS "Job kernels read the transfer function as (entry, difference) pairs (an experiment; README Speed)" OFF)
 option(BRICKYARD_FMA "Raycaster fuses a sample's multiply-adds, in the kernels and the CPU reference alike (an experiment; README Speed)" OFF)
-option(BRICKYARD_SYNC_LANE_EXIT "Synchronised ray orders: after the warp's lag each lane marches on and leaves on its own, no vote per step (an experiment; README Speed)" OFF)
+option(BRICKYARD_SYNC_LANE_EXIT "Synchronised ray orders: after the warp's lag each lane marches on and leaves on its own, no vote per step (about 2% faster on an H200, same pixels; README Speed)" ON)
 option(BRICKYARD_FORCE_OCCUPANCY "Job kernels limited to 32 registers, so that an SM holds 2048 threads (an experiment; README Speed)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)

@@ -91,9 +91,9 @@ BRICKYARD_HD V3<R> pixel_ray_dir(const RayCamera<R>& cam, int px, int py) {
   return {d.x * inv, d.y * inv, d.z * inv};
 }
 
-// a·b + c: under BRICKYARD_FMA (a CMake option, off by default; an experiment) one fused operation, rounded once, on
-// the GPU (fma) and in the CPU reference (std::fma) alike, so both still do the same IEEE operations; otherwise a
-// multiply and an add, as -fmad=false keeps them.
+// a·b + c: under BRICKYARD_FMA (a CMake option, off by default; on an H200 within noise of it, README Speed) one
+// fused operation, rounded once, on the GPU (fma) and in the CPU reference (std::fma) alike, so both still do the
+// same IEEE operations; otherwise a multiply and an add, as -fmad=false keeps them.
 template <class R>
 BRICKYARD_HD R madd_r(R a, R b, R c) {
 #if defined(BRICKYARD_FMA)

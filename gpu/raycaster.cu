@@ -38,7 +38,7 @@ struct JobParams {
   float sync_sign;  // tracking: march_sign, the way the job's rays head along sync_axis
 };
 
-// BRICKYARD_TF_PAIRS (a CMake option, off by default; an experiment not yet timed on a GPU): the kernels read the
+// BRICKYARD_TF_PAIRS (a CMake option, off by default; timed on an H200, no gain: README Speed): the kernels read the
 // transfer function as pairs, entry and difference to the next (tf_lookup_pairs), which saves a subtraction per
 // channel and sample and gives the same pixels bit for bit, at twice the shared memory (8 KB a block).
 // kernel_table: what the host uploads for them.
@@ -175,7 +175,7 @@ __device__ __forceinline__ bool march_slots(const JobParams& p, const float4* tf
 // that plane over the step's advance along the axis, so that the warp's samples at one step lie near one plane.
 // Lanes take their own samples k0 … k0 + n − 1 in order, exactly as march() does, and the warp leaves the loop
 // when every lane is done (so no lane may return early: __shfl_xor_sync and __all_sync need the whole warp).
-// BRICKYARD_SYNC_LANE_EXIT (a CMake option, off by default; an experiment not yet timed on a GPU): no vote; after
+// BRICKYARD_SYNC_LANE_EXIT (a CMake option, on by default: about 2% faster on an H200, README Speed): no vote; after
 // the warp's lag each lane marches the rest as march() does and leaves on its own, which saves the done flag, the
 // slots' bounds and the vote every step (bash gpu/ptx-loop.sh counts PTX instructions a sample: README, Speed).
 // Same samples in the same order, so the same pixels bit for bit.
