@@ -426,6 +426,56 @@ int main(int argc, char** argv) {
         }
       }
       json += "]";
+      // tiles-sync-z beyond the two views above, against the plain tiles, both 8x16 (the default shape) at their
+      // fastest of unroll 1, 2 and 4: along z, along x (where the line model predicts idle lanes, since the rays
+      // barely advance along z) and on frames spread over the camera path, as for auto above. Whether it can be the
+      // default. (After the sections above, so that gpu/device-profile.sh's launch numbers for them hold.)
+      {
+        rc.set_kernel_shape(gpu::kKernelShapes[0]);
+        std::vector<std::pair<std::string, Camera>> views{{"along z", view_along(Vec3{0, 0, 1})},
+                                                          {"along x", view_along(Vec3{1, 0, 0})}};
+        CameraPathParams path;
+        path.volume = vol;
+        const std::vector<CameraPose> poses = camera_path(path);
+        for (std::size_t f = 0; f < poses.size(); f += std::max<std::size_t>(1, poses.size() / 16)) {
+          views.emplace_back("path frame " + std::to_string(f), make_camera(poses[f], 30.0, o.image, o.image));
+        }
+        std::vector<double> ratios, shares;
+        json += ",\"tiles_sync_more\":[";
+        first = true;
+        for (const auto& [name, view] : views) {
+          const std::int64_t n = total(rc.count_samples(view, jobs));
+          if (n == 0) continue;
+          int plain_unroll = 1, sync_unroll = 1;
+          rc.set_ray_order({});
+          const double plain = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &plain_unroll));
+          rc.set_ray_order(kTilesSyncZ);
+          const double synced = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &sync_unroll));
+          std::fprintf(stderr,
+                       "tiles-sync-z 8x16, %-15s tiles %7.1f G/s (unroll %d), tiles-sync-z %7.1f G/s (unroll %d) = "
+                       "%5.1f%% sweep, %.3f x tiles\n",
+                       name.c_str(), plain, plain_unroll, synced, sync_unroll, 100 * synced / sweep, synced / plain);
+          json += std::string(first ? "" : ",") + "{\"view\":\"" + name + "\",\"samples\":" + std::to_string(n) +
+                  ",\"tiles_gsps\":" + std::to_string(plain) + ",\"tiles_unroll\":" + std::to_string(plain_unroll) +
+                  ",\"tiles_sync_z_gsps\":" + std::to_string(synced) +
+                  ",\"tiles_sync_z_unroll\":" + std::to_string(sync_unroll) + "}";
+          first = false;
+          if (name.rfind("path", 0) == 0) {
+            ratios.push_back(synced / plain);
+            shares.push_back(synced / sweep);
+          }
+        }
+        json += "]";
+        if (!ratios.empty()) {
+          std::sort(ratios.begin(), ratios.end());
+          std::sort(shares.begin(), shares.end());
+          std::fprintf(stderr,
+                       "path, %zu frames: tiles-sync-z / tiles (8x16) median %.3f (min %.3f, max %.3f); tiles-sync-z "
+                       "%% sweep median %.1f%% (min %.1f%%)\n",
+                       ratios.size(), ratios[ratios.size() / 2], ratios.front(), ratios.back(),
+                       100 * shares[shares.size() / 2], 100 * shares.front());
+        }
+      }
       rc.set_kernel_shape(best_shape);
       rc.set_ray_order({});
       rc.set_unroll(best_unroll);
