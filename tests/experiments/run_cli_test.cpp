@@ -74,7 +74,7 @@ TEST(Run, TheSummaryHasOnePointPerSweepValueWithEveryDocumentedMetric) {
 // Every point says how Listing 2 ended. 64 bricks on 8 devices of 13 bricks converge after swaps, silently (the tiny
 // scene's devices hold every brick: no swap exists, 0 rounds). 512³ voxels in 8³ bricks (262144) on two devices of
 // 300 MiB (180k bricks each) would need a table of 9.4e10 additions, past the bound of 2^36: it is not built
-// (before, the set-up alone took minutes), the distribution stays Listing 1's, and stderr says so.
+// (before, the set-up alone took 77 s), the distribution stays Listing 1's, and stderr says so.
 TEST(Run, EveryPointSaysHowListingTwoEndedAndATableTooLargeIsNotBuilt) {
   TempDir dir;
   const json spread = json::parse(R"({"scene": {"volume": 128, "brick_size": 32, "image": [16, 16]},
