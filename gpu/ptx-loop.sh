@@ -6,6 +6,8 @@
 # compares), so these are indications, not counts of SASS. Beside them, each kernel's registers from ptxas. Usage:
 #   bash gpu/ptx-loop.sh [NAME=-DOPTION[,-DOPTION…] ...]
 # default: main= fma=-DBRICKYARD_FMA lane=-DBRICKYARD_SYNC_LANE_EXIT fmalane=-DBRICKYARD_FMA,-DBRICKYARD_SYNC_LANE_EXIT
+# (nvcc sees only the options named here: main= is the vote, while the CMake build has BRICKYARD_SYNC_LANE_EXIT on
+# by default since 2026-12-19, so its kernels are those of lane=.)
 # NVCC: the nvcc to compile with (default nvcc on PATH); PYTHON: the python3 to count with (default python3).
 set -euo pipefail
 cd "$(dirname "$0")/.."
