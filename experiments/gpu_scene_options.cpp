@@ -42,7 +42,9 @@ void add_gpu_scene_options(po::options_description& options) {
        "rays a warp marches together: tiles (of --kernel-shape), tiles-sync-B (the tiles starting in step through "
        "the planes of texture axis B), line-A (a screen line along texture axis A), "
        "line-A-sync-B (starting in step through B's planes; A, B among x, y, z), line-A-track-B (keeping in step "
-       "all along), auto (line-x-sync-z or line-y-sync-z per job) or auto-track; the image is the same")
+       "all along), auto (line-x-sync-z or line-y-sync-z per job) or auto-track; the image is the same. Fastest on "
+       "an H200 for oblique whole-volume views and bricked frames: tiles-sync-z (with --unroll 1 without early ray "
+       "termination, 8 with it; README, The GPU half)")
       ("backend", po::value<std::string>()->default_value("auto"), "gpu, cpu (the reference raycaster) or auto")
       ("frames", po::value<std::int64_t>()->default_value(cam.frames), "frames on the camera path")
       ("seed", po::value<std::int64_t>()->default_value(static_cast<std::int64_t>(cam.seed)), "camera path seed")
