@@ -74,7 +74,8 @@ inline std::int64_t lattice_samples(double t_enter, double t_exit, double inv_st
 
 void validate(double step, int subsample) {
   if (!(step >= kMinRayStep && step <= kMaxRayStep)) {
-    throw std::invalid_argument("cost model: step must be in [0.001, 1000] voxels, got " + std::to_string(step));
+    throw std::invalid_argument("cost model: step must be in " + ray_step_range() + " voxels, got " +
+                                number_text(step));
   }
   if (subsample < 1) {
     throw std::invalid_argument("cost model: subsample must be >= 1, got " + std::to_string(subsample));

@@ -9,9 +9,11 @@
 // subsample = 1 the samples of boxes that partition a box add up EXACTLY to the samples of the whole box.
 #include <cstdint>
 #include <span>
+#include <string>
 
 #include "core/brick_grid.hpp"
 #include "core/camera.hpp"
+#include "core/number_text.hpp"
 #include "core/vec3.hpp"
 
 namespace brickyard {
@@ -20,6 +22,15 @@ namespace brickyard {
 // it the sample counts stop meaning anything (a step of 1e-300 overflows them).
 inline constexpr double kMinRayStep = 1e-3;
 inline constexpr double kMaxRayStep = 1e3;
+// "[0.001, 1000]", for the messages that refuse a step outside it.
+inline std::string ray_step_range() {
+  std::string text = "[";  // appended, not "[" + …: GCC 12 warns falsely (-Wrestrict) on that once inlined
+  text += number_text(kMinRayStep);
+  text += ", ";
+  text += number_text(kMaxRayStep);
+  text += "]";
+  return text;
+}
 
 struct Box3 {
   Vec3 lo, hi;

@@ -3,10 +3,11 @@
 #include <cmath>
 #include <compare>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "core/number_text.hpp"
 
 namespace brickyard {
 
@@ -51,11 +52,7 @@ class SimTime {
     throw SimTimeOverflow("simulated time: " + what + " does not fit the simulated clock (146 years in nanoseconds)");
   }
   static SimTime from_scaled(double ns) {
-    if (!(std::abs(ns) <= 0x1p62)) {
-      char text[40];
-      std::snprintf(text, sizeof text, "a duration of %.6g ms", ns * 1e-6);
-      overflow(text);
-    }
+    if (!(std::abs(ns) <= 0x1p62)) overflow("a duration of " + number_text(ns * 1e-6) + " ms");
     return SimTime(static_cast<std::int64_t>(std::llround(ns)));
   }
   static constexpr std::int64_t checked(std::int64_t a, std::int64_t b) {

@@ -210,15 +210,17 @@ void check_header(const std::string& where, const TraceHeader& h) {
   if (h.image_width < 1 || h.image_height < 1 || h.image_width > 32768 || h.image_height > 32768) {
     bad("image", "W,H in [1, 32768]", std::to_string(h.image_width) + "," + std::to_string(h.image_height));
   }
-  if (!(h.fov_y_deg > 0 && h.fov_y_deg < 180)) bad("fov_y_deg", "degrees in (0, 180)", num(h.fov_y_deg));
-  if (!(h.step >= kMinRayStep && h.step <= kMaxRayStep)) bad("step", "voxels in [0.001, 1000]", num(h.step));
+  if (!(h.fov_y_deg > 0 && h.fov_y_deg < 180)) bad("fov_y_deg", "degrees in (0, 180)", number_text(h.fov_y_deg));
+  if (!(h.step >= kMinRayStep && h.step <= kMaxRayStep)) {
+    bad("step", "voxels in " + ray_step_range(), number_text(h.step));
+  }
   if (h.camera.frames < 0) bad("camera.frames", ">= 0", std::to_string(h.camera.frames));
   if (h.camera.candidates < 1) bad("camera.candidates", ">= 1", std::to_string(h.camera.candidates));
   if (!(h.camera.max_distance > 0.5) || !std::isfinite(h.camera.max_distance)) {
-    bad("camera.max_distance", "a finite number > 0.5", num(h.camera.max_distance));
+    bad("camera.max_distance", "a finite number > 0.5", number_text(h.camera.max_distance));
   }
   if (!(h.camera.max_step > 0) || !std::isfinite(h.camera.max_step)) {
-    bad("camera.max_step", "a finite number > 0", num(h.camera.max_step));
+    bad("camera.max_step", "a finite number > 0", number_text(h.camera.max_step));
   }
   // Levels summed over the axes, as policy.max_depth (each box's per-axis levels are checked against kMaxLevel).
   if (h.max_depth < 0 || h.max_depth > 32) bad("max_depth", "0..32", std::to_string(h.max_depth));

@@ -31,7 +31,7 @@ void add_gpu_scene_options(po::options_description& options) {
                                                         std::to_string(scene.image_height)),
        "image size: N (square) or W,H")
       ("fov", po::value<double>()->default_value(scene.fov_y_deg, number_text(scene.fov_y_deg)), "vertical field of view in degrees")
-      ("step", po::value<double>()->default_value(scene.step, number_text(scene.step)), "ray step in voxels, in [0.001, 1000]")
+      ("step", po::value<double>()->default_value(scene.step, number_text(scene.step)), ("ray step in voxels, in " + ray_step_range()).c_str())
       ("tf", po::value<std::string>()->default_value("ct"), "transfer function: ct, ml or ramp")
       ("ert", po::value<double>()->default_value(0.99, "0.99"),
        "early ray termination at this accumulated opacity within a job (1 disables it)")
@@ -97,7 +97,7 @@ GpuScene read_gpu_scene(const po::variables_map& vm, const std::string& command)
   if (s.fov_y_deg >= 180) throw InputError("--fov: expected degrees in (0, 180), got " + std::to_string(s.fov_y_deg));
   s.render.step = option_number(vm, "step", kMinRayStep, false);
   if (s.render.step > kMaxRayStep) {
-    throw InputError("--step: expected voxels in [0.001, 1000], got " + number_text(s.render.step));
+    throw InputError("--step: expected voxels in " + ray_step_range() + ", got " + number_text(s.render.step));
   }
   s.render.ert_opacity = option_number(vm, "ert", 0.0, true);
   if (s.render.ert_opacity > 1) {

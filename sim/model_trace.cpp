@@ -68,7 +68,8 @@ std::vector<CameraPose> checked_poses(const ModelTraceParams& params) {
     throw std::invalid_argument("costs.subsample: expected >= 1, got " + std::to_string(params.subsample));
   }
   if (!(params.step >= kMinRayStep && params.step <= kMaxRayStep)) {
-    throw std::invalid_argument("scene.step: expected voxels in [0.001, 1000], got " + std::to_string(params.step));
+    throw std::invalid_argument("scene.step: expected voxels in " + ray_step_range() + ", got " +
+                                number_text(params.step));
   }
   (void)BrickGrid(params.volume, params.brick_size);
   std::vector<CameraPose> poses = camera_path(params.camera);

@@ -399,6 +399,25 @@ int main(int argc, char** argv) {
       // each at its fastest of unroll 1, 2 and 4: whether warps of compact screen tiles that step through the slices
       // together beat the lines (a line's 32 samples at one step spread over 32 voxels of a slice).
       // gpu/device-profile.sh finds these kernels by name (their last template argument, 1, is the sync).
+      // The plain tiles and tiles-sync-z of the current shape on one view of n samples, each at its fastest of unroll
+      // 1, 2 and 4, and their JSON fields (closing the object).
+      struct TilesAndSync {
+        double plain{0}, synced{0};
+        int plain_unroll{1}, sync_unroll{1};
+        [[nodiscard]] std::string json_fields() const {
+          return ",\"tiles_gsps\":" + std::to_string(plain) + ",\"tiles_unroll\":" + std::to_string(plain_unroll) +
+                 ",\"tiles_sync_z_gsps\":" + std::to_string(synced) +
+                 ",\"tiles_sync_z_unroll\":" + std::to_string(sync_unroll) + "}";
+        }
+      };
+      const auto tiles_and_sync = [&](const Camera& view, std::int64_t n) {
+        TilesAndSync t;
+        rc.set_ray_order({});
+        t.plain = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &t.plain_unroll));
+        rc.set_ray_order(kTilesSyncZ);
+        t.synced = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &t.sync_unroll));
+        return t;
+      };
       json += ",\"tiles_sync\":[";
       first = true;
       for (const Vec3& axis : {order_views[0], order_views[3]}) {
@@ -407,21 +426,14 @@ int main(int argc, char** argv) {
         const std::int64_t n = total(rc.count_samples(view, jobs));
         for (const gpu::KernelShape& shape : gpu::kKernelShapes) {
           rc.set_kernel_shape(shape);
-          int plain_unroll = 1, sync_unroll = 1;
-          rc.set_ray_order({});
-          const double plain = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &plain_unroll));
-          rc.set_ray_order(kTilesSyncZ);
-          const double synced = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &sync_unroll));
+          const TilesAndSync t = tiles_and_sync(view, n);
           std::fprintf(stderr,
                        "tiles-sync-z, rays along (%.2f,%.2f,%.2f) %-12s tiles %7.1f G/s (unroll %d), tiles-sync-z "
                        "%7.1f G/s (unroll %d) = %5.1f%% sweep\n",
-                       a.x, a.y, a.z, gpu::to_string(shape).c_str(), plain, plain_unroll, synced, sync_unroll,
-                       100 * synced / sweep);
+                       a.x, a.y, a.z, gpu::to_string(shape).c_str(), t.plain, t.plain_unroll, t.synced, t.sync_unroll,
+                       100 * t.synced / sweep);
           json += std::string(first ? "" : ",") + "{\"axis\":[" + std::to_string(a.x) + "," + std::to_string(a.y) +
-                  "," + std::to_string(a.z) + "],\"shape\":\"" + gpu::to_string(shape) +
-                  "\",\"tiles_gsps\":" + std::to_string(plain) + ",\"tiles_unroll\":" + std::to_string(plain_unroll) +
-                  ",\"tiles_sync_z_gsps\":" + std::to_string(synced) +
-                  ",\"tiles_sync_z_unroll\":" + std::to_string(sync_unroll) + "}";
+                  "," + std::to_string(a.z) + "],\"shape\":\"" + gpu::to_string(shape) + "\"" + t.json_fields();
           first = false;
         }
       }
@@ -446,23 +458,18 @@ int main(int argc, char** argv) {
         for (const auto& [name, view] : views) {
           const std::int64_t n = total(rc.count_samples(view, jobs));
           if (n == 0) continue;
-          int plain_unroll = 1, sync_unroll = 1;
-          rc.set_ray_order({});
-          const double plain = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &plain_unroll));
-          rc.set_ray_order(kTilesSyncZ);
-          const double synced = gsps(n, fastest_ms(rc, view, jobs, o.repeats, {1, 2, 4}, &sync_unroll));
+          const TilesAndSync t = tiles_and_sync(view, n);
           std::fprintf(stderr,
                        "tiles-sync-z 8x16, %-15s tiles %7.1f G/s (unroll %d), tiles-sync-z %7.1f G/s (unroll %d) = "
                        "%5.1f%% sweep, %.3f x tiles\n",
-                       name.c_str(), plain, plain_unroll, synced, sync_unroll, 100 * synced / sweep, synced / plain);
+                       name.c_str(), t.plain, t.plain_unroll, t.synced, t.sync_unroll, 100 * t.synced / sweep,
+                       t.synced / t.plain);
           json += std::string(first ? "" : ",") + "{\"view\":\"" + name + "\",\"samples\":" + std::to_string(n) +
-                  ",\"tiles_gsps\":" + std::to_string(plain) + ",\"tiles_unroll\":" + std::to_string(plain_unroll) +
-                  ",\"tiles_sync_z_gsps\":" + std::to_string(synced) +
-                  ",\"tiles_sync_z_unroll\":" + std::to_string(sync_unroll) + "}";
+                  t.json_fields();
           first = false;
           if (name.rfind("path", 0) == 0) {
-            ratios.push_back(synced / plain);
-            shares.push_back(synced / sweep);
+            ratios.push_back(t.synced / t.plain);
+            shares.push_back(t.synced / sweep);
           }
         }
         json += "]";

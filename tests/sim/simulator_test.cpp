@@ -42,6 +42,10 @@ void expect_same_results(const RunResult& a, const RunResult& b) {
   EXPECT_EQ(a.metrics.frames, b.metrics.frames);
   EXPECT_EQ(a.metrics.events, b.metrics.events);
   EXPECT_EQ(a.distribution.bricks_of, b.distribution.bricks_of);
+  EXPECT_EQ(a.listing2.rounds, b.listing2.rounds);
+  EXPECT_EQ(a.listing2.swaps, b.listing2.swaps);
+  EXPECT_EQ(a.listing2.converged, b.listing2.converged);
+  EXPECT_EQ(a.listing2.table_too_large, b.listing2.table_too_large);
   EXPECT_EQ(a.effects, b.effects);
   ASSERT_EQ(a.frames.size(), b.frames.size());
   for (std::size_t f = 0; f < a.frames.size(); ++f) {
