@@ -7,12 +7,16 @@
 # with the frames done, so that everything fits one 10-minute call. Environment:
 #   BRICKS="352 256"   the brick sizes to capture (e.g. BRICKS=256 for a second call; BRICKS= for none)
 #   SPEED=0            skip the GPU tests and the speed benchmark
+#   IMAGE=1024         the image size of the captures (N: N x N); a trace of another size is named trace-B-N.bytrace
+#   RAY_ORDER=tiles    the ray order that captures (brickyard trace --ray-order)
 #   SHAPE=8x16 UNROLL=4  the kernel that captures. Default: with SPEED=1 the benchmark's fastest on the bricked frame
 #                      with early ray termination; with SPEED=0 the one an earlier call's benchmark on the same (warm)
 #                      machine chose, else 8x16 and 4
 set -uo pipefail
 bricks="${BRICKS-352 256}"
 run_speed="${SPEED:-1}"
+image="${IMAGE:-1024}"
+ray_order="${RAY_ORDER:-tiles}"
 
 frames="${1:-5000}"
 limit352="${2:-150}"
@@ -84,7 +88,7 @@ if [ "$run_speed" = 1 ]; then
 elif [ -z "${SHAPE:-}" ] && [ -s /tmp/brickyard-kernel ]; then
   read -r shape unroll < /tmp/brickyard-kernel
 fi
-echo "capturing with kernel shape $shape, unroll $unroll"
+echo "capturing with kernel shape $shape, unroll $unroll, ray order $ray_order, image $image"
 
 if [ ! -x "$by" ]; then
   # The full executable needs every branch's code; the GPU commands alone link from the libraries.
@@ -112,10 +116,11 @@ fi
 for bs in $bricks; do
   t1=$(date +%s)
   limit=$limit352; [ "$bs" = 256 ] && limit=$limit256
-  "$by" trace --volume 1024 --voxel-type uint16 --source shells --brick-size "$bs" --image 1024 \
-    --frames "$frames" --max-depth 3 --unroll "$unroll" --kernel-shape "$shape" --time-limit "$limit" --out "$top/trace-$bs.bytrace" --force \
-    --backend gpu 2> "$out/trace-$bs.txt"
-  tail -2 "$out/trace-$bs.txt"
+  name="trace-$bs"; [ "$image" = 1024 ] || name="trace-$bs-$image"
+  "$by" trace --volume 1024 --voxel-type uint16 --source shells --brick-size "$bs" --image "$image" \
+    --frames "$frames" --max-depth 3 --unroll "$unroll" --kernel-shape "$shape" --ray-order "$ray_order" \
+    --time-limit "$limit" --out "$top/$name.bytrace" --force --backend gpu 2> "$out/$name.txt"
+  tail -2 "$out/$name.txt"
   echo "trace $bs: $(( $(date +%s) - t1 )) s"
 done
 "$by" render-frame --brick-size 352 --frame 0 --unroll "$unroll" --kernel-shape "$shape" --out "$top/frame0.png" 2>&1 | tail -1
