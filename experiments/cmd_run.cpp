@@ -13,6 +13,7 @@
 #include "experiments/commands.hpp"
 #include "experiments/config.hpp"
 #include "experiments/mpi_points.hpp"
+#include "experiments/plot_call.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/results.hpp"
 #include "experiments/runner.hpp"
@@ -95,13 +96,17 @@ int cmd_run(int argc, char** argv) {
       ("out", po::value<std::string>(), "write summary.json, frames.csv and config.json into this directory")
       ("force", "let --out overwrite an earlier result")
       ("threads", po::value<std::int64_t>()->default_value(2), "points run on up to this many threads")
-      ("json", "print the summary as one JSON document on stdout");
+      ("json", "print the summary as one JSON document on stdout")
+      ("trace-frame", po::value<std::int64_t>(),
+       "N: also write every event of frame N (jobs, transfers, compositing) to DIR/events-frameN.csv (needs --out)")
+      ("plot", "after writing the results, draw every figure that applies into DIR/plots with plot/all.py "
+               "(needs --out, /usr/bin/python3 and python3-matplotlib)");
   // clang-format on
   po::positional_options_description positional;
   positional.add("file", 1);
   const CommandSpec spec{"run",
                          "FILE [--set KEY=VALUE[,VALUE...]]... [--frames N] [--out DIR] [--force] "
-                         "[--threads N] [--json]",
+                         "[--threads N] [--json] [--trace-frame N] [--plot]",
                          "Runs every point of the experiment's sweep (keys cross) through the simulator and prints a "
                          "table on stderr, or the summary on stdout with --json."};
   po::variables_map vm;
@@ -126,6 +131,21 @@ int cmd_run(int argc, char** argv) {
     if (p.config.costs.source == CostSourceKind::trace) inputs.push_back(p.config.costs.trace_path);
   }
   if (vm.count("out") != 0) check_out_dir(out_dir, vm.count("force") != 0, inputs);  // "" too: it is refused
+  const bool plot = vm.count("plot") != 0;
+  std::int32_t trace_frame = -1;
+  if (vm.count("trace-frame") != 0) {
+    trace_frame = static_cast<std::int32_t>(option_int(vm, "trace-frame", 0, 100'000'000 - 1));
+    for (const Point& p : points) {
+      if (trace_frame >= p.config.camera.frames) {
+        throw InputError("--trace-frame: expected a frame below camera.frames = " +
+                         std::to_string(p.config.camera.frames) + ", got " + std::to_string(trace_frame));
+      }
+    }
+  }
+  if ((plot || trace_frame >= 0) && out_dir.empty()) {
+    throw InputError(std::string(plot ? "--plot" : "--trace-frame") + ": expected --out DIR to write into, got none");
+  }
+  const std::string plot_script = plot ? find_plot_script() : std::string();
   std::vector<std::string> command_line{"brickyard"};
   for (int i = 0; i < argc; ++i) command_line.emplace_back(argv[i]);
 
@@ -141,13 +161,16 @@ int cmd_run(int argc, char** argv) {
   RunnerOptions run;
   run.threads = threads;
   run.keep_frames = !out_dir.empty();
+  run.trace_frame = trace_frame;
   run.stop_requested = [&] { return sigint.interrupted(); };
   run.on_progress = [&](std::int64_t done, std::int64_t total) { bar.update(done, total); };
   std::size_t finished = 0;
   const std::size_t mine = mpi ? points_of_rank(points.size(), mpi->rank(), mpi->size()).size() : points.size();
   const std::string rank_note = mpi ? " on rank " + std::to_string(mpi->rank()) : "";
+  bar.set_points(static_cast<std::int64_t>(mine));
   run.on_point_done = [&](std::size_t i, const RunResult& r) {
     ++finished;
+    bar.point_done();
     if (tty) return;
     std::cerr << "point " << i << " done (" << finished << "/" << mine << rank_note
               << "): " << params_line(points[i].params) << ": max render " << fixed(r.metrics.mean_max_render_ms, 2)
@@ -184,6 +207,7 @@ int cmd_run(int argc, char** argv) {
   }
   RunRecord record{experiment, points, results, command_line, threads, ranks, sigint.interrupted()};
   const Json summary = summary_json(record);
+  if (trace_frame >= 0) write_trace_events(out_dir, record, trace_frame, vm.count("force") != 0);
   if (!out_dir.empty()) write_results(out_dir, record, summary, vm.count("force") != 0);
   if (json) {
     print_json(summary);
@@ -195,6 +219,10 @@ int cmd_run(int argc, char** argv) {
       print_table1(summary["comparison"], std::cerr);
     }
     if (!out_dir.empty()) std::cerr << "results in " << out_dir << "/ (summary.json, frames.csv, config.json)\n";
+  }
+  if (plot) {
+    const int status = run_plot_script(plot_script, out_dir, out_dir + "/plots");
+    if (status != 0) return status;
   }
   if (record.interrupted) {
     std::size_t kept = 0;

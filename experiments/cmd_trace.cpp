@@ -1,4 +1,6 @@
 // brickyard trace: measure per-job render costs along the camera path (GPU; or the CPU reference, for tests).
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -8,6 +10,7 @@
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/gpu_scene_options.hpp"
+#include "experiments/progress.hpp"
 #include "gpu/device_info.hpp"
 #include "gpu/trace_capture.hpp"
 
@@ -80,7 +83,14 @@ int cmd_trace(int argc, char** argv) {
 
   const auto start = std::chrono::steady_clock::now();
   double last_report = -1e9;
+  // On a terminal a line updated in place; in a log one line every 5 s.
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  ProgressBar bar(tty);
   params.progress = [&](int done, int total) {
+    if (tty) {
+      bar.update(done, total);
+      return;
+    }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (done == total || s - last_report >= 5.0) {
       last_report = s;
@@ -97,6 +107,7 @@ int cmd_trace(int argc, char** argv) {
     gpu::CpuJobTimer timer(*rc.cpu, scene.render);
     trace = gpu::capture_trace(params, timer);
   }
+  bar.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_out_file("--out", out, vm.count("force") != 0, [&](const std::string& file) {
     write_trace(file, trace, encoding == "float16" ? CostEncoding::float16 : CostEncoding::float32);

@@ -55,6 +55,9 @@ constexpr std::array kPolicyVariants{PolicyVariant::standard,      PolicyVariant
                                      PolicyVariant::no_redundancy, PolicyVariant::cluster_no_redundancy,
                                      PolicyVariant::no_split,      PolicyVariant::cluster_no_split};
 constexpr std::array kSchedulers{SchedulerKind::greedy, SchedulerKind::improved, SchedulerKind::exact};
+constexpr std::array kBaselines{BaselineKind::none,     BaselineKind::round_robin, BaselineKind::contiguous,
+                                BaselineKind::random,   BaselineKind::replicated,  BaselineKind::lpt,
+                                BaselineKind::equalizer};
 
 std::string_view cost_source_name(CostSourceKind k) { return k == CostSourceKind::model ? "model" : "trace"; }
 
@@ -303,6 +306,11 @@ const std::vector<Field>& fields() {
       {"policy.scheduler",
        [](SimConfig& c, const Json& v, W w, S) { c.policy.scheduler = read_enum(v, w, kSchedulers); },
        [](const SimConfig& c) { return Json(std::string(to_string(c.policy.scheduler))); }},
+      {"policy.baseline", [](SimConfig& c, const Json& v, W w, S) { c.policy.baseline = read_enum(v, w, kBaselines); },
+       [](const SimConfig& c) { return Json(std::string(to_string(c.policy.baseline))); }},
+      {"policy.equalizer_damping",
+       [](SimConfig& c, const Json& v, W w, S) { c.policy.equalizer_damping = read_number(v, w, 0.0, false, 1.0); },
+       [](const SimConfig& c) { return Json(c.policy.equalizer_damping); }},
 
       {"camera.frames",
        [](SimConfig& c, const Json& v, W w, S) { c.camera.frames = static_cast<int>(read_int(v, w, 1, 100'000'000)); },

@@ -35,7 +35,7 @@ Json frames_json(const std::vector<FrameRecord>& frames) {
   Json list = Json::array();
   for (const FrameRecord& f : frames) {
     list.push_back({f.frame, f.max_render_ms, f.min_render_ms, f.frame_ms, f.jobs, f.splits, f.merges, f.bytes_moved,
-                    f.events, f.lower_bound_ms, f.device_render_ms});
+                    f.events, f.lower_bound_ms, f.device_render_ms, f.scheduler_ms, f.bricks_moved});
   }
   return list;
 }
@@ -56,9 +56,29 @@ std::vector<FrameRecord> frames_from(const Json& list) {
     r.events = f[8].get<std::int64_t>();
     r.lower_bound_ms = f[9].get<double>();
     r.device_render_ms = f[10].get<std::vector<double>>();
+    r.scheduler_ms = f[11].get<double>();
+    r.bricks_moved = f[12].get<std::int32_t>();
     frames.push_back(std::move(r));
   }
   return frames;
+}
+
+Json distribution_ids(const Distribution& dist) {
+  Json list = Json::array();
+  for (const auto& bricks : dist.bricks_of) {
+    Json ids = Json::array();
+    for (const BrickId b : bricks) ids.push_back(b.value());
+    list.push_back(std::move(ids));
+  }
+  return list;
+}
+
+Json trace_json(const std::vector<EngineTraceEvent>& trace) {
+  Json list = Json::array();
+  for (const EngineTraceEvent& e : trace) {
+    list.push_back({static_cast<int>(e.kind), e.device, e.peer, e.start.ns(), e.end.ns(), e.bytes});
+  }
+  return list;
 }
 
 // One rank's finished points. CBOR keeps every double bit for bit.
@@ -68,16 +88,19 @@ std::vector<std::uint8_t> encode(const std::vector<PointResult>& results, const 
     if (!results[i].finished) continue;
     const RunResult& r = results[i].result;
     const RunMetrics& m = r.metrics;
-    list.push_back({{"index", i},
-                    {"metrics",
-                     {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame,
-                      m.frames, m.events, m.sim_wall_s}},
-                    {"listing2",
-                     {r.listing2.rounds, r.listing2.swaps, r.listing2.pairs_searched, r.listing2.work,
-                      r.listing2.converged, r.listing2.table_too_large}},
-                    {"effects", r.effects},
-                    {"reproducible", r.reproducible},
-                    {"frames", frames_json(r.frames)}});
+    list.push_back(
+        {{"index", i},
+         {"metrics",
+          {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame, m.frames,
+           m.events, m.sim_wall_s, m.mean_bytes_moved, m.mean_scheduler_ms, m.bricks_moved_per_frame}},
+         {"listing2",
+          {r.listing2.rounds, r.listing2.swaps, r.listing2.pairs_searched, r.listing2.work, r.listing2.converged,
+           r.listing2.table_too_large}},
+         {"effects", r.effects},
+         {"reproducible", r.reproducible},
+         {"frames", frames_json(r.frames)},
+         {"distribution", distribution_ids(r.distribution)},
+         {"trace", trace_json(r.trace)}});
   }
   return Json::to_cbor(list);
 }
@@ -95,6 +118,9 @@ void decode(const std::vector<std::uint8_t>& bytes, std::vector<PointResult>& re
     m.frames = v[5].get<std::int64_t>();
     m.events = v[6].get<std::int64_t>();
     m.sim_wall_s = v[7].get<double>();
+    m.mean_bytes_moved = v[8].get<double>();
+    m.mean_scheduler_ms = v[9].get<double>();
+    m.bricks_moved_per_frame = v[10].get<double>();
     const Json& l = item["listing2"];
     OptimizeStats& stats = p.result.listing2;
     stats.rounds = l[0].get<int>();
@@ -106,6 +132,15 @@ void decode(const std::vector<std::uint8_t>& bytes, std::vector<PointResult>& re
     p.result.effects = item["effects"].get<std::vector<std::string>>();
     p.result.reproducible = item["reproducible"].get<bool>();
     p.result.frames = frames_from(item["frames"]);
+    for (const Json& bricks : item["distribution"]) {
+      auto& held = p.result.distribution.bricks_of.emplace_back();
+      for (const Json& b : bricks) held.push_back(BrickId(b.get<std::int32_t>()));
+    }
+    for (const Json& e : item["trace"]) {
+      p.result.trace.push_back({static_cast<EngineTraceEvent::Kind>(e[0].get<int>()), e[1].get<std::int32_t>(),
+                                e[2].get<std::int32_t>(), SimTime::from_ns(e[3].get<std::int64_t>()),
+                                SimTime::from_ns(e[4].get<std::int64_t>()), e[5].get<std::int64_t>()});
+    }
     p.finished = true;
   }
 }

@@ -26,6 +26,9 @@ Json metrics_json(const RunMetrics& m) {
   j["mean_frame_ms"] = m.mean_frame_ms;
   j["redundancy"] = m.redundancy;
   j["jobs_per_frame"] = m.jobs_per_frame;
+  j["mean_bytes_moved"] = m.mean_bytes_moved;
+  j["mean_scheduler_ms"] = m.mean_scheduler_ms;
+  j["bricks_moved_per_frame"] = m.bricks_moved_per_frame;
   j["frames"] = m.frames;
   j["events"] = m.events;
   j["sim_wall_s"] = m.sim_wall_s;
@@ -59,6 +62,19 @@ Json costs_json(const CostParams& costs) {
               {"gamma", costs.coefficients.gamma}};
 }
 
+// Which device holds which brick at the start (plot/all.py draws it on the brick grid).
+Json distribution_json(const SimConfig& config, const Distribution& dist) {
+  const BrickGrid grid(config.scene.volume, config.scene.brick_size);
+  const auto counts = grid.counts();
+  Json bricks_of = Json::array();
+  for (const auto& bricks : dist.bricks_of) {
+    Json ids = Json::array();
+    for (const BrickId b : bricks) ids.push_back(b.value());
+    bricks_of.push_back(std::move(ids));
+  }
+  return Json{{"grid", {counts[0], counts[1], counts[2]}}, {"bricks_of", std::move(bricks_of)}};
+}
+
 constexpr const char* kResultFiles[] = {"summary.json", "frames.csv", "config.json"};
 
 }  // namespace
@@ -85,6 +101,7 @@ Json summary_json(const RunRecord& record) {
                          {"rounds", r.listing2.rounds},
                          {"swaps", r.listing2.swaps}};
     if (!r.reproducible) point["reproducible"] = false;  // a measured wall time entered the results
+    point["distribution"] = distribution_json(p.config, r.distribution);
     points.push_back(std::move(point));
   }
   summary["points"] = std::move(points);
@@ -133,7 +150,9 @@ void write_frames_csv(std::ostream& out, const RunRecord& record) {
     if (record.results[i].finished)
       devices = std::max(devices, static_cast<std::size_t>(record.points[i].config.cluster.devices));
   }
-  std::string line = "point,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits,merges,bytes_moved,events";
+  std::string line =
+      "point,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits,merges,bytes_moved,events,scheduler_ms,bricks_"
+      "moved";
   for (std::size_t d = 0; d < devices; ++d) {
     line += ",render_ms_d";
     line += std::to_string(d);
@@ -149,6 +168,8 @@ void write_frames_csv(std::ostream& out, const RunRecord& record) {
            {std::int64_t{f.jobs}, std::int64_t{f.splits}, std::int64_t{f.merges}, f.bytes_moved, f.events}) {
         (line += ',') += std::to_string(v);
       }
+      put_number(line += ',', f.scheduler_ms);
+      (line += ',') += std::to_string(f.bricks_moved);
       for (std::size_t d = 0; d < devices; ++d) {
         line += ',';
         if (d < f.device_render_ms.size()) put_number(line, f.device_render_ms[d]);
@@ -207,6 +228,29 @@ void write_results(const std::string& dir, const RunRecord& record, const Json& 
   write_file(fs::path(dir) / "config.json", config_record_json(record, utc_now()).dump(2) + "\n", force);
   // The summary last: its presence says the other two are complete.
   write_file(fs::path(dir) / "summary.json", summary.dump(2) + "\n", force);
+}
+
+void write_trace_events(const std::string& dir, const RunRecord& record, std::int32_t frame, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
+  constexpr const char* kinds[] = {"job", "image", "broadcast", "upload", "composite"};
+  std::string text = "point,kind,device,peer,start_ms,end_ms,bytes\n";
+  for (std::size_t i = 0; i < record.points.size(); ++i) {
+    if (!record.results[i].finished) continue;
+    for (const EngineTraceEvent& e : record.results[i].result.trace) {
+      std::string line = std::to_string(i);
+      (line += ',') += kinds[static_cast<int>(e.kind)];
+      (line += ',') += std::to_string(e.device);
+      (line += ',') += std::to_string(e.peer);
+      put_number(line += ',', e.start.ms());
+      put_number(line += ',', e.end.ms());
+      (line += ',') += std::to_string(e.bytes);
+      text += line + '\n';
+    }
+  }
+  write_file(fs::path(dir) / ("events-frame" + std::to_string(frame) + ".csv"), text, force);
 }
 
 std::string utc_now() {

@@ -1,6 +1,7 @@
 #pragma once
 // What `brickyard run` writes: the summary (also what --json prints), the per-frame CSV and the resolved
 // configuration with version, seeds, command line and date.
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -42,6 +43,10 @@ void check_out_dir(const std::string& dir, bool force, const std::vector<std::st
 // Writes DIR/summary.json, DIR/frames.csv and DIR/config.json, each through write_out_file (replacing an earlier
 // file only with force), making DIR first.
 void write_results(const std::string& dir, const RunRecord& record, const Json& summary, bool force);
+// DIR/events-frameN.csv: every finished point's events of frame N (--trace-frame), one row each:
+// point,kind,device,peer,start_ms,end_ms,bytes with kind job (peer: its index in the frame plan), image, broadcast or
+// upload (device: the receiver, peer: the sender, -1 from outside; start: queued, end: arrived) or composite.
+void write_trace_events(const std::string& dir, const RunRecord& record, std::int32_t frame, bool force);
 
 // The current UTC time as ISO 8601 ("2025-01-31T12:00:00Z").
 std::string utc_now();

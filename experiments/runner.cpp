@@ -46,6 +46,7 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
       std::int64_t seen = 0;
       RunOptions run;
       run.keep_frames = options.keep_frames;
+      run.trace_frame = options.trace_frame;
       run.progress = [&](std::int64_t done, std::int64_t) {
         const std::int64_t all = frames_done += done - seen;
         seen = done;

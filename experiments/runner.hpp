@@ -17,7 +17,8 @@ struct PointResult {
 
 struct RunnerOptions {
   int threads{2};
-  bool keep_frames{false};  // per-frame records (for frames.csv)
+  bool keep_frames{false};       // per-frame records (for frames.csv)
+  std::int32_t trace_frame{-1};  // >= 0: every point records that frame's events (RunResult::trace)
   // Called after every frame, serialised, with the frames done over all points and their total.
   std::function<void(std::int64_t done, std::int64_t total)> on_progress;
   // Called, serialised, when a point has finished.

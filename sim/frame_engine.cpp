@@ -92,6 +92,9 @@ void FrameEngine::handle(const Event& e) {
       const auto d = static_cast<std::size_t>(e.a);
       const FrameJob& job = plan_->jobs[static_cast<std::size_t>(next_job_[d])];
       out_.busy[d] += job.render;
+      if (trace_ != nullptr) {
+        trace_->push_back({EngineTraceEvent::Kind::job, e.a, next_job_[d], e.time - job.render, e.time, 0});
+      }
       // The compositor's own sub-images are already where they are blended (and not in images_expected_).
       if (params_.image_transfer && e.a != params_.compositor) {
         send(e.a, params_.compositor, job.pixels * params_.bytes_per_pixel, MessageKind::image, -1, e.time);
@@ -160,12 +163,13 @@ void FrameEngine::maybe_composite(SimTime t) {
   composite_started_ = true;
   const SimTime ns = SimTime::from_ns_rounded(params_.ns_per_pixel_layer * static_cast<double>(layer_pixels_));
   queue_.push(t + ns, EventKind::composite_done);
+  if (trace_ != nullptr) trace_->push_back({EngineTraceEvent::Kind::composite, params_.compositor, -1, t, t + ns, 0});
 }
 
 void FrameEngine::send(std::int32_t src, std::int32_t dst, std::int64_t bytes, MessageKind kind, std::int32_t upload,
                        SimTime t) {
   const auto m = static_cast<std::int32_t>(messages_.size());
-  messages_.push_back(Message{bytes, src, dst, -1, upload, kind});
+  messages_.push_back(Message{bytes, src, dst, -1, upload, kind, t});
   if (src < 0) {
     if (bytes > 0) {
       join_link(dst, m, t);
@@ -242,6 +246,11 @@ void FrameEngine::data_sent(std::int32_t message, SimTime t) {
 void FrameEngine::arrived(std::int32_t message, SimTime t) {
   const Message& msg = messages_[static_cast<std::size_t>(message)];
   out_.bytes_moved += msg.bytes;
+  if (trace_ != nullptr) {
+    constexpr EngineTraceEvent::Kind kinds[] = {EngineTraceEvent::Kind::image, EngineTraceEvent::Kind::broadcast,
+                                                EngineTraceEvent::Kind::upload};
+    trace_->push_back({kinds[static_cast<int>(msg.kind)], msg.dst, msg.src, msg.queued, t, msg.bytes});
+  }
   switch (msg.kind) {
     case MessageKind::image:
       ++images_arrived_;

@@ -56,6 +56,17 @@ struct FramePlan {
   std::vector<FrameUpload> uploads;
 };
 
+// One event of a traced frame (FrameEngine::set_trace), what a Gantt chart of the frame draws.
+struct EngineTraceEvent {
+  enum class Kind : std::uint8_t { job, image, broadcast, upload, composite };
+  Kind kind{Kind::job};
+  std::int32_t device{0};  // job, composite: the device; a transfer: its receiver
+  std::int32_t peer{-1};   // a transfer: its sender (-1: from outside the cluster); a job: its index in the plan
+  SimTime start;           // a transfer: when it was queued at the sender
+  SimTime end;             // a transfer: its arrival
+  std::int64_t bytes{0};
+};
+
 struct FrameOutcome {
   SimTime end;                // the frame's last event (or its start when nothing happened)
   std::vector<SimTime> busy;  // per device: the sum of its jobs' render times
@@ -71,6 +82,8 @@ class FrameEngine {
 
   // Simulates one frame; the result stays valid until the next call. Reuses all its buffers.
   const FrameOutcome& run(const FramePlan& plan);
+  // Appends the events of every following run() to *trace (nullptr: records nothing, the default).
+  void set_trace(std::vector<EngineTraceEvent>* trace) { trace_ = trace; }
 
  private:
   enum class MessageKind : std::uint8_t { image, broadcast, upload };
@@ -81,6 +94,7 @@ class FrameEngine {
     std::int32_t next{-1};  // the next message in src's send queue
     std::int32_t upload{-1};
     MessageKind kind{MessageKind::image};
+    SimTime queued;  // when send() was called
   };
   struct Transfer {
     double finish{0};  // in the link's virtual bytes
@@ -119,6 +133,7 @@ class FrameEngine {
   EventQueue queue_;
   FrameOutcome out_;
   const FramePlan* plan_{nullptr};
+  std::vector<EngineTraceEvent>* trace_{nullptr};
 
   std::vector<std::int32_t> next_job_;  // per device: index into plan jobs
   std::vector<std::int32_t> waiting_;   // per device: the upload it waits for, or -1

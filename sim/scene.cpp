@@ -142,6 +142,8 @@ void validate_config(const SimConfig& c) {
   require(p.limits.max_depth >= 0 && p.limits.max_depth <= 48, "policy.max_depth", "a value in [0, 48]",
           std::to_string(p.limits.max_depth));
   require(p.limits.min_edge >= 1, "policy.min_edge", ">= 1", std::to_string(p.limits.min_edge));
+  require(p.equalizer_damping >= 0 && p.equalizer_damping <= 1, "policy.equalizer_damping", "a value in [0, 1]",
+          number_text(p.equalizer_damping));
 
   require(c.camera.frames >= 1, "camera.frames", ">= 1", std::to_string(c.camera.frames));
   require(c.camera.candidates >= 1, "camera.candidates", ">= 1", std::to_string(c.camera.candidates));
@@ -174,6 +176,9 @@ void validate_config(const SimConfig& c) {
   if (e.scheduler_time) require_at_least(e.scheduler_time->ns_per_job, 0, "effects.scheduler_time.ns_per_job");
   if (e.brick_upload) require_at_least(e.brick_upload->constant_ms, 0, "effects.brick_upload.constant_ms");
   if (e.estimate_noise) require_at_least(e.estimate_noise->relative_sigma, 0, "effects.estimate_noise.relative_sigma");
+  // Estimate noise perturbs the paper's job estimates; the baselines estimate nothing of that kind.
+  require(!e.estimate_noise || p.baseline == BaselineKind::none, "effects",
+          "no estimate_noise with policy.baseline " + std::string(to_string(p.baseline)), "estimate_noise");
 }
 
 }  // namespace brickyard

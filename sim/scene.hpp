@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/baseline.hpp"
 #include "core/brick_grid.hpp"
 #include "core/camera.hpp"
 #include "core/cost_model.hpp"
@@ -15,6 +16,7 @@
 #include "core/job_tree.hpp"
 #include "core/scheduler.hpp"
 #include "sim/cost_presets.hpp"
+#include "sim/frame_engine.hpp"
 
 namespace brickyard {
 
@@ -53,6 +55,10 @@ struct PolicyParams {
   double r_ms{cost_model_spec(CostModelPreset::fitted).r_ms};  // Eq. 2's lower bound on a job's estimated cost
   SplitLimits limits{};
   SchedulerKind scheduler{SchedulerKind::greedy};
+  // What an established renderer would do instead of the paper's scheme (core/baseline.hpp); none: the paper's.
+  // A baseline replaces variant, the job trees and the scheduler (replicated keeps variant's distribution).
+  BaselineKind baseline{BaselineKind::none};
+  double equalizer_damping{0.5};  // Equalizer's default: each bound moves half way to the ideal cut per frame
 };
 
 enum class CostSourceKind { model, trace };
@@ -147,7 +153,9 @@ struct FrameRecord {
   std::int32_t merges{0};
   std::int64_t bytes_moved{0};
   std::int64_t events{0};
-  double lower_bound_ms{0};  // the scheduler's lower bound on the makespan from the estimates
+  double lower_bound_ms{0};      // the scheduler's lower bound on the makespan from the estimates
+  double scheduler_ms{0};        // the scheduler_time effect's delay before rendering (0 when it is off)
+  std::int32_t bricks_moved{0};  // lpt: bricks that changed device this frame
 };
 
 struct RunMetrics {
@@ -156,6 +164,9 @@ struct RunMetrics {
   double mean_frame_ms{0};
   double redundancy{0};
   double jobs_per_frame{0};
+  double mean_bytes_moved{0};        // network bytes per frame: sub-images, timing broadcasts, uploads, migrations
+  double mean_scheduler_ms{0};       // the scheduler_time effect's delay per frame
+  double bricks_moved_per_frame{0};  // lpt's migrations
   std::int64_t frames{0};
   std::int64_t events{0};
   double sim_wall_s{0};    // wall time of the whole point
@@ -169,12 +180,14 @@ struct RunResult {
   OptimizeStats listing2;            // how Listing 2 ended: converged, cut at its work budget, or not run (its table)
   std::vector<std::string> effects;  // enabled effect names
   bool reproducible{true};           // false when a measured wall time entered the results (scheduler_time.measured)
+  std::vector<EngineTraceEvent> trace;  // the events of RunOptions::trace_frame, when asked for and simulated
 };
 
 struct RunOptions {
   bool keep_frames{true};
   // Called after each frame with (frames done, frames total); return false to stop early (SIGINT).
   std::function<bool(std::int64_t, std::int64_t)> progress;
+  std::int32_t trace_frame{-1};  // >= 0: record that frame's events into RunResult::trace
 };
 
 }  // namespace brickyard

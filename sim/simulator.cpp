@@ -14,6 +14,7 @@
 #include "core/number_text.hpp"
 #include "core/rng.hpp"
 #include "core/trace.hpp"
+#include "sim/baseline_planner.hpp"
 #include "sim/frame_engine.hpp"
 #include "sim/model_trace.hpp"
 #include "sim/trace_cost_source.hpp"
@@ -129,6 +130,16 @@ double transfer_ms(std::int64_t bytes, const NetworkParams& n) {
   return n.latency_us * 1e-3 + static_cast<double>(bytes) * 8.0 / (n.bandwidth_gbps * 1e6);
 }
 
+// The scheduler_time effect's delay before rendering: the measured wall time of the decision, or the model's time
+// per decision (a job scheduled; for a baseline, what it decides per frame).
+SimTime scheduler_delay(const EffectsParams& e, std::chrono::steady_clock::duration wall, std::int64_t decisions) {
+  if (!e.scheduler_time) return SimTime::zero();
+  if (e.scheduler_time->measured) {
+    return SimTime::from_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(wall).count());
+  }
+  return SimTime::from_ns_rounded(e.scheduler_time->ns_per_job * static_cast<double>(decisions));
+}
+
 EngineParams engine_params(const SimConfig& c) {
   const EffectsParams& e = c.effects;
   EngineParams p;
@@ -183,7 +194,20 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     dp.capacity.push_back(bricks_per_device(mib(memory), mib(cluster.reserve_mib), brick_bytes));
   }
   RunResult result;
-  result.distribution = distribute(grid, dp, &result.listing2);
+  const BaselineKind baseline = config.policy.baseline;
+  std::optional<BaselinePlanner> planner;
+  if (baseline == BaselineKind::none || baseline == BaselineKind::replicated) {
+    result.distribution = distribute(grid, dp, &result.listing2);
+  }
+  if (baseline != BaselineKind::none) {
+    BaselineSetup setup{baseline, dp.capacity, {}, config.policy.equalizer_damping, config.seed, result.distribution};
+    if (effects.device_speeds) setup.speeds = cluster.speeds;
+    planner.emplace(grid, scene.voxel_bytes, std::move(setup));
+    if (baseline != BaselineKind::replicated) {
+      result.distribution = planner->distribution();
+      result.listing2.converged = true;  // a baseline's own assignment: Listing 2 has nothing to do
+    }
+  }
   result.effects = effects.enabled();
   result.metrics.redundancy = redundancy_factor(result.distribution, bricks);
   const std::vector<std::vector<DeviceId>> holders = holders_of(result.distribution, bricks);
@@ -191,6 +215,11 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   std::int64_t unheld_bytes = 0;
   for (std::int32_t b = 0; b < bricks; ++b) {
     if (!holders[static_cast<std::size_t>(b)].empty()) continue;
+    if (planner) {
+      throw std::invalid_argument("cluster.memory_mib: brick " + std::to_string(b) + " is held by no device under " +
+                                  "policy.baseline " + std::string(to_string(baseline)) +
+                                  " (baselines need room for every brick; brick_upload does not apply)");
+    }
     if (!effects.brick_upload) {
       throw std::invalid_argument(
           "cluster.memory_mib: brick " + std::to_string(b) + " is held by no device (the devices hold " +
@@ -232,7 +261,13 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   }
 
   // Effects.
-  FrameEngine engine(engine_params(config));
+  EngineParams engine_setup = engine_params(config);
+  if (baseline == BaselineKind::lpt) {
+    // A migrated brick is sent to its new device like an upload, without the upload's constant.
+    engine_setup.brick_upload = true;
+    engine_setup.upload_constant = SimTime::zero();
+  }
+  FrameEngine engine(engine_setup);
   const bool speeds_on = effects.device_speeds && !cluster.speeds.empty();
   ScheduleProblem problem;
   problem.devices = devices;
@@ -258,14 +293,57 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   if (options.keep_frames) result.frames.reserve(static_cast<std::size_t>(config.camera.frames));
 
   result.metrics.setup_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  std::int64_t sum_max_ns = 0, sum_min_ns = 0, sum_frame_ns = 0, sum_jobs = 0;
+  std::int64_t sum_max_ns = 0, sum_min_ns = 0, sum_frame_ns = 0, sum_jobs = 0, sum_bytes = 0, sum_scheduler_ns = 0;
+  std::int64_t sum_moved = 0;
   const std::int32_t frames = config.camera.frames;
   std::int32_t done = 0;
+  const auto record = [&](std::int32_t f, const FrameOutcome& out, std::int64_t n, JobForest::UpdateStats stats,
+                          double lower_bound_ms, SimTime scheduler, std::int32_t moved) {
+    const auto [lo, hi] = std::minmax_element(out.busy.begin(), out.busy.end());
+    sum_max_ns += hi->ns();
+    sum_min_ns += lo->ns();
+    sum_frame_ns += out.end.ns();
+    sum_jobs += n;
+    sum_bytes += out.bytes_moved;
+    sum_scheduler_ns += scheduler.ns();
+    sum_moved += moved;
+    result.metrics.events += out.events;
+    if (!options.keep_frames) return;
+    FrameRecord r;
+    r.frame = f;
+    r.device_render_ms.reserve(device_count);
+    for (const SimTime t : out.busy) r.device_render_ms.push_back(t.ms());
+    r.max_render_ms = hi->ms();
+    r.min_render_ms = lo->ms();
+    r.frame_ms = out.end.ms();
+    r.jobs = static_cast<std::int32_t>(n);
+    r.splits = stats.splits;
+    r.merges = stats.merges;
+    r.bytes_moved = out.bytes_moved;
+    r.events = out.events;
+    r.lower_bound_ms = lower_bound_ms;
+    r.scheduler_ms = scheduler.ms();
+    r.bricks_moved = moved;
+    result.frames.push_back(std::move(r));
+  };
   for (std::int32_t f = 0; f < frames; ++f) {
     const Camera camera =
         make_camera((*poses)[static_cast<std::size_t>(f)], scene.fov_y_deg, scene.image_width, scene.image_height);
     const double pixel_scale = camera.pixel_scale();  // one tan() per frame, not one per job's footprint
     source->begin_frame(FrameIndex(f), camera);
+    engine.set_trace(f == options.trace_frame ? &result.trace : nullptr);
+    if (planner) {
+      const auto plan_start = std::chrono::steady_clock::now();
+      planner->plan(camera, pixel_scale, *source, footprints, plan);
+      const auto plan_wall = std::chrono::steady_clock::now() - plan_start;
+      plan.start = scheduler_delay(effects, plan_wall, planner->decisions());
+      const FrameOutcome& out = engine.run(plan);
+      record(f, out, static_cast<std::int64_t>(plan.jobs.size()), {}, 0.0, plan.start, planner->bricks_moved());
+      planner->observe(out);
+      ++done;
+      if (options.progress && !options.progress(done, frames)) break;
+      continue;
+    }
     JobForest::UpdateStats stats{};
     if (split) {
       const double a = split_threshold(forest.total_estimate(), devices, copies, config.policy.r_ms);
@@ -330,36 +408,9 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
         }
       }
     }
-    plan.start = SimTime::zero();
-    if (effects.scheduler_time) {
-      plan.start = effects.scheduler_time->measured
-                       ? SimTime::from_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(sched_wall).count())
-                       : SimTime::from_ns_rounded(effects.scheduler_time->ns_per_job * static_cast<double>(n));
-    }
+    plan.start = scheduler_delay(effects, sched_wall, static_cast<std::int64_t>(n));
     const FrameOutcome& out = engine.run(plan);
-
-    const auto [lo, hi] = std::minmax_element(out.busy.begin(), out.busy.end());
-    sum_max_ns += hi->ns();
-    sum_min_ns += lo->ns();
-    sum_frame_ns += out.end.ns();
-    sum_jobs += static_cast<std::int64_t>(n);
-    result.metrics.events += out.events;
-    if (options.keep_frames) {
-      FrameRecord r;
-      r.frame = f;
-      r.device_render_ms.reserve(device_count);
-      for (const SimTime t : out.busy) r.device_render_ms.push_back(t.ms());
-      r.max_render_ms = hi->ms();
-      r.min_render_ms = lo->ms();
-      r.frame_ms = out.end.ms();
-      r.jobs = static_cast<std::int32_t>(n);
-      r.splits = stats.splits;
-      r.merges = stats.merges;
-      r.bytes_moved = out.bytes_moved;
-      r.events = out.events;
-      r.lower_bound_ms = sched.lower_bound;
-      result.frames.push_back(std::move(r));
-    }
+    record(f, out, static_cast<std::int64_t>(n), stats, sched.lower_bound, plan.start, 0);
 
     // This frame's costs are the next frame's estimates, as measured (with noise when the scene asks for it).
     estimate.assign(cost.begin(), cost.end());
@@ -380,6 +431,9 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     m.mean_min_render_ms = static_cast<double>(sum_min_ns) * 1e-6 / frames_done;
     m.mean_frame_ms = static_cast<double>(sum_frame_ns) * 1e-6 / frames_done;
     m.jobs_per_frame = static_cast<double>(sum_jobs) / frames_done;
+    m.mean_bytes_moved = static_cast<double>(sum_bytes) / frames_done;
+    m.mean_scheduler_ms = static_cast<double>(sum_scheduler_ns) * 1e-6 / frames_done;
+    m.bricks_moved_per_frame = static_cast<double>(sum_moved) / frames_done;
   }
   m.sim_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

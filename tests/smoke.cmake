@@ -145,6 +145,7 @@ brickyard_smoke_run(bricksize bricksize.json 10 10)
 brickyard_smoke_run(hetero hetero.json 4 20)
 brickyard_smoke_run(network network.json 6 20)
 brickyard_smoke_run(scale scale.json 2 2)
+brickyard_smoke_run(baselines baselines.json 64 5 ARGS --trace-frame|2)
 
 # Any other experiment file (e.g. the trace replays of the GPU issue) runs too, its points not counted; one whose
 # trace is not committed yet is skipped, saying so.
@@ -208,6 +209,17 @@ foreach(plot fig9:scaling fig10:variants table1:table1)
   set_tests_properties(plot.${script} PROPERTIES LABELS plot FIXTURES_REQUIRED smoke_${source} SKIP_RETURN_CODE 77
                                                  TIMEOUT 120)
 endforeach()
+
+# plot/all.py on the baselines results and on a hand-made summary with camera seeds; brickyard run --plot.
+if(BRICKYARD_PYTHON3)
+  add_test(NAME plot.all COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plot_all_smoke.sh $<TARGET_FILE:brickyard>
+                                 ${BRICKYARD_PYTHON3} ${PROJECT_SOURCE_DIR} ${_smoke_out}/baselines
+                                 ${_smoke_out}/plot-all)
+else()
+  add_test(NAME plot.all COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
+endif()
+set_tests_properties(plot.all PROPERTIES LABELS plot FIXTURES_REQUIRED smoke_baselines SKIP_RETURN_CODE 77
+                                         TIMEOUT 200)
 
 # Fig. 8 from the committed trace, its statistics checked against `brickyard calibrate`'s.
 if(BRICKYARD_PYTHON3)
