@@ -29,24 +29,12 @@ import os
 import re
 import sys
 
-SKIP = 77
+from summary import pyplot  # matplotlib with the Agg backend, or exit 77 saying how to install it
 
 
 def fail(message):
     print(f"plot/all.py: {message}", file=sys.stderr)
     sys.exit(2)
-
-
-def pyplot():
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError as e:
-        print(f"plot/all.py: matplotlib is not importable ({e}); install python3-matplotlib", file=sys.stderr)
-        sys.exit(SKIP)
-    return plt
 
 
 # ---- reading -------------------------------------------------------------------------------------------------------

@@ -54,7 +54,8 @@ TEST(Run, TheSummaryHasOnePointPerSweepValueWithEveryDocumentedMetric) {
   EXPECT_EQ(s["experiment"], "tiny");
   ASSERT_EQ(s["points"].size(), 2u);
   const std::set<std::string> metrics{
-      "mean_max_render_ms", "mean_min_render_ms", "mean_frame_ms", "redundancy", "jobs_per_frame", "frames", "events",
+      "mean_max_render_ms", "mean_min_render_ms", "mean_frame_ms",          "redundancy", "jobs_per_frame",
+      "mean_bytes_moved",   "mean_scheduler_ms",  "bricks_moved_per_frame", "frames",     "events",
       "sim_wall_s"};
   for (std::size_t i = 0; i < 2; ++i) {
     const json& p = s["points"][i];
