@@ -1,10 +1,10 @@
 #!/bin/bash
 # plot/all.py on real results and on a hand-made summary, its errors, and `brickyard run --plot`.
-#   plot_all_smoke.sh BRICKYARD PYTHON3 SOURCE_DIR RESULTS_DIR WORK_DIR
-# RESULTS_DIR: the baselines smoke test's --out (written with --trace-frame 2). tests/plot_seeds/ is a summary in the
+#   plot_all_smoke.sh BRICKYARD PYTHON3 SOURCE_DIR RESULTS_DIR TABLE1_DIR WORK_DIR
+# RESULTS_DIR: the baselines smoke test's --out (written with --trace-frame 2); TABLE1_DIR the table1 smoke test's. tests/plot_seeds/ is a summary in the
 # form of results that carry several camera seeds (camera_seeds, metrics_ci95, per_seed; a camera_seed column).
 set -uo pipefail
-brickyard=$1 python=$2 src=$3 results=$4 work=$5
+brickyard=$1 python=$2 src=$3 results=$4 table1=$5 work=$6
 "$python" -c "import matplotlib" 2>/dev/null || { echo "skipped: matplotlib is not importable"; exit 77; }
 rm -rf "$work"
 mkdir -p "$work"
@@ -14,6 +14,9 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 for f in fig7.png fig8.png fig9.png fig10.png baselines.png gantt-frame2.png distribution.png; do
   [ -s "$work/baselines/$f" ] || fail "all.py drew no $f from the baselines results"
 done
+
+"$python" "$src/plot/all.py" "$table1" "$work/table1" || fail "all.py on $table1"
+[ -s "$work/table1/table1.png" ] || fail "all.py drew no table1.png from the Table 1 results"
 
 "$python" "$src/plot/all.py" "$src/tests/plot_seeds" "$work/seeds" || fail "all.py on tests/plot_seeds"
 for f in fig7.png fig9.png fig10.png; do [ -s "$work/seeds/$f" ] || fail "no $f from tests/plot_seeds"; done

@@ -214,11 +214,11 @@ endforeach()
 if(BRICKYARD_PYTHON3)
   add_test(NAME plot.all COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plot_all_smoke.sh $<TARGET_FILE:brickyard>
                                  ${BRICKYARD_PYTHON3} ${PROJECT_SOURCE_DIR} ${_smoke_out}/baselines
-                                 ${_smoke_out}/plot-all)
+                                 ${_smoke_out}/table1 ${_smoke_out}/plot-all)
 else()
   add_test(NAME plot.all COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
 endif()
-set_tests_properties(plot.all PROPERTIES LABELS plot FIXTURES_REQUIRED smoke_baselines SKIP_RETURN_CODE 77
+set_tests_properties(plot.all PROPERTIES LABELS plot FIXTURES_REQUIRED "smoke_baselines;smoke_table1" SKIP_RETURN_CODE 77
                                          TIMEOUT 200)
 
 # Fig. 8 from the committed trace, its statistics checked against `brickyard calibrate`'s.
