@@ -340,8 +340,9 @@ def gantt(plt, events_path, point, out_dir, written):
     fig, ax = plt.subplots(figsize=(8, 0.45 * devices + 1.5))
     colors = {"job": "tab:blue", "image": "tab:orange", "broadcast": "tab:gray", "upload": "tab:red",
               "composite": "tab:green"}
-    offsets = {"job": -0.3, "image": 0.05, "broadcast": 0.05, "upload": 0.05, "composite": -0.3}
-    heights = {"job": 0.35, "image": 0.25, "broadcast": 0.25, "upload": 0.25, "composite": 0.35}
+    # Jobs and compositing on the device's line; below it the messages arriving, one sub-row per kind.
+    offsets = {"job": -0.35, "image": 0.02, "broadcast": 0.16, "upload": 0.16, "composite": -0.35}
+    heights = {"job": 0.35, "image": 0.12, "broadcast": 0.12, "upload": 0.12, "composite": 0.35}
     seen = set()
     for r in mine:
         kind = r["kind"]
