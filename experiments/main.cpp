@@ -25,6 +25,7 @@ constexpr std::array kSubcommands{
     Subcommand{"trace", brickyard::cmd_trace, "GPU: measure per-job render costs along the camera path"},
     Subcommand{"render-frame", brickyard::cmd_render_frame, "render one composited frame to a PNG (GPU or CPU)"},
     Subcommand{"calibrate", brickyard::cmd_calibrate, "fit the analytic cost model to a trace"},
+    Subcommand{"trace-stats", brickyard::cmd_trace_stats, "the regime of a trace: brick spread, split cost, overhead"},
 };
 
 std::string names() {

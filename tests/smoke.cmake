@@ -230,6 +230,15 @@ else()
 endif()
 set_tests_properties(plot.fig8 PROPERTIES LABELS plot SKIP_RETURN_CODE 77 TIMEOUT 120)
 
+# brickyard trace-stats on the committed trace, checked against numpy.
+if(BRICKYARD_PYTHON3)
+  add_test(NAME smoke.trace_stats COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/trace_stats_check.sh $<TARGET_FILE:brickyard>
+                                          ${BRICKYARD_PYTHON3} ${PROJECT_SOURCE_DIR})
+else()
+  add_test(NAME smoke.trace_stats COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
+endif()
+set_tests_properties(smoke.trace_stats PROPERTIES LABELS smoke SKIP_RETURN_CODE 77 TIMEOUT 120)
+
 # The GPU half's commands (trace, calibrate, render-frame, and a trace replayed by run) on the CPU reference backend.
 add_test(NAME smoke.gpu_commands_cpu COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/gpu_commands_smoke.sh $<TARGET_FILE:brickyard>)
 set_tests_properties(smoke.gpu_commands_cpu PROPERTIES LABELS smoke TIMEOUT 120)
