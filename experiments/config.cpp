@@ -12,6 +12,7 @@
 #include "core/cost_model.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
+#include "experiments/render_options.hpp"
 #include "sim/simulator.hpp"
 
 namespace brickyard {
@@ -582,7 +583,7 @@ Experiment parse_experiment(const Json& doc, const std::string& source, const st
   e.source = source;
   e.base_dir = base_dir;
   e.name = std::filesystem::path(source).stem().string();
-  std::vector<std::string> allowed{"name", "description", "compare", "sweep"};
+  std::vector<std::string> allowed{"name", "description", "compare", "sweep", "render"};
   for (const auto& c : children("")) allowed.push_back(c);
   for (const auto& [key, value] : doc.items()) {
     const JsonWhere at = root / key;
@@ -593,6 +594,8 @@ Experiment parse_experiment(const Json& doc, const std::string& source, const st
       e.description = read_string(value, at);
     } else if (key == "compare") {
       e.compare = read_choice(value, at, {"table1"});
+    } else if (key == "render") {
+      read_render_options(value, at);  // brickyard render's section: checked here, used there
     } else if (key == "sweep") {
       read_object(value, at);
       for (const auto& [axis_key, values] : value.items()) {

@@ -24,6 +24,7 @@ constexpr std::array kSubcommands{
     Subcommand{"camera-path", brickyard::cmd_camera_path, "the camera path of Sec. 6"},
     Subcommand{"trace", brickyard::cmd_trace, "GPU: measure per-job render costs along the camera path"},
     Subcommand{"render-frame", brickyard::cmd_render_frame, "render one composited frame to a PNG (GPU or CPU)"},
+    Subcommand{"render", brickyard::cmd_render, "render an experiment for real under mpirun and check the prediction"},
     Subcommand{"calibrate", brickyard::cmd_calibrate, "fit the analytic cost model to a trace"},
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <thread>
 
 #include "core/cost_model.hpp"
 
@@ -20,7 +21,7 @@ constexpr double kWeightError = 3.0 / 256.0 + 1e-3;
 
 template <class R>
 SubImage render(const BrickVoxels& brick, const Camera& cam, const VoxelBox& box, const RenderSettings& settings,
-                std::vector<float>* bound) {
+                std::vector<float>* bound, int threads) {
   const ScreenRect rect = screen_footprint(cam, to_world(box));
   SubImage sub{rect, {}};
   const int w = std::max(rect.x1 - rect.x0, 0), h = std::max(rect.y1 - rect.y0, 0);
@@ -40,44 +41,56 @@ SubImage render(const BrickVoxels& brick, const Camera& cam, const VoxelBox& box
   const R t_stop = static_cast<R>(ert_transmittance(settings));
   const double lip = bound ? lipschitz_constant(settings.tf) : 0.0;
   const auto at = [&brick](int i, int j, int k) { return brick.at(i, j, k); };
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const V3<R> d = pixel_ray_dir(rc, rect.x0 + x, rect.y0 + y);
-      Rgba<R> acc{0, 0, 0, 0};
-      R trans = 1;
-      double err_sum = 0, colour_sum = 0;
-      R t_in, t_out;
-      if (ray_box(rc.eye, d, lo, hi, t_in, t_out)) {
-        int k0, k1;
-        lattice_range(t_in, t_out, inv_step, k0, k1);
-        for (int k = k0; k < k1; ++k) {
-          const R t = static_cast<R>(k) * step;
-          const V3<R> p = ray_point(origin_tex, d, t);
-          const R v = trilinear<R>(at, p.x, p.y, p.z);
-          const Rgba<R> s = tf_lookup<R>(settings.tf.table.data(), v);
-          composite_sample(acc, trans, s);
-          if (bound) {
-            const R fu = p.x - R(0.5), fv = p.y - R(0.5), fw = p.z - R(0.5);
-            const int i = static_cast<int>(std::floor(fu)), j = static_cast<int>(std::floor(fv)),
-                      kk = static_cast<int>(std::floor(fw));
-            float vmin = at(i, j, kk), vmax = vmin;
-            for (int c = 1; c < 8; ++c) {
-              const float val = at(i + (c & 1), j + ((c >> 1) & 1), kk + ((c >> 2) & 1));
-              vmin = std::min(vmin, val);
-              vmax = std::max(vmax, val);
+  // Rows interleaved over the threads; every pixel is computed alike whichever thread takes it.
+  const auto rows = [&](int first, int stride) {
+    for (int y = first; y < h; y += stride) {
+      for (int x = 0; x < w; ++x) {
+        const V3<R> d = pixel_ray_dir(rc, rect.x0 + x, rect.y0 + y);
+        Rgba<R> acc{0, 0, 0, 0};
+        R trans = 1;
+        double err_sum = 0, colour_sum = 0;
+        R t_in, t_out;
+        if (ray_box(rc.eye, d, lo, hi, t_in, t_out)) {
+          int k0, k1;
+          lattice_range(t_in, t_out, inv_step, k0, k1);
+          for (int k = k0; k < k1; ++k) {
+            const R t = static_cast<R>(k) * step;
+            const V3<R> p = ray_point(origin_tex, d, t);
+            const R v = trilinear<R>(at, p.x, p.y, p.z);
+            const Rgba<R> s = tf_lookup<R>(settings.tf.table.data(), v);
+            composite_sample(acc, trans, s);
+            if (bound) {
+              const R fu = p.x - R(0.5), fv = p.y - R(0.5), fw = p.z - R(0.5);
+              const int i = static_cast<int>(std::floor(fu)), j = static_cast<int>(std::floor(fv)),
+                        kk = static_cast<int>(std::floor(fw));
+              float vmin = at(i, j, kk), vmax = vmin;
+              for (int c = 1; c < 8; ++c) {
+                const float val = at(i + (c & 1), j + ((c >> 1) & 1), kk + ((c >> 2) & 1));
+                vmin = std::min(vmin, val);
+                vmax = std::max(vmax, val);
+              }
+              err_sum += lip * (kWeightError * (vmax - vmin) + 1e-6);
+              colour_sum += std::max({double(s.r), double(s.g), double(s.b), double(s.a)});
             }
-            err_sum += lip * (kWeightError * (vmax - vmin) + 1e-6);
-            colour_sum += std::max({double(s.r), double(s.g), double(s.b), double(s.a)});
+            if (trans <= t_stop) break;
           }
-          if (trans <= t_stop) break;
         }
+        const std::size_t idx = static_cast<std::size_t>(y) * w + x;
+        sub.pixels[idx] = {static_cast<float>(acc.r), static_cast<float>(acc.g), static_cast<float>(acc.b),
+                           static_cast<float>(R(1) - trans)};
+        if (bound) (*bound)[idx] = static_cast<float>(err_sum * (1.0 + colour_sum + err_sum) + 1e-6);
       }
-      const std::size_t idx = static_cast<std::size_t>(y) * w + x;
-      sub.pixels[idx] = {static_cast<float>(acc.r), static_cast<float>(acc.g), static_cast<float>(acc.b),
-                         static_cast<float>(R(1) - trans)};
-      if (bound) (*bound)[idx] = static_cast<float>(err_sum * (1.0 + colour_sum + err_sum) + 1e-6);
     }
+  };
+  const int n = std::min(threads, h);
+  if (n <= 1) {
+    rows(0, 1);
+    return sub;
   }
+  std::vector<std::jthread> pool;
+  pool.reserve(static_cast<std::size_t>(n - 1));
+  for (int t = 1; t < n; ++t) pool.emplace_back(rows, t, n);
+  rows(0, n);
   return sub;
 }
 
@@ -91,24 +104,57 @@ CpuRaycaster::CpuRaycaster(const HostVolume& volume, const BrickGrid& grid) : gr
                                 std::to_string(volume.extent.y) + "x" + std::to_string(volume.extent.z));
   }
   bricks_.reserve(static_cast<std::size_t>(grid.brick_count()));
-  for (std::int32_t b = 0; b < grid.brick_count(); ++b)
+  for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
     bricks_.push_back(extract_brick(volume, grid.voxels(BrickId(b))));
+    slot_.push_back(b);
+  }
+}
+
+CpuRaycaster::CpuRaycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type,
+                           std::span<const BrickId> bricks)
+    : grid_(grid), slot_(static_cast<std::size_t>(grid.brick_count()), -1) {
+  bricks_.reserve(bricks.size());
+  for (const BrickId b : bricks) {
+    if (b.value() < 0 || b.value() >= grid.brick_count()) {
+      throw std::invalid_argument("CpuRaycaster: brick " + std::to_string(b.value()) + " is not in the grid");
+    }
+    if (slot_[b.index()] >= 0) continue;
+    slot_[b.index()] = static_cast<std::int32_t>(bricks_.size());
+    bricks_.push_back(generate_brick(spec, grid.volume(), type, grid.voxels(b)));
+  }
+}
+
+void CpuRaycaster::set_threads(int threads) {
+  if (threads < 1) throw std::invalid_argument("CpuRaycaster: threads must be >= 1, got " + std::to_string(threads));
+  threads_ = threads;
+}
+
+std::int64_t CpuRaycaster::brick_bytes() const {
+  std::int64_t bytes = 0;
+  for (const BrickVoxels& b : bricks_) bytes += static_cast<std::int64_t>(b.values.size() * sizeof(float));
+  return bytes;
+}
+
+const BrickVoxels& CpuRaycaster::brick(BrickId b) const {
+  if (b.value() < 0 || b.value() >= grid_.brick_count()) {
+    throw std::invalid_argument("render_job: brick " + std::to_string(b.value()) + " is not in the grid");
+  }
+  const std::int32_t slot = slot_[b.index()];
+  if (slot < 0) throw std::invalid_argument("render_job: brick " + std::to_string(b.value()) + " is not held here");
+  return bricks_[static_cast<std::size_t>(slot)];
 }
 
 SubImage CpuRaycaster::render_job(const Camera& cam, const JobSpec& job, const RenderSettings& settings,
                                   Precision precision, std::vector<float>* error_bound) const {
-  if (job.brick.value() < 0 || job.brick.value() >= grid_.brick_count()) {
-    throw std::invalid_argument("render_job: brick " + std::to_string(job.brick.value()) + " is not in the grid");
-  }
-  const BrickVoxels& brick = bricks_[job.brick.index()];
+  const BrickVoxels& brick = this->brick(job.brick);
   for (int a = 0; a < 3; ++a) {
     if (job.box.lo[a] < brick.box.lo[a] || job.box.hi[a] > brick.box.hi[a] || job.box.lo[a] >= job.box.hi[a]) {
       throw std::invalid_argument("render_job: the job box is empty or leaves brick " +
                                   std::to_string(job.brick.value()) + " on axis " + std::to_string(a));
     }
   }
-  if (precision == Precision::double_) return render<double>(brick, cam, job.box, settings, nullptr);
-  return render<float>(brick, cam, job.box, settings, error_bound);
+  if (precision == Precision::double_) return render<double>(brick, cam, job.box, settings, nullptr, threads_);
+  return render<float>(brick, cam, job.box, settings, error_bound, threads_);
 }
 
 Image CpuRaycaster::render_frame(const Camera& cam, std::span<const JobSpec> jobs, const RenderSettings& settings,

@@ -22,6 +22,15 @@ class CpuRaycaster {
   // Extracts every brick of `grid` from `volume` with its ghost voxels. Throws std::invalid_argument when the grid's
   // volume is not the volume's extent.
   CpuRaycaster(const HostVolume& volume, const BrickGrid& grid);
+  // Only the listed bricks of a procedural volume, each generated alone (gpu/volume.hpp generate_brick): the
+  // renderer of one device that holds some bricks. A job on another brick throws std::invalid_argument.
+  CpuRaycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type, std::span<const BrickId> bricks);
+
+  // Threads that render one job's footprint together, rows interleaved (default 1); the pixels do not depend on it.
+  // Throws std::invalid_argument below 1.
+  void set_threads(int threads);
+  // Bytes the held bricks take here (float values with their ghost voxels).
+  [[nodiscard]] std::int64_t brick_bytes() const;
 
   // Renders one job into its screen footprint (core's screen_footprint). With `error_bound`, also returns per pixel
   // a bound on how far the GPU's result may lie from this one (Precision::single only): the texture unit's
@@ -39,8 +48,12 @@ class CpuRaycaster {
   [[nodiscard]] const BrickGrid& grid() const { return grid_; }
 
  private:
+  const BrickVoxels& brick(BrickId b) const;
+
   BrickGrid grid_;
   std::vector<BrickVoxels> bricks_;
+  std::vector<std::int32_t> slot_;  // brick id → index into bricks_, -1 where not held
+  int threads_{1};
 };
 
 // One job per brick, whole bricks.

@@ -46,4 +46,29 @@ DeviceInfo query_device() {
   return info;
 }
 
+DeviceInfo select_device(int index) {
+  DeviceInfo info = query_device();
+  if (!info.available) return info;
+  int count = 0;
+  cudaGetDeviceCount(&count);
+  const int d = (index % count + count) % count;
+  cudaDeviceProp prop{};
+  if (cudaSetDevice(d) != cudaSuccess || cudaGetDeviceProperties(&prop, d) != cudaSuccess) {
+    info.available = false;
+    info.why_unavailable = "cudaSetDevice(" + std::to_string(d) + ") failed";
+    cudaGetLastError();
+    return info;
+  }
+  std::size_t free = 0, total = 0;
+  if (cudaMemGetInfo(&free, &total) != cudaSuccess) cudaGetLastError();
+  info.name = prop.name;
+  info.sm_count = prop.multiProcessorCount;
+  info.compute_major = prop.major;
+  info.compute_minor = prop.minor;
+  info.ordinal = d;
+  info.count = count;
+  info.free_bytes = static_cast<long long>(free);
+  return info;
+}
+
 }  // namespace brickyard::gpu

@@ -9,5 +9,7 @@ DeviceInfo query_device() {
   return info;
 }
 
+DeviceInfo select_device(int) { return query_device(); }
+
 }  // namespace brickyard::gpu
 #endif

@@ -398,6 +398,7 @@ struct Raycaster::Impl {
   BrickGrid grid;
   VoxelType type;
   std::vector<cuda::Texture3D> textures;
+  std::vector<std::uint8_t> held;  // per brick: 0 where its texture is a placeholder (empty: every brick held)
   cuda::DeviceBuffer<float4> tf;
   RenderSettings settings;
   int unroll{4};
@@ -426,6 +427,9 @@ struct Raycaster::Impl {
   JobParams params(const Camera& cam, const JobSpec& job, ScreenRect rect, float4* out) const {
     if (job.brick.value() < 0 || job.brick.value() >= grid.brick_count()) {
       throw std::invalid_argument("Raycaster: brick " + std::to_string(job.brick.value()) + " is not in the grid");
+    }
+    if (!held.empty() && held[job.brick.index()] == 0) {
+      throw std::invalid_argument("Raycaster: brick " + std::to_string(job.brick.value()) + " is not held here");
     }
     const VoxelBox brick = grid.voxels(job.brick);
     for (int a = 0; a < 3; ++a) {
@@ -559,12 +563,29 @@ struct Raycaster::Impl {
 };
 
 Raycaster::Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type)
+    : Raycaster(grid, spec, type, std::vector<BrickId>{}) {
+  impl_->held.clear();
+}
+
+Raycaster::Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type, std::span<const BrickId> bricks)
     : impl_(std::make_unique<Impl>(grid, type)) {
   const int vb = voxel_bytes(type);
   const bool normalized = type != VoxelType::float32;
   const Extent3 vol = grid.volume();
+  // An empty list from the constructor above means every brick; held is cleared there afterwards.
+  impl_->held.assign(static_cast<std::size_t>(grid.brick_count()), bricks.empty() ? 1 : 0);
+  for (const BrickId b : bricks) {
+    if (b.value() < 0 || b.value() >= grid.brick_count()) {
+      throw std::invalid_argument("Raycaster: brick " + std::to_string(b.value()) + " is not in the grid");
+    }
+    impl_->held[b.index()] = 1;
+  }
   cuda::DeviceBuffer<std::uint8_t> staging;
   for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
+    if (impl_->held[static_cast<std::size_t>(b)] == 0) {
+      impl_->textures.emplace_back(channel(type), make_cudaExtent(1, 1, 1), normalized);
+      continue;
+    }
     const VoxelBox box = grid.voxels(BrickId(b));
     const cudaExtent ext = ghosted_extent(box);
     impl_->textures.emplace_back(channel(type), ext, normalized);

@@ -74,6 +74,10 @@ class Raycaster {
  public:
   // The bricks of `grid` generated on the GPU, voxel for voxel what generate_volume + extract_brick give on the CPU.
   Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type);
+  // Only the listed bricks, generated on the GPU (the renderer of one device that holds some of them): every other
+  // brick gets a one-voxel placeholder texture, and a job on it throws std::invalid_argument. An empty list: every
+  // brick.
+  Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type, std::span<const BrickId> bricks);
   // The bricks of `grid` uploaded from a host volume of the grid's extent.
   Raycaster(const BrickGrid& grid, const HostVolume& volume);
   ~Raycaster();

@@ -13,6 +13,7 @@ namespace {
 }  // namespace
 
 Raycaster::Raycaster(const BrickGrid&, const ProceduralSpec&, VoxelType) { unavailable(); }
+Raycaster::Raycaster(const BrickGrid&, const ProceduralSpec&, VoxelType, std::span<const BrickId>) { unavailable(); }
 Raycaster::Raycaster(const BrickGrid&, const HostVolume&) { unavailable(); }
 Raycaster::~Raycaster() = default;
 Raycaster::Raycaster(Raycaster&&) noexcept = default;

@@ -103,14 +103,35 @@ gen::Kind gen_kind(ProceduralKind k) {
 
 std::int64_t clamp_index(std::int64_t i, std::int64_t n) { return std::clamp<std::int64_t>(i, 0, n - 1); }
 
-void check_box(const HostVolume& volume, const VoxelBox& box) {
+void check_box(Extent3 extent, const VoxelBox& box) {
   for (int a = 0; a < 3; ++a) {
-    if (box.lo[a] < 0 || box.hi[a] > volume.extent[a] || box.lo[a] >= box.hi[a]) {
+    if (box.lo[a] < 0 || box.hi[a] > extent[a] || box.lo[a] >= box.hi[a]) {
       throw std::invalid_argument("extract_brick: box [" + std::to_string(box.lo[a]) + ", " +
                                   std::to_string(box.hi[a]) + ") on axis " + std::to_string(a) +
-                                  " is empty or outside the volume's " + std::to_string(volume.extent[a]) + " voxels");
+                                  " is empty or outside the volume's " + std::to_string(extent[a]) + " voxels");
     }
   }
+}
+
+// The ghosted brick's values, each from value(gi, gj, gk) at the clamped volume coordinates.
+template <class Value>
+BrickVoxels ghosted_brick(Extent3 extent, const VoxelBox& box, const Value& value) {
+  check_box(extent, box);
+  BrickVoxels b;
+  b.box = box;
+  b.nx = box.extent(0) + 2;
+  b.ny = box.extent(1) + 2;
+  b.nz = box.extent(2) + 2;
+  b.values.resize(static_cast<std::size_t>(b.nx * b.ny * b.nz));
+  std::size_t at = 0;
+  for (std::int64_t k = 0; k < b.nz; ++k) {
+    const std::int64_t gk = clamp_index(box.lo[2] - 1 + k, extent.z);
+    for (std::int64_t j = 0; j < b.ny; ++j) {
+      const std::int64_t gj = clamp_index(box.lo[1] - 1 + j, extent.y);
+      for (std::int64_t i = 0; i < b.nx; ++i) b.values[at++] = value(clamp_index(box.lo[0] - 1 + i, extent.x), gj, gk);
+    }
+  }
+  return b;
 }
 
 }  // namespace
@@ -136,28 +157,22 @@ HostVolume generate_volume(const ProceduralSpec& spec, Extent3 extent, VoxelType
 }
 
 BrickVoxels extract_brick(const HostVolume& volume, const VoxelBox& box) {
-  check_box(volume, box);
-  BrickVoxels b;
-  b.box = box;
-  b.nx = box.extent(0) + 2;
-  b.ny = box.extent(1) + 2;
-  b.nz = box.extent(2) + 2;
-  b.values.resize(static_cast<std::size_t>(b.nx * b.ny * b.nz));
-  std::size_t at = 0;
-  for (std::int64_t k = 0; k < b.nz; ++k) {
-    const std::int64_t gk = clamp_index(box.lo[2] - 1 + k, volume.extent.z);
-    for (std::int64_t j = 0; j < b.ny; ++j) {
-      const std::int64_t gj = clamp_index(box.lo[1] - 1 + j, volume.extent.y);
-      for (std::int64_t i = 0; i < b.nx; ++i) {
-        b.values[at++] = volume.normalized(clamp_index(box.lo[0] - 1 + i, volume.extent.x), gj, gk);
-      }
-    }
-  }
-  return b;
+  return ghosted_brick(volume.extent, box,
+                       [&](std::int64_t i, std::int64_t j, std::int64_t k) { return volume.normalized(i, j, k); });
+}
+
+BrickVoxels generate_brick(const ProceduralSpec& spec, Extent3 extent, VoxelType type, const VoxelBox& box) {
+  const gen::Kind kind = gen_kind(spec.kind);
+  // One voxel stored and read back as a HostVolume does, so the values are those of generate_volume's bytes.
+  HostVolume one{{1, 1, 1}, type, std::vector<std::uint8_t>(static_cast<std::size_t>(voxel_bytes(type)))};
+  return ghosted_brick(extent, box, [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    store_voxel(one.bytes.data(), type, gen::voxel_value(kind, spec.seed, i, j, k, extent.x, extent.y, extent.z));
+    return one.normalized(0, 0, 0);
+  });
 }
 
 std::vector<std::uint8_t> extract_brick_bytes(const HostVolume& volume, const VoxelBox& box) {
-  check_box(volume, box);
+  check_box(volume.extent, box);
   const std::int64_t nx = box.extent(0) + 2, ny = box.extent(1) + 2, nz = box.extent(2) + 2;
   const auto vb = static_cast<std::size_t>(voxel_bytes(volume.type));
   std::vector<std::uint8_t> out(static_cast<std::size_t>(nx * ny * nz) * vb);

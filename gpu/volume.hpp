@@ -56,6 +56,10 @@ struct BrickVoxels {
   }
 };
 BrickVoxels extract_brick(const HostVolume& volume, const VoxelBox& box);
+// The same brick of a procedural volume of `extent`, generated alone: value for value what
+// extract_brick(generate_volume(spec, extent, type), box) gives, without the whole volume (a renderer that holds
+// only some bricks). Throws std::invalid_argument for a box outside the extent.
+BrickVoxels generate_brick(const ProceduralSpec& spec, Extent3 extent, VoxelType type, const VoxelBox& box);
 // The same ghosted box in the volume's own voxel type, x fastest (what the GPU uploads into a brick's texture).
 std::vector<std::uint8_t> extract_brick_bytes(const HostVolume& volume, const VoxelBox& box);
 

@@ -26,8 +26,6 @@ namespace {
 constexpr std::uint64_t kNoiseStream = 1;
 // Frames per unit of work when several threads compute an eager model together.
 constexpr std::int32_t kChunkFrames = 25;
-// The first frame's estimate of every brick ("the same, arbitrary value", Sec. 5.1).
-constexpr double kInitialEstimateMs = 1.0;
 
 }  // namespace
 
@@ -108,6 +106,19 @@ struct CostCache::Impl {
 
 CostCache::CostCache() : impl_(std::make_unique<Impl>()) {}
 CostCache::~CostCache() = default;
+
+void CostCache::add_trace(const std::string& name, Trace trace) {
+  auto e = std::make_unique<Impl::Recorded>();
+  e->path = name;
+  e->trace = std::move(trace);
+  e->index = std::make_unique<BoxIndex>(e->trace);
+  e->poses = camera_path(e->trace.header.camera);
+  const std::lock_guard lock(impl_->mutex);
+  for (const auto& t : impl_->traces) {
+    if (t->path == name) throw std::invalid_argument("CostCache: a trace named " + name + " is registered already");
+  }
+  impl_->traces.push_back(std::move(e));
+}
 
 namespace {
 

@@ -10,6 +10,10 @@
 
 namespace brickyard {
 
+// The first frame's estimate of every brick ("the same, arbitrary value", Sec. 5.1), in ms. A real renderer that
+// is to schedule as simulate() does starts from it too.
+inline constexpr double kInitialEstimateMs = 1.0;
+
 // Job costs that several points of one experiment can share (same volume, bricks, image, camera path and cost
 // parameters): built on first use, then only read. One CostCache per experiment, owned by the caller and passed to
 // every point; safe to use from several threads at once. Passing none gives the same results, only slower.
@@ -19,6 +23,11 @@ class CostCache {
   ~CostCache();
   CostCache(const CostCache&) = delete;
   CostCache& operator=(const CostCache&) = delete;
+
+  // Registers a trace held in memory under `name`: a point whose costs.trace is `name` replays it, checked against
+  // the point like a file, without reading one (a prediction from costs measured in the same process). Throws
+  // std::invalid_argument when `name` is registered already or the trace's boxes are not indexable.
+  void add_trace(const std::string& name, Trace trace);
 
   struct Impl;
   Impl& impl() { return *impl_; }

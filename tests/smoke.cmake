@@ -187,6 +187,13 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/mpi_failure_smoke.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:brickyard>)
   set_tests_properties(smoke.mpi_failure PROPERTIES LABELS "smoke;mpi" TIMEOUT 200
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  # brickyard render: the real distributed render on 2 and 3 CPU ranks, its prediction, its image, its faults.
+  find_program(_render_python3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  add_test(NAME smoke.render_mpi
+           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/render_smoke.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:brickyard>
+                   ${PROJECT_SOURCE_DIR}/experiments/render-small.json ${_render_python3})
+  set_tests_properties(smoke.render_mpi PROPERTIES LABELS "smoke;mpi" TIMEOUT 600
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endif()
 
 # Plots: each script draws from the summary a smoke test wrote. Skipped (exit 77) without python3 + matplotlib.
