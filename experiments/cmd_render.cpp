@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cinttypes>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -160,7 +161,14 @@ int cmd_render(int argc, char** argv) {
   if (!parse_command_line(spec, options, &positional, argc, argv, vm)) return 0;
 
   std::optional<MpiSession> mpi;
-  if (launched_as_mpi_rank()) mpi.emplace();
+  if (launched_as_mpi_rank()) {
+    // Open MPI calls sched_yield() in every MPI call that finds nothing to do once ranks outnumber cores; between
+    // two jobs (a send posted, transfers progressed) that handed the core away for a scheduling round each time:
+    // on 3 ranks of the 2-core machine a rank's jobs spanned 132 ms of wall time for 51 ms of rendering. Waiting
+    // here sleeps instead (render_loop.cpp). An explicit setting of the parameter wins.
+    setenv("OMPI_MCA_mpi_yield_when_idle", "0", 0);
+    mpi.emplace();
+  }
   const int rank = mpi ? mpi->rank() : 0;
   const int ranks = mpi ? mpi->size() : 1;
 
