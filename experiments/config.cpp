@@ -583,8 +583,9 @@ Experiment parse_experiment(const Json& doc, const std::string& source, const st
   e.source = source;
   e.base_dir = base_dir;
   e.name = std::filesystem::path(source).stem().string();
-  std::vector<std::string> allowed{"name", "description", "compare", "sweep", "render"};
+  std::vector<std::string> allowed{"name", "description", "compare", "sweep"};
   for (const auto& c : children("")) allowed.push_back(c);
+  allowed.emplace_back("render");
   for (const auto& [key, value] : doc.items()) {
     const JsonWhere at = root / key;
     if (key == "name") {

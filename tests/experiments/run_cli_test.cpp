@@ -273,7 +273,7 @@ INSTANTIATE_TEST_SUITE_P(
                       "you mean brick_size?), got the unknown key \"brik_size\""},
         BadExperiment{"UnknownTopLevelKey", R"({"sweeps": {}})",
                       "/sweeps: expected one of name, description, compare, sweep, scene, cluster, policy, camera, "
-                      "costs, effects, seed (did you mean sweep?), got the unknown key \"sweeps\""},
+                      "costs, effects, seed, render (did you mean sweep?), got the unknown key \"sweeps\""},
         BadExperiment{"WrongType", R"({"cluster": {"reserve_mib": "0"}})",
                       "/cluster/reserve_mib: expected an integer in [0, 1099511627776], got \"0\""},
         BadExperiment{"OutOfRange", R"({"scene": {"fov_deg": 0}})",
