@@ -41,6 +41,8 @@ const FrameOutcome& FrameEngine::run(const FramePlan& plan) {
   std::fill(out_.busy.begin(), out_.busy.end(), SimTime::zero());
   std::fill(waiting_.begin(), waiting_.end(), -1);
   devices_done_ = 0;
+  last_device_ = -1;
+  render_done_ = images_done_ = composite_done_ = plan.start;
   composite_started_ = false;
   images_arrived_ = 0;
   images_expected_ = 0;
@@ -82,6 +84,7 @@ const FrameOutcome& FrameEngine::run(const FramePlan& plan) {
     ++out_.events;
     out_.end = e.time;
   }
+  fill_breakdown();
   plan_ = nullptr;
   return out_;
 }
@@ -143,8 +146,15 @@ void FrameEngine::start_next_job(std::int32_t device, SimTime t) {
 
 void FrameEngine::device_finished(std::int32_t device, SimTime t) {
   ++devices_done_;
+  // Devices finish in time order; of those finishing together the one that rendered longest (then the lowest id,
+  // which finishes first at plan.start) ends the chain, so that the least of it is waiting.
+  const auto d = static_cast<std::size_t>(device);
+  if (last_device_ < 0 || t > render_done_ ||
+      (t == render_done_ && out_.busy[d] > out_.busy[static_cast<std::size_t>(last_device_)])) {
+    last_device_ = device;
+    render_done_ = t;
+  }
   if (params_.timing_broadcast) {
-    const auto d = static_cast<std::size_t>(device);
     const std::int64_t bytes = params_.bytes_per_job * (plan_->device_offset[d + 1] - plan_->device_offset[d]);
     // Staggered order (device + 1, device + 2, ...) so that the nodes do not all send to node 0 first.
     for (std::int32_t k = 1; k < params_.devices; ++k) {
@@ -159,7 +169,22 @@ void FrameEngine::maybe_composite(SimTime t) {
   if (params_.image_transfer && images_arrived_ < images_expected_) return;
   composite_started_ = true;
   const SimTime ns = SimTime::from_ns_rounded(params_.ns_per_pixel_layer * static_cast<double>(layer_pixels_));
-  queue_.push(t + ns, EventKind::composite_done);
+  composite_done_ = t + ns;
+  queue_.push(composite_done_, EventKind::composite_done);
+}
+
+void FrameEngine::fill_breakdown() {
+  FrameBreakdown& b = out_.breakdown;
+  const SimTime start = plan_->start;
+  b.schedule = start;
+  // Every device finishes (a device without jobs at start), so last_device_ is set.
+  b.render = out_.busy[static_cast<std::size_t>(last_device_)];
+  b.upload_wait = render_done_ - start - b.render;
+  const SimTime images = std::max(render_done_, images_done_);
+  b.transfer = images - render_done_;
+  const SimTime composited = params_.compositing ? composite_done_ : images;
+  b.composite = composited - images;
+  b.broadcast = out_.end - composited;
 }
 
 void FrameEngine::send(std::int32_t src, std::int32_t dst, std::int64_t bytes, MessageKind kind, std::int32_t upload,
@@ -245,6 +270,7 @@ void FrameEngine::arrived(std::int32_t message, SimTime t) {
   switch (msg.kind) {
     case MessageKind::image:
       ++images_arrived_;
+      images_done_ = t;
       maybe_composite(t);
       break;
     case MessageKind::broadcast:

@@ -13,6 +13,12 @@
 //   brick_upload      a job whose brick no device holds waits for the brick: the constant C, then the brick's
 //                     bytes over the device's inbound link (shared like any other transfer into it).
 // The frame ends with its last event. An effect that is off adds no events and its state is never sized.
+//
+// Where the end-to-end time goes (FrameBreakdown) is read off the chain of waits that ends the frame, so that its
+// parts add up to the frame's end exactly (integer nanoseconds): the scheduler's run time; then the device that
+// finishes rendering last, split into its render time and the rest (waiting for brick uploads); then what the
+// compositor still waits for after that: the last sub-image's arrival, its blending, and the messages (timing
+// broadcast) still on the wire after the image is done.
 #include <cstdint>
 #include <vector>
 
@@ -56,8 +62,25 @@ struct FramePlan {
   std::vector<FrameUpload> uploads;
 };
 
+// The parts of a frame's end-to-end time, in this order along the frame (see experiments/README.md):
+//   schedule     [0, start): the scheduler's run time (scheduler_time effect)
+//   render       the render time of the device that finishes rendering last (of those finishing together, the one
+//                that rendered longest), render_done = start + render + upload_wait
+//   upload_wait  the rest of that device's time from start to render_done: waiting for brick uploads
+//   transfer     from render_done to the arrival of the last sub-image at the compositor, where that is later: the
+//                part of the image transfers that rendering did not hide (image_transfer)
+//   composite    blending at the compositor, which starts when every device is done and every sub-image is there
+//   broadcast    from the composited image (or the last arrival) to the frame's last event: the timing broadcast's
+//                messages still under way
+// Without effects, render is the largest device render time and every other part is zero.
+struct FrameBreakdown {
+  SimTime schedule, render, upload_wait, transfer, composite, broadcast;
+  [[nodiscard]] SimTime total() const { return schedule + render + upload_wait + transfer + composite + broadcast; }
+};
+
 struct FrameOutcome {
   SimTime end;                // the frame's last event (or its start when nothing happened)
+  FrameBreakdown breakdown;   // breakdown.total() == end
   std::vector<SimTime> busy;  // per device: the sum of its jobs' render times
   std::int64_t bytes_moved{0};
   std::int64_t events{0};  // events that happened (a transfer's superseded finish estimates are not counted)
@@ -106,6 +129,7 @@ class FrameEngine {
   void start_next_job(std::int32_t device, SimTime t);
   void device_finished(std::int32_t device, SimTime t);
   void maybe_composite(SimTime t);
+  void fill_breakdown();
   void send(std::int32_t src, std::int32_t dst, std::int64_t bytes, MessageKind kind, std::int32_t upload, SimTime t);
   void transmit_head(std::int32_t node, SimTime t);
   void join_link(std::int32_t node, std::int32_t message, SimTime t);
@@ -123,6 +147,10 @@ class FrameEngine {
   std::vector<std::int32_t> next_job_;  // per device: index into plan jobs
   std::vector<std::int32_t> waiting_;   // per device: the upload it waits for, or -1
   std::int32_t devices_done_{0};
+  // For the breakdown: the device that finished rendering last and when; the last sub-image's arrival; the
+  // compositing's end.
+  std::int32_t last_device_{-1};
+  SimTime render_done_, images_done_, composite_done_;
   std::int64_t images_expected_{0}, images_arrived_{0}, layer_pixels_{0};
   bool composite_started_{false};
 

@@ -136,6 +136,17 @@ void use_cost_model(SimConfig& config, CostModelPreset preset);
 // in simulate().
 void validate_config(const SimConfig& config);
 
+// Where a frame's end-to-end time goes, in ms; the parts add up to the frame time (sim/frame_engine.hpp defines
+// them: FrameBreakdown). In RunMetrics, the means over frames.
+struct FrameTimeParts {
+  double schedule_ms{0};
+  double render_ms{0};
+  double upload_wait_ms{0};
+  double transfer_ms{0};
+  double composite_ms{0};
+  double broadcast_ms{0};
+};
+
 struct FrameRecord {
   std::int32_t frame{0};
   std::vector<double> device_render_ms;  // per device: sum of its jobs' render times
@@ -148,6 +159,7 @@ struct FrameRecord {
   std::int64_t bytes_moved{0};
   std::int64_t events{0};
   double lower_bound_ms{0};  // the scheduler's lower bound on the makespan from the estimates
+  FrameTimeParts parts;      // frame_ms, part by part
 };
 
 struct RunMetrics {
@@ -156,6 +168,8 @@ struct RunMetrics {
   double mean_frame_ms{0};
   double redundancy{0};
   double jobs_per_frame{0};
+  FrameTimeParts frame_parts;  // means over frames; they add up to mean_frame_ms
+  double bytes_moved_per_frame{0};
   std::int64_t frames{0};
   std::int64_t events{0};
   double sim_wall_s{0};    // wall time of the whole point

@@ -129,6 +129,21 @@ double transfer_ms(std::int64_t bytes, const NetworkParams& n) {
   return n.latency_us * 1e-3 + static_cast<double>(bytes) * 8.0 / (n.bandwidth_gbps * 1e6);
 }
 
+void add_parts(FrameBreakdown& sum, const FrameBreakdown& b) {
+  sum.schedule += b.schedule;
+  sum.render += b.render;
+  sum.upload_wait += b.upload_wait;
+  sum.transfer += b.transfer;
+  sum.composite += b.composite;
+  sum.broadcast += b.broadcast;
+}
+
+// The parts in ms, each divided by `frames` (1 for one frame's, the frame count for the means).
+FrameTimeParts parts_ms(const FrameBreakdown& b, double frames) {
+  const auto ms = [&](SimTime t) { return static_cast<double>(t.ns()) * 1e-6 / frames; };
+  return {ms(b.schedule), ms(b.render), ms(b.upload_wait), ms(b.transfer), ms(b.composite), ms(b.broadcast)};
+}
+
 EngineParams engine_params(const SimConfig& c) {
   const EffectsParams& e = c.effects;
   EngineParams p;
@@ -258,7 +273,8 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   if (options.keep_frames) result.frames.reserve(static_cast<std::size_t>(config.camera.frames));
 
   result.metrics.setup_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  std::int64_t sum_max_ns = 0, sum_min_ns = 0, sum_frame_ns = 0, sum_jobs = 0;
+  std::int64_t sum_max_ns = 0, sum_min_ns = 0, sum_frame_ns = 0, sum_jobs = 0, sum_bytes = 0;
+  FrameBreakdown sum_parts;  // integer ns, so that the means add up as the frames do
   const std::int32_t frames = config.camera.frames;
   std::int32_t done = 0;
   for (std::int32_t f = 0; f < frames; ++f) {
@@ -343,6 +359,8 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     sum_min_ns += lo->ns();
     sum_frame_ns += out.end.ns();
     sum_jobs += static_cast<std::int64_t>(n);
+    sum_bytes += out.bytes_moved;
+    add_parts(sum_parts, out.breakdown);
     result.metrics.events += out.events;
     if (options.keep_frames) {
       FrameRecord r;
@@ -358,6 +376,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
       r.bytes_moved = out.bytes_moved;
       r.events = out.events;
       r.lower_bound_ms = sched.lower_bound;
+      r.parts = parts_ms(out.breakdown, 1.0);
       result.frames.push_back(std::move(r));
     }
 
@@ -380,6 +399,8 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     m.mean_min_render_ms = static_cast<double>(sum_min_ns) * 1e-6 / frames_done;
     m.mean_frame_ms = static_cast<double>(sum_frame_ns) * 1e-6 / frames_done;
     m.jobs_per_frame = static_cast<double>(sum_jobs) / frames_done;
+    m.frame_parts = parts_ms(sum_parts, frames_done);
+    m.bytes_moved_per_frame = static_cast<double>(sum_bytes) / frames_done;
   }
   m.sim_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
