@@ -6,6 +6,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/sim_time.hpp"
@@ -16,6 +17,7 @@
 #include "experiments/progress.hpp"
 #include "experiments/results.hpp"
 #include "experiments/runner.hpp"
+#include "experiments/sweep_table.hpp"
 #include "experiments/table1.hpp"
 
 namespace brickyard {
@@ -55,13 +57,40 @@ std::string params_line(const Json& params) {
   return out.empty() ? "(no sweep)" : out;
 }
 
+// The parts of the frame time (FrameTimeParts) that some finished point has, as table columns; none when every
+// frame is its render time alone.
+struct PartColumn {
+  const char* header;
+  double FrameTimeParts::*part;
+};
+std::vector<PartColumn> part_columns(const RunRecord& record) {
+  const PartColumn all[] = {
+      {"sched ms", &FrameTimeParts::schedule_ms},          {"render ms", &FrameTimeParts::render_ms},
+      {"upload wait ms", &FrameTimeParts::upload_wait_ms}, {"transfer ms", &FrameTimeParts::transfer_ms},
+      {"composite ms", &FrameTimeParts::composite_ms},     {"broadcast ms", &FrameTimeParts::broadcast_ms}};
+  std::vector<PartColumn> shown;
+  bool beyond_render = false;
+  for (const PartColumn& c : all) {
+    bool any = c.part == &FrameTimeParts::render_ms;
+    for (std::size_t i = 0; i < record.points.size() && !any; ++i) {
+      any = record.results[i].finished && record.results[i].result.metrics.frame_parts.*c.part > 0;
+    }
+    if (!any) continue;
+    shown.push_back(c);
+    beyond_render = beyond_render || c.part != &FrameTimeParts::render_ms;
+  }
+  if (!beyond_render) shown.clear();
+  return shown;
+}
+
 void print_summary_table(const RunRecord& record, std::ostream& out) {
   std::vector<std::string> headers{"#"};
   for (const auto& axis : record.experiment.sweep) headers.push_back(axis.key);
-  for (const char* h :
-       {"max render ms", "min render ms", "frame ms", "redundancy", "jobs/frame", "frames", "events", "wall s"}) {
-    headers.emplace_back(h);
-  }
+  for (const char* h : {"max render ms", "min render ms", "frame ms"}) headers.emplace_back(h);
+  const std::vector<PartColumn> parts = part_columns(record);
+  for (const PartColumn& c : parts) headers.emplace_back(c.header);
+  if (!parts.empty()) headers.emplace_back("MB/frame");
+  for (const char* h : {"redundancy", "jobs/frame", "frames", "events", "wall s"}) headers.emplace_back(h);
   TextTable table(headers);
   for (std::size_t i = 0; i < record.points.size(); ++i) {
     if (!record.results[i].finished) continue;
@@ -71,6 +100,8 @@ void print_summary_table(const RunRecord& record, std::ostream& out) {
     row.push_back(fixed(m.mean_max_render_ms, 2));
     row.push_back(fixed(m.mean_min_render_ms, 2));
     row.push_back(fixed(m.mean_frame_ms, 2));
+    for (const PartColumn& c : parts) row.push_back(fixed(m.frame_parts.*c.part, 2));
+    if (!parts.empty()) row.push_back(fixed(m.bytes_moved_per_frame / 1e6, 3));
     row.push_back(fixed(m.redundancy, 3));
     row.push_back(fixed(m.jobs_per_frame, 1));
     row.push_back(std::to_string(m.frames));
@@ -79,7 +110,21 @@ void print_summary_table(const RunRecord& record, std::ostream& out) {
     table.add_row(std::move(row));
   }
   table.print(out);
+  if (!parts.empty()) {
+    out << "frame ms = the parts from sched to broadcast (experiments/README.md, \"Where the frame time goes\"); "
+           "MB/frame: "
+           "network bytes per frame (10^6)\n";
+  }
 }
+
+// The experiment of `brickyard run` without a file: the configuration of an empty file, the paper's scene.
+Experiment default_experiment() {
+  Experiment e = parse_experiment(Json::object(), "(defaults)", "");
+  e.name = "defaults";
+  return e;
+}
+
+int default_threads() { return static_cast<int>(std::max(1U, std::thread::hardware_concurrency())); }
 
 }  // namespace
 
@@ -88,27 +133,34 @@ int cmd_run(int argc, char** argv) {
   // One option per line reads better than what the formatter makes of the chain.
   // clang-format off
   options.add_options()
-      ("file", po::value<std::string>(), "the experiment file (JSON; keys in experiments/README.md)")
+      ("file", po::value<std::string>(),
+       "the experiment file (JSON; keys in experiments/README.md); without one, the defaults (the paper's scene)")
       ("set", po::value<std::vector<std::string>>()->composing(),
-       "KEY=VALUE[,VALUE...]: override a key, or sweep it when given several values (repeatable)")
+       "KEY=VALUE[,VALUE...]: override a key, or sweep it when given several values (repeatable); a range "
+       "A:B or A:B:STEP of integers sweeps A, A+STEP, ... up to B (cluster.devices=2:16)")
       ("frames", po::value<std::int64_t>(), "shorthand for --set camera.frames=N")
       ("out", po::value<std::string>(), "write summary.json, frames.csv and config.json into this directory")
       ("force", "let --out overwrite an earlier result")
-      ("threads", po::value<std::int64_t>()->default_value(2), "points run on up to this many threads")
+      ("threads", po::value<std::int64_t>()->default_value(default_threads()),
+       "points run on up to this many threads (default: this machine's cores)")
+      ("pivot", po::value<std::string>(),
+       "ROWS,COLUMNS: also print --metric as a grid over two swept keys, the best of each row marked")
+      ("metric", po::value<std::string>()->default_value("mean_max_render_ms"),
+       "with --pivot: the metric of the grid (a key of the summary's metrics)")
       ("json", "print the summary as one JSON document on stdout");
   // clang-format on
   po::positional_options_description positional;
   positional.add("file", 1);
   const CommandSpec spec{"run",
-                         "FILE [--set KEY=VALUE[,VALUE...]]... [--frames N] [--out DIR] [--force] "
-                         "[--threads N] [--json]",
+                         "[FILE] [--set KEY=VALUE[,VALUE...]|KEY=A:B[:STEP]]... [--frames N] [--out DIR] [--force] "
+                         "[--threads N] [--pivot ROWS,COLUMNS [--metric NAME]] [--json]",
                          "Runs every point of the experiment's sweep (keys cross) through the simulator and prints a "
                          "table on stderr, or the summary on stdout with --json."};
   po::variables_map vm;
   if (!parse_command_line(spec, options, &positional, argc, argv, vm)) return 0;
 
-  if (vm.count("file") == 0) throw InputError("brickyard run: expected an experiment FILE (see brickyard run --help)");
-  Experiment experiment = load_experiment(vm["file"].as<std::string>());
+  const bool has_file = vm.count("file") != 0;
+  Experiment experiment = has_file ? load_experiment(vm["file"].as<std::string>()) : default_experiment();
   if (vm.count("set") != 0) {
     for (const auto& text : vm["set"].as<std::vector<std::string>>()) apply_set(experiment, parse_set_option(text));
   }
@@ -119,9 +171,16 @@ int cmd_run(int argc, char** argv) {
   const int threads = static_cast<int>(option_int(vm, "threads", 1, 1024));
   const bool json = vm.count("json") != 0;
   const std::string out_dir = vm.count("out") != 0 ? vm["out"].as<std::string>() : "";
+  std::optional<PivotRequest> pivot;
+  if (vm.count("pivot") != 0) {
+    pivot = parse_pivot(vm["pivot"].as<std::string>(), vm["metric"].as<std::string>(), experiment);
+  } else if (!vm["metric"].defaulted()) {
+    throw InputError("--metric: expected --pivot ROWS,COLUMNS beside it, got no --pivot");
+  }
   const std::vector<Point> points = expand_points(experiment);
   // The experiment file and the traces it replays are inputs: no result file may replace them, even with --force.
-  std::vector<std::string> inputs{vm["file"].as<std::string>()};
+  std::vector<std::string> inputs;
+  if (has_file) inputs.push_back(vm["file"].as<std::string>());
   for (const Point& p : points) {
     if (p.config.costs.source == CostSourceKind::trace) inputs.push_back(p.config.costs.trace_path);
   }
@@ -136,6 +195,11 @@ int cmd_run(int argc, char** argv) {
   const int ranks = mpi ? mpi->size() : 1;
 
   const bool tty = isatty(STDERR_FILENO) != 0;
+  // What the numbers depend on most and a table does not show: named before any point runs.
+  if (root) {
+    std::cerr << "experiment " << experiment.name << ": " << points.size() << " points; " << run_setup_line(points)
+              << std::endl;
+  }
   ProgressBar bar(tty && root);
   SigintGuard sigint;
   RunnerOptions run;
@@ -188,13 +252,18 @@ int cmd_run(int argc, char** argv) {
   if (json) {
     print_json(summary);
   } else {
-    std::cerr << "experiment " << experiment.name << ": " << points.size() << " points\n";
+    std::cerr << "experiment " << experiment.name << ": " << points.size() << " points; " << run_setup_line(points)
+              << '\n';
     print_summary_table(record, std::cerr);
     if (summary.contains("comparison")) {
       std::cerr << '\n';
       print_table1(summary["comparison"], std::cerr);
     }
     if (!out_dir.empty()) std::cerr << "results in " << out_dir << "/ (summary.json, frames.csv, config.json)\n";
+  }
+  if (pivot) {
+    std::cerr << '\n';
+    print_pivot(summary, *pivot, std::cerr);
   }
   if (record.interrupted) {
     std::size_t kept = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -475,6 +476,15 @@ const TraceSummary& trace_summary(const std::string& path) {
   }
 }
 
+// " (cluster.memory_mib: the default; FIX)" or " (cluster.memory_mib as SOURCE sets it; FIX)": a memory refused for
+// a brick size or a device count names where the memory came from, which is often a key the user never wrote.
+std::string memory_hint(const Origins& origins, const std::string& fix) {
+  const auto it = origins.find("cluster.memory_mib");
+  const std::string from =
+      it == origins.end() ? "the default, which no file, sweep or --set writes" : "as " + it->second.str() + " sets it";
+  return " (cluster.memory_mib: " + from + "; " + fix + ")";
+}
+
 // What only a whole point can tell: list lengths against the device count, memory for bricks, the trace file.
 void validate_point(const SimConfig& c, const Origins& origins, const std::string& source) {
   const auto at = [&](std::string_view key) { return where_of(origins, key, source); };
@@ -501,6 +511,10 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
   }
   const std::int64_t brick_bytes = grid->max_device_bytes(c.scene.voxel_bytes);
   const std::int64_t reserve = mib(c.cluster.reserve_mib);
+  // The memory a device needs for `bricks` bricks, as --set would give it.
+  const auto needed_mib = [&](std::int64_t bricks) {
+    return c.cluster.reserve_mib + (bricks * brick_bytes + mib(1) - 1) / mib(1);
+  };
   std::int64_t total_capacity = 0;
   for (std::size_t d = 0; d < devices; ++d) {
     const std::size_t i = memory.size() == 1 ? 0 : d;
@@ -509,7 +523,9 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
       const JsonWhere w = memory.size() == 1 ? at("cluster.memory_mib") : at("cluster.memory_mib") / i;
       w.fail_text("room for at least one brick of " + std::to_string(brick_bytes) + " bytes (" + mib_text(brick_bytes) +
                       " MiB) above the reserve of " + std::to_string(c.cluster.reserve_mib) + " MiB",
-                  std::to_string(memory[i]) + " MiB");
+                  std::to_string(memory[i]) + " MiB" +
+                      memory_hint(origins, "--set cluster.memory_mib=" + std::to_string(needed_mib(1)) +
+                                               " or more, or a smaller scene.brick_size"));
     }
     total_capacity += bricks_per_device(mib(memory[i]), reserve, brick_bytes);
   }
@@ -517,7 +533,14 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
     at("cluster.memory_mib")
         .fail_text("room for each of the " + std::to_string(grid->brick_count()) +
                        " bricks at least once (or the brick_upload effect)",
-                   "room for " + std::to_string(total_capacity) + " on " + std::to_string(devices) + " devices");
+                   "room for " + std::to_string(total_capacity) + " on " + std::to_string(devices) + " devices" +
+                       memory_hint(origins, (memory.size() == 1
+                                                 ? "--set cluster.memory_mib=" +
+                                                       std::to_string(needed_mib((grid->brick_count() + devices - 1) /
+                                                                                 static_cast<std::int64_t>(devices))) +
+                                                       " or more, "
+                                                 : std::string("more memory, ")) +
+                                                "more devices or the brick_upload effect"));
   }
   if (c.effects.image_transfer && c.effects.image_transfer->compositor >= c.cluster.devices) {
     at("effects").fail_text("a compositor device id below " + std::to_string(devices),
@@ -620,6 +643,45 @@ Experiment load_experiment(const std::string& path) {
   return parse_experiment(doc, path, std::filesystem::path(path).parent_path().string());
 }
 
+namespace {
+
+// "A:B" or "A:B:STEP" (integers, STEP > 0, A <= B): A, A + STEP, … up to B. Anything without a colon or with other
+// characters is no range (std::nullopt); a range that is malformed is an error.
+std::optional<std::vector<Json>> parse_range(const std::string& piece, const JsonWhere& where) {
+  if (piece.find(':') == std::string::npos || piece.find_first_not_of("0123456789:-+") != std::string::npos) {
+    return std::nullopt;
+  }
+  const std::string expected = "a range A:B or A:B:STEP of integers with A <= B and STEP >= 1";
+  std::vector<std::int64_t> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t colon = piece.find(':', start);
+    const std::string part = piece.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+    std::int64_t v = 0;
+    const char* first = part.data() + (part.starts_with('+') ? 1 : 0);
+    const auto [end, ec] = std::from_chars(first, part.data() + part.size(), v);
+    if (part.empty() || ec != std::errc() || end != part.data() + part.size()) where.fail_text(expected, piece);
+    parts.push_back(v);
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  if (parts.size() > 3) where.fail_text(expected, piece);
+  const std::int64_t lo = parts[0], hi = parts[1], step = parts.size() == 3 ? parts[2] : 1;
+  if (lo > hi || step < 1) where.fail_text(expected, piece);
+  // hi - lo in unsigned arithmetic cannot overflow for lo <= hi.
+  const std::uint64_t count =
+      (static_cast<std::uint64_t>(hi) - static_cast<std::uint64_t>(lo)) / static_cast<std::uint64_t>(step) + 1;
+  if (count > 1'000'000) where.fail_text("a range of at most 1000000 values", piece);
+  std::vector<Json> values;
+  for (std::uint64_t k = 0; k < count; ++k) {
+    values.emplace_back(
+        static_cast<std::int64_t>(static_cast<std::uint64_t>(lo) + k * static_cast<std::uint64_t>(step)));
+  }
+  return values;
+}
+
+}  // namespace
+
 SetOption parse_set_option(std::string_view text) {
   const auto eq = text.find('=');
   if (eq == std::string_view::npos || eq == 0) {
@@ -653,7 +715,9 @@ SetOption parse_set_option(std::string_view text) {
     } else if (c == ',' && depth <= 0) {
       const std::string piece(values.substr(start, i - start));
       if (piece.empty()) where.fail_text("a value after = (values are separated by commas)", "an empty value");
-      if (piece.front() == '[' || piece.front() == '{') {
+      if (const auto range = parse_range(piece, where)) {
+        option.values.insert(option.values.end(), range->begin(), range->end());
+      } else if (piece.front() == '[' || piece.front() == '{') {
         // A list or an object is JSON or an error, never a string that happens to start with a bracket.
         option.values.push_back(parse_json_text(piece, where.source()));
       } else {

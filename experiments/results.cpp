@@ -26,6 +26,14 @@ Json metrics_json(const RunMetrics& m) {
   j["mean_frame_ms"] = m.mean_frame_ms;
   j["redundancy"] = m.redundancy;
   j["jobs_per_frame"] = m.jobs_per_frame;
+  // Where mean_frame_ms goes: the means of the parts of sim/frame_engine.hpp's FrameBreakdown, which add up to it.
+  j["frame_schedule_ms"] = m.frame_parts.schedule_ms;
+  j["frame_render_ms"] = m.frame_parts.render_ms;
+  j["frame_upload_wait_ms"] = m.frame_parts.upload_wait_ms;
+  j["frame_transfer_ms"] = m.frame_parts.transfer_ms;
+  j["frame_composite_ms"] = m.frame_parts.composite_ms;
+  j["frame_broadcast_ms"] = m.frame_parts.broadcast_ms;
+  j["bytes_moved_per_frame"] = m.bytes_moved_per_frame;
   j["frames"] = m.frames;
   j["events"] = m.events;
   j["sim_wall_s"] = m.sim_wall_s;
@@ -62,6 +70,13 @@ Json costs_json(const CostParams& costs) {
 constexpr const char* kResultFiles[] = {"summary.json", "frames.csv", "config.json"};
 
 }  // namespace
+
+std::vector<std::string> metric_names() {
+  std::vector<std::string> names;
+  const Json metrics = metrics_json(RunMetrics{});
+  for (const auto& [key, value] : metrics.items()) names.push_back(key);
+  return names;
+}
 
 Json summary_json(const RunRecord& record) {
   Json summary;

@@ -27,6 +27,9 @@ struct RunRecord {
 // "interrupted":true when SIGINT stopped the run.
 Json summary_json(const RunRecord& record);
 
+// The keys of every summary point's "metrics", in their order there (what --metric and plot/sweep.py accept).
+std::vector<std::string> metric_names();
+
 // config.json: version, command line, date, and every point's resolved configuration and seeds.
 Json config_record_json(const RunRecord& record, const std::string& date);
 

@@ -53,9 +53,21 @@ TEST(Run, TheSummaryHasOnePointPerSweepValueWithEveryDocumentedMetric) {
   const json s = run_json(dir, tiny_experiment());
   EXPECT_EQ(s["experiment"], "tiny");
   ASSERT_EQ(s["points"].size(), 2u);
-  const std::set<std::string> metrics{
-      "mean_max_render_ms", "mean_min_render_ms", "mean_frame_ms", "redundancy", "jobs_per_frame", "frames", "events",
-      "sim_wall_s"};
+  const std::set<std::string> metrics{"mean_max_render_ms",
+                                      "mean_min_render_ms",
+                                      "mean_frame_ms",
+                                      "redundancy",
+                                      "jobs_per_frame",
+                                      "frame_schedule_ms",
+                                      "frame_render_ms",
+                                      "frame_upload_wait_ms",
+                                      "frame_transfer_ms",
+                                      "frame_composite_ms",
+                                      "frame_broadcast_ms",
+                                      "bytes_moved_per_frame",
+                                      "frames",
+                                      "events",
+                                      "sim_wall_s"};
   for (std::size_t i = 0; i < 2; ++i) {
     const json& p = s["points"][i];
     EXPECT_EQ(p["params"], json({{"cluster.devices", i + 2}}));
