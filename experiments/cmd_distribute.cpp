@@ -97,6 +97,24 @@ int cmd_distribute(int argc, char** argv) {
     capacity = bricks_per_device(mib(memory), mib(reserve), brick_bytes);
   }
 
+  const int bricks = grid.brick_count();
+  const std::int64_t device_bytes = grid.max_device_bytes(static_cast<int>(vm["voxel-bytes"].as<std::int64_t>()));
+  // As brickyard run refuses it: a brick that lies on no device could never be rendered.
+  if (static_cast<std::int64_t>(capacity) * devices < bricks) {
+    const std::int64_t per_device = (bricks + devices - 1) / devices;
+    std::string fix;
+    if (by_count) {
+      fix = "--bricks-per-device " + std::to_string(per_device) + " or more";
+    } else {
+      const std::int64_t reserve = vm["reserve-mib"].as<std::int64_t>();
+      fix = "--memory-mib " + std::to_string(reserve + (per_device * device_bytes + mib(1) - 1) / mib(1)) + " or more";
+    }
+    throw InputError("brickyard distribute: expected room for each of the " + std::to_string(bricks) +
+                     " bricks at least once, got room for " +
+                     std::to_string(static_cast<std::int64_t>(capacity) * devices) + " on " + std::to_string(devices) +
+                     " devices of " + std::to_string(capacity) + " bricks (" + fix + ", or more --devices)");
+  }
+
   DistributionParams params;
   params.capacity.assign(static_cast<std::size_t>(devices), capacity);
   params.variant = variant;
@@ -104,7 +122,11 @@ int cmd_distribute(int argc, char** argv) {
   params.optimize = vm.count("no-optimize") == 0;
   OptimizeStats stats;
   const Distribution dist = distribute(grid, params, &stats);
-  const int bricks = grid.brick_count();
+  const std::vector<int> copies = copies_per_brick(dist, bricks);
+  if (const auto none = std::count(copies.begin(), copies.end(), 0); none > 0) {
+    throw InputError("brickyard distribute: expected every brick on some device, got " + std::to_string(none) + " of " +
+                     std::to_string(bricks) + " bricks on none (give the devices room for more bricks)");
+  }
 
   // Eq. 1 and the minimum distance visit every pair of a device's bricks: for millions of bricks that is long.
   double pairs = 0;
@@ -148,9 +170,14 @@ int cmd_distribute(int argc, char** argv) {
 
   const auto counts = grid.counts();
   std::cerr << "grid " << counts[0] << "x" << counts[1] << "x" << counts[2] << " = " << bricks << " bricks of "
-            << brick_size << "^3, " << devices << " devices of " << capacity << " bricks, variant "
-            << to_string(variant) << ", seed " << seed << "\n\n";
-  TextTable table({"device", "bricks", "quality (Eq. 1)", "min distance"});
+            << brick_size << "^3 voxels";
+  if (!by_count) std::cerr << " (" << device_bytes << " bytes each with ghost voxels)";
+  std::cerr << ", " << devices << " devices of " << capacity << " bricks, variant " << to_string(variant) << ", seed "
+            << seed << "\n";
+  std::cerr << "quality (Eq. 1): the sum over ordered pairs of a device's bricks of sqrt(their distance); distances "
+               "between brick-grid coordinates, in brick edges ("
+            << brick_size << " voxels)\n\n";
+  TextTable table({"device", "bricks", "quality (Eq. 1)", "min distance (brick edges)"});
   double total_quality = 0;
   for (int d = 0; d < devices; ++d) {
     const auto& held = dist.bricks_of[static_cast<std::size_t>(d)];
@@ -159,11 +186,9 @@ int cmd_distribute(int argc, char** argv) {
                    fixed(min_distance(grid, held), 3)});
   }
   table.print(std::cerr);
-  const std::vector<int> copies = copies_per_brick(dist, bricks);
-  const auto dropped = std::count(copies.begin(), copies.end(), 0);
-  std::cerr << "\nredundancy (Eq. 3) " << fixed(redundancy, 4) << ", copies per brick "
-            << *std::min_element(copies.begin(), copies.end()) << ".." << max_copies(dist, bricks)
-            << ", bricks on no device " << dropped << ", total quality " << fixed(total_quality, 3) << '\n';
+  std::cerr << "\nredundancy (Eq. 3) " << fixed(redundancy, 4) << " copies per brick on average, copies per brick "
+            << *std::min_element(copies.begin(), copies.end()) << ".." << max_copies(dist, bricks) << ", total quality "
+            << fixed(total_quality, 3) << '\n';
   if (params.optimize) std::cerr << "Listing 2: " << describe(stats) << '\n';
   return 0;
 }

@@ -94,9 +94,10 @@ int cmd_schedule(int argc, char** argv) {
   // clang-format off
   options.add_options()
       ("input", po::value<std::string>()->required(), "JOBS.json: {\"devices\":D, \"jobs\":[{\"cost\":c, "
-       "\"holders\":[device ids]},...], \"speeds\":[optional, per device]}")
+       "\"holders\":[device ids]},...], \"speeds\":[optional, per device]}; costs in ms (loads, makespan and "
+       "lower bound come out in ms; a load is the sum of its jobs' costs / the device's speed)")
       ("scheduler", po::value<std::string>()->default_value("greedy"), "greedy | improved | exact")
-      ("allow-upload", po::value<double>(), "a job no device holds may go to any device for its cost plus C")
+      ("allow-upload", po::value<double>(), "a job no device holds may go to any device for its cost plus C ms")
       ("json", "print the schedule as one JSON document on stdout");
   // clang-format on
   const CommandSpec spec{"schedule",
@@ -139,7 +140,7 @@ int cmd_schedule(int argc, char** argv) {
 
   std::cerr << in.jobs.size() << " jobs on " << in.problem.devices << " devices, scheduler " << to_string(kind)
             << "\n\n";
-  TextTable jobs({"job", "cost", "holders", "device"});
+  TextTable jobs({"job", "cost ms", "holders", "device"});
   for (std::size_t j = 0; j < in.jobs.size(); ++j) {
     std::string holders;
     for (const DeviceId d : in.jobs.holders_of(j)) {
@@ -151,13 +152,14 @@ int cmd_schedule(int argc, char** argv) {
   }
   jobs.print(std::cerr);
   std::cerr << '\n';
-  TextTable loads({"device", "speed", "load"});
+  TextTable loads({"device", "speed (relative)", "load ms"});
   for (int d = 0; d < in.problem.devices; ++d) {
     const double speed = in.problem.speeds.empty() ? 1.0 : in.problem.speeds[static_cast<std::size_t>(d)];
     loads.add_row({std::to_string(d), fixed(speed, 3), fixed(result.load[static_cast<std::size_t>(d)], 3)});
   }
   loads.print(std::cerr);
-  std::cerr << "\nmakespan " << fixed(result.makespan, 4) << ", lower bound " << fixed(result.lower_bound, 4);
+  std::cerr << "\nmakespan " << fixed(result.makespan, 4) << " ms, lower bound " << fixed(result.lower_bound, 4)
+            << " ms";
   if (result.lower_bound > 0) std::cerr << " (ratio " << fixed(result.makespan / result.lower_bound, 4) << ")";
   if (result.uploads > 0) std::cerr << ", " << result.uploads << " uploads";
   std::cerr << '\n';
