@@ -12,14 +12,14 @@ def main():
     for p in data["points"]:
         variant = s.param(p, "policy.variant", args.summary)
         lines.setdefault(variant, []).append((s.param(p, "cluster.devices", args.summary),
-                                              p["metrics"]["mean_max_render_ms"]))
+                                              s.metric(p, "mean_max_render_ms", args.summary)))
     if not lines:
         s.fail(f"{args.summary}: expected at least one finished point")
     plt = s.pyplot()
     fig, ax = plt.subplots(figsize=(6, 4))
-    devices = sorted({d for values in lines.values() for d, _ in values})
+    devices = sorted({d for values in lines.values() for d, _ in values}, key=s.sort_key)
     for variant, values in lines.items():
-        values.sort()
+        values.sort(key=lambda v: s.sort_key(v[0]))
         ax.plot([d for d, _ in values], [ms for _, ms in values], "o-", label=variant)
     ax.set_xlabel("devices")
     ax.set_ylabel("mean max device render time (ms)")

@@ -24,13 +24,18 @@ def order_stat(values, q):
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("trace", help="a trace written by brickyard trace (e.g. data/trace-352.bytrace)")
-    parser.add_argument("-o", "--output", help="image to write (default: fig8.png next to the trace)")
+    parser.add_argument("-o", "--output",
+                        help="image to write (default: fig8-TRACE.png in the current directory, never next to the "
+                             "trace, which is usually in data/)")
     parser.add_argument("--frames", type=int, default=50,
                         help="frames to draw, from the first (default 50, as the paper)")
     args = parser.parse_args()
     if args.frames < 2:
         s.fail(f"--frames: expected at least 2 frames to draw, got {args.frames}")
-    output = args.output or os.path.join(os.path.dirname(os.path.abspath(args.trace)), "fig8.png")
+    if not os.path.isfile(args.trace):
+        s.fail(f"{args.trace}: expected a brickyard trace file, got {'a directory' if os.path.isdir(args.trace) else 'no such file'}")
+    stem = os.path.splitext(os.path.basename(args.trace))[0]
+    output = args.output or f"fig8-{stem}.png"
     try:
         import numpy as np
         from read_trace import read_trace

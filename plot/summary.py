@@ -49,10 +49,43 @@ def fail(message):
 
 def param(point, key, path):
     """A swept key's value at a point; the plot needs the key to be swept."""
-    params = point.get("params", {})
+    params = point.get("params", {}) if isinstance(point, dict) else None
+    if not isinstance(params, dict):
+        fail(f"{path}: expected every point to have \"params\", got {json.dumps(point)[:80]}")
     if key not in params:
         fail(f"{path}: expected every point to sweep {key}, got params {json.dumps(params)}")
     return params[key]
+
+
+def metric(point, name, path):
+    """A point's metric as a number: one line and exit 2 when the summary lacks it."""
+    metrics = point.get("metrics") if isinstance(point, dict) else None
+    if not isinstance(metrics, dict):
+        fail(f"{path}: expected every point to have \"metrics\", got {json.dumps(point)[:80]}")
+    value = metrics.get(name)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        known = ", ".join(k for k, v in metrics.items() if isinstance(v, (int, float)) and not isinstance(v, bool))
+        fail(f"{path}: expected metric {name} (one of {known}), got {json.dumps(value)}")
+    return value
+
+
+def label(value):
+    """A swept value as a legend or tick shows it: strings bare, anything else as compact JSON."""
+    return value if isinstance(value, str) else json.dumps(value, separators=(",", ":"))
+
+
+def sort_key(value):
+    """Orders swept values: numbers by value before anything else, the rest by their JSON text (never compares a
+    number with a dict)."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return (0, value, "")
+    return (1, 0, json.dumps(value, sort_keys=True))
+
+
+def others(point, keys):
+    """The point's swept values other than `keys`, as a hashable label ("" when there are none)."""
+    rest = {k: v for k, v in point.get("params", {}).items() if k not in keys}
+    return ", ".join(f"{k}={label(v)}" for k, v in rest.items())
 
 
 def save(fig, path):

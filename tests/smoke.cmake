@@ -67,8 +67,9 @@ if(CMAKE_SCRIPT_MODE_FILE)
     endif()
     math(EXPR last "${points} - 1")
     foreach(i RANGE ${last})
-      foreach(metric mean_max_render_ms mean_min_render_ms mean_frame_ms redundancy jobs_per_frame frames events
-                     sim_wall_s)
+      foreach(metric mean_max_render_ms mean_min_render_ms mean_frame_ms redundancy jobs_per_frame frame_schedule_ms
+                     frame_render_ms frame_upload_wait_ms frame_transfer_ms frame_composite_ms frame_broadcast_ms
+                     bytes_moved_per_frame frames events sim_wall_s)
         # nlohmann/json writes NaN and infinity as null: a finite metric is a NUMBER.
         string(JSON t TYPE "${out}" points ${i} metrics ${metric})
         if(NOT t STREQUAL "NUMBER")
@@ -146,6 +147,13 @@ brickyard_smoke_run(hetero hetero.json 4 20)
 brickyard_smoke_run(network network.json 6 20)
 brickyard_smoke_run(scale scale.json 2 2)
 
+# The README's "size your cluster" command without a file, cut short: devices × brick size × two camera seeds.
+set(_sizing_args "run|--set|cluster.devices=2:3|--set|scene.brick_size=256,352|--set|cluster.memory_mib=2048|--set|camera.seed=1,2|--pivot|cluster.devices,scene.brick_size|--frames|3|--json|--out|${_smoke_out}/sizing|--force")
+add_test(NAME smoke.sizing
+         COMMAND ${CMAKE_COMMAND} -DMODE=run -DBRICKYARD=$<TARGET_FILE:brickyard> "-DARGS=${_sizing_args}" -DPOINTS=8
+                 -DFRAMES=3 -DOUT=${_smoke_out}/sizing -P ${CMAKE_CURRENT_LIST_FILE})
+set_tests_properties(smoke.sizing PROPERTIES LABELS smoke FIXTURES_SETUP smoke_sizing TIMEOUT 300)
+
 # Any other experiment file (e.g. the trace replays of the GPU issue) runs too, its points not counted; one whose
 # trace is not committed yet is skipped, saying so.
 file(GLOB _experiment_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/experiments/*.json)
@@ -208,6 +216,32 @@ foreach(plot fig9:scaling fig10:variants table1:table1)
   set_tests_properties(plot.${script} PROPERTIES LABELS plot FIXTURES_REQUIRED smoke_${source} SKIP_RETURN_CODE 77
                                                  TIMEOUT 120)
 endforeach()
+
+# plot/sweep.py on the sizing sweep (a band over the two camera seeds), and fig9.py on a sweep of two keys.
+foreach(plot "sweep:--x|cluster.devices|--group|scene.brick_size" "fig9:")
+  string(REPLACE ":" ";" pair "${plot}")
+  list(GET pair 0 script)
+  list(GET pair 1 extra)
+  string(REPLACE "|" ";" extra "${extra}")
+  if(BRICKYARD_PYTHON3)
+    add_test(NAME plot.${script}_sizing
+             COMMAND ${BRICKYARD_PYTHON3} ${PROJECT_SOURCE_DIR}/plot/${script}.py ${_smoke_out}/sizing/summary.json ${extra}
+                     -o ${_smoke_out}/plot-${script}-sizing.png)
+  else()
+    add_test(NAME plot.${script}_sizing COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
+  endif()
+  set_tests_properties(plot.${script}_sizing PROPERTIES LABELS plot FIXTURES_REQUIRED smoke_sizing
+                                                        SKIP_RETURN_CODE 77 TIMEOUT 120)
+endforeach()
+
+# Each plot script's one-line errors on a missing or malformed file.
+if(BRICKYARD_PYTHON3)
+  add_test(NAME plot.errors
+           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/plot_errors_smoke.sh ${BRICKYARD_PYTHON3} ${PROJECT_SOURCE_DIR})
+else()
+  add_test(NAME plot.errors COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
+endif()
+set_tests_properties(plot.errors PROPERTIES LABELS plot SKIP_RETURN_CODE 77 TIMEOUT 120)
 
 # Fig. 8 from the committed trace, its statistics checked against `brickyard calibrate`'s.
 if(BRICKYARD_PYTHON3)
