@@ -1,9 +1,11 @@
 #include "gpu/cpu_raycaster.hpp"
 
 #include <algorithm>
+#include <mutex>
 #include <stdexcept>
 
 #include "core/cost_model.hpp"
+#include "gpu/parallel.hpp"
 
 namespace brickyard::gpu {
 
@@ -90,9 +92,10 @@ CpuRaycaster::CpuRaycaster(const HostVolume& volume, const BrickGrid& grid) : gr
                                 " is not the volume's " + std::to_string(volume.extent.x) + "x" +
                                 std::to_string(volume.extent.y) + "x" + std::to_string(volume.extent.z));
   }
-  bricks_.reserve(static_cast<std::size_t>(grid.brick_count()));
-  for (std::int32_t b = 0; b < grid.brick_count(); ++b)
-    bricks_.push_back(extract_brick(volume, grid.voxels(BrickId(b))));
+  bricks_.resize(static_cast<std::size_t>(grid.brick_count()));
+  parallel_for(grid.brick_count(), hardware_threads(), [&](std::int64_t b) {
+    bricks_[static_cast<std::size_t>(b)] = extract_brick(volume, grid.voxels(BrickId(static_cast<std::int32_t>(b))));
+  });
 }
 
 SubImage CpuRaycaster::render_job(const Camera& cam, const JobSpec& job, const RenderSettings& settings,
@@ -112,18 +115,29 @@ SubImage CpuRaycaster::render_job(const Camera& cam, const JobSpec& job, const R
 }
 
 Image CpuRaycaster::render_frame(const Camera& cam, std::span<const JobSpec> jobs, const RenderSettings& settings,
-                                 Precision precision) const {
-  std::vector<SubImage> subs;
+                                 Precision precision, const FrameOptions& options) const {
+  std::vector<SubImage> subs(jobs.size());
   std::vector<VoxelBox> boxes;
-  subs.reserve(jobs.size());
-  for (const JobSpec& j : jobs) {
-    subs.push_back(render_job(cam, j, settings, precision));
-    boxes.push_back(j.box);
-  }
+  boxes.reserve(jobs.size());
+  for (const JobSpec& j : jobs) boxes.push_back(j.box);
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  parallel_for(static_cast<std::int64_t>(jobs.size()), options.threads, [&](std::int64_t j) {
+    const auto k = static_cast<std::size_t>(j);
+    subs[k] = render_job(cam, jobs[k], settings, precision);
+    if (options.job_done) {
+      const std::lock_guard lock(progress_mutex);
+      options.job_done(k, ++done);
+    }
+  });
   return composite(cam.width, cam.height, subs, visibility_order(boxes, cam.eye));
 }
 
 std::int64_t CpuRaycaster::count_samples(const Camera& cam, const JobSpec& job, double step) const {
+  return count_job_samples(cam, job, step);
+}
+
+std::int64_t count_job_samples(const Camera& cam, const JobSpec& job, double step) {
   const ScreenRect rect = screen_footprint(cam, to_world(job.box));
   const RayCamera<float> rc = to_ray_camera<float>(cam);
   const V3<float> lo = v3<float>(static_cast<double>(job.box.lo[0]), static_cast<double>(job.box.lo[1]),

@@ -4,6 +4,7 @@
 // with -fmad=false), so GPU and CPU differ only by the texture unit's 8-bit weights; Real = double is the exact
 // reference of the seam tests. Used by the tests and by any run without a GPU.
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -30,9 +31,19 @@ class CpuRaycaster {
   // front-to-back compositing into at most E·(1 + P + E) with E = Σε and P the summed premultiplied sample colours.
   [[nodiscard]] SubImage render_job(const Camera& cam, const JobSpec& job, const RenderSettings& settings,
                                     Precision precision, std::vector<float>* error_bound = nullptr) const;
+  // How render_frame spreads its jobs: over `threads` threads (the image does not depend on it); job_done(job, done)
+  // after each job, `done` jobs finished so far, called under a lock.
+  struct FrameOptions {
+    int threads{1};
+    std::function<void(std::size_t job, std::size_t done)> job_done;
+  };
   // All jobs, composited in visibility order.
   [[nodiscard]] Image render_frame(const Camera& cam, std::span<const JobSpec> jobs, const RenderSettings& settings,
-                                   Precision precision) const;
+                                   Precision precision, const FrameOptions& options) const;
+  [[nodiscard]] Image render_frame(const Camera& cam, std::span<const JobSpec> jobs, const RenderSettings& settings,
+                                   Precision precision) const {
+    return render_frame(cam, jobs, settings, precision, FrameOptions{});
+  }
   // Lattice samples inside the job box over the pixels of its footprint, in the GPU's single precision.
   [[nodiscard]] std::int64_t count_samples(const Camera& cam, const JobSpec& job, double step) const;
 
@@ -42,6 +53,9 @@ class CpuRaycaster {
   BrickGrid grid_;
   std::vector<BrickVoxels> bricks_;
 };
+
+// CpuRaycaster::count_samples without a volume: it needs only the camera and the job's box.
+std::int64_t count_job_samples(const Camera& cam, const JobSpec& job, double step);
 
 // One job per brick, whole bricks.
 std::vector<JobSpec> brick_jobs(const BrickGrid& grid);

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "gpu/parallel.hpp"
 #include "gpu/volume_gen.hpp"
 
 namespace brickyard::gpu {
@@ -124,14 +125,15 @@ HostVolume generate_volume(const ProceduralSpec& spec, Extent3 extent, VoxelType
   const int vb = voxel_bytes(type);
   vol.bytes.resize(static_cast<std::size_t>(extent.volume() * vb));
   const gen::Kind kind = gen_kind(spec.kind);
-  std::uint8_t* out = vol.bytes.data();
-  for (std::int64_t k = 0; k < extent.z; ++k) {
+  // Every voxel is a function of its position alone: slices in parallel give the same bytes.
+  parallel_for(extent.z, hardware_threads(), [&](std::int64_t k) {
+    std::uint8_t* out = vol.bytes.data() + static_cast<std::size_t>(k * extent.x * extent.y * vb);
     for (std::int64_t j = 0; j < extent.y; ++j) {
       for (std::int64_t i = 0; i < extent.x; ++i, out += vb) {
         store_voxel(out, type, gen::voxel_value(kind, spec.seed, i, j, k, extent.x, extent.y, extent.z));
       }
     }
-  }
+  });
   return vol;
 }
 
