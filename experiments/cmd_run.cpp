@@ -195,11 +195,6 @@ int cmd_run(int argc, char** argv) {
   const int ranks = mpi ? mpi->size() : 1;
 
   const bool tty = isatty(STDERR_FILENO) != 0;
-  // What the numbers depend on most and a table does not show: named before any point runs.
-  if (root) {
-    std::cerr << "experiment " << experiment.name << ": " << points.size() << " points; " << run_setup_line(points)
-              << std::endl;
-  }
   ProgressBar bar(tty && root);
   SigintGuard sigint;
   RunnerOptions run;
@@ -215,8 +210,8 @@ int cmd_run(int argc, char** argv) {
     if (tty) return;
     std::cerr << "point " << i << " done (" << finished << "/" << mine << rank_note
               << "): " << params_line(points[i].params) << ": max render " << fixed(r.metrics.mean_max_render_ms, 2)
-              << " ms, frame " << fixed(r.metrics.mean_frame_ms, 2) << " ms, " << fixed(r.metrics.sim_wall_s, 3) << " s"
-              << std::endl;
+              << " ms, frame " << fixed(r.metrics.mean_frame_ms, 2) << " ms, " << fixed(r.metrics.sim_wall_s, 3)
+              << " s (" << point_setup_text(points[i]) << ")" << std::endl;
   };
   const auto run_all = [&] {
     try {

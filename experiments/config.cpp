@@ -476,13 +476,11 @@ const TraceSummary& trace_summary(const std::string& path) {
   }
 }
 
-// " (cluster.memory_mib: the default; FIX)" or " (cluster.memory_mib as SOURCE sets it; FIX)": a memory refused for
-// a brick size or a device count names where the memory came from, which is often a key the user never wrote.
+// " (FIX)", or " (cluster.memory_mib: the default, …; FIX)" where no file, sweep or --set wrote the memory: the error
+// line then points at a key the user never wrote, and says so.
 std::string memory_hint(const Origins& origins, const std::string& fix) {
-  const auto it = origins.find("cluster.memory_mib");
-  const std::string from =
-      it == origins.end() ? "the default, which no file, sweep or --set writes" : "as " + it->second.str() + " sets it";
-  return " (cluster.memory_mib: " + from + "; " + fix + ")";
+  if (origins.contains("cluster.memory_mib")) return " (" + fix + ")";
+  return " (cluster.memory_mib: the default, which no file, sweep or --set writes; " + fix + ")";
 }
 
 // What only a whole point can tell: list lengths against the device count, memory for bricks, the trace file.

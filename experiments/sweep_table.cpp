@@ -52,6 +52,13 @@ std::string run_setup_line(const std::vector<Point>& points) {
          "; effects: " + distinct(points, [](const Point& p) { return effects_text(p.config.effects); });
 }
 
+std::string point_setup_text(const Point& point) {
+  const CostParams& costs = point.config.costs;
+  return (costs.source == CostSourceKind::trace ? "trace " + costs.trace_path
+                                                : "model " + std::string(to_string(costs.model))) +
+         ", r " + number_text(point.config.policy.r_ms) + " ms";
+}
+
 PivotRequest parse_pivot(const std::string& keys, const std::string& metric, const Experiment& experiment) {
   std::vector<std::string> swept;
   for (const auto& axis : experiment.sweep) swept.push_back(axis.key);

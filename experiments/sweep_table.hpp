@@ -15,6 +15,9 @@ namespace brickyard {
 // r 0.203 ms; effects: render". A part that differs between points lists each value once, in point order.
 std::string run_setup_line(const std::vector<Point>& points);
 
+// "model fitted, r 0.203 ms" or "trace FILE, r 0.203 ms": what a point's progress line names.
+std::string point_setup_text(const Point& point);
+
 struct PivotRequest {
   std::string row_key;     // its values label the rows
   std::string column_key;  // its values label the columns

@@ -217,11 +217,13 @@ TEST(ExperimentSchema, SpeedsWithoutTheDeviceSpeedsEffectAreRefused) {
 }
 
 TEST(ExperimentSchema, TooLittleMemoryForEveryBrickNeedsBrickUpload) {
-  // 1024³ in 352³ bricks: 27 bricks, 10 per 1 GiB device: 2 devices hold 20.
+  // 1024³ in 352³ bricks: 27 bricks, 10 per 1 GiB device: 2 devices hold 20. 14 each would need 14 × 354³ × 2
+  // bytes = 1184.6 MiB above the 128 MiB reserve: 1313 MiB (by hand).
   const Experiment e = parse(R"({"cluster": {"devices": 2}})");
   EXPECT_EQ(error_of([&] { expand_points(e); }),
             "exp.json: /cluster/memory_mib: expected room for each of the 27 bricks at least once (or the "
-            "brick_upload effect), got room for 20 on 2 devices");
+            "brick_upload effect), got room for 20 on 2 devices (cluster.memory_mib: the default, which no file, "
+            "sweep or --set writes; --set cluster.memory_mib=1313 or more, more devices or the brick_upload effect)");
   const Experiment upload = parse(R"({"cluster": {"devices": 2}, "effects": ["brick_upload"]})");
   EXPECT_EQ(expand_points(upload).size(), 1u);
 }

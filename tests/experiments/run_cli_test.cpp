@@ -308,7 +308,8 @@ INSTANTIATE_TEST_SUITE_P(
                       "ns_per_pixel_layer?), got the unknown key \"ns_per_pixel\""},
         BadExperiment{"MemoryTooSmall", R"({"cluster": {"memory_mib": 1, "reserve_mib": 1}})",
                       "/cluster/memory_mib: expected room for at least one brick of 78608 bytes (0.07 MiB) above the "
-                      "reserve of 1 MiB, got 1 MiB (at point 0: cluster.devices=2)"},
+                      "reserve of 1 MiB, got 1 MiB (--set cluster.memory_mib=2 or more, or a smaller scene.brick_size) "
+                      "(at point 0: cluster.devices=2)"},
         BadExperiment{"SpeedsOfTheWrongLength", R"({"cluster": {"speeds": [1, 2, 3]}, "effects": ["device_speeds"]})",
                       "/cluster/speeds: expected no speeds or 2 (one per device), got 3 (at point 0: "
                       "cluster.devices=2)"}),

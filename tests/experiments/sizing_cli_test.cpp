@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -178,18 +179,16 @@ TEST(Sizing, AMemoryRefusedForTheDeviceCountSaysItIsTheDefaultAndWhatWouldFit) {
             "(at point 0: cluster.devices=2)");
 }
 
-TEST(Sizing, AMemoryRefusedForTheBrickSizeNamesTheFileThatSetIt) {
+TEST(Sizing, AMemoryRefusedForTheBrickSizeSaysWhatWouldFit) {
   TempDir dir;
   const std::string file = dir.write("exp.json", kTiny);
-  // One brick of 64³ (+ ghosts, 66³ × 2 bytes = 574,992 bytes) needs 1 MiB (0.55 MiB, rounded up) above no reserve:
-  // it fits; with --set cluster.reserve_mib=1 it needs 2 MiB.
+  // One brick of 64³ (+ ghosts, 66³ × 2 bytes = 574,992 bytes) needs 1 MiB (0.55 MiB, rounded up) above the 1 MiB
+  // reserve: 2 MiB. The memory is the file's, and the error is at its key there.
   const std::string line = expect_input_error(
       run_brickyard({"run", file, "--set", "scene.brick_size=64", "--set", "cluster.reserve_mib=1"}));
   EXPECT_EQ(line, file +
                       ": /cluster/memory_mib: expected room for at least one brick of 574992 bytes (0.55 MiB) above "
-                      "the reserve of 1 MiB, got 1 MiB (cluster.memory_mib: as " +
-                      file +
-                      ": /cluster/memory_mib sets it; --set cluster.memory_mib=2 or more, or a smaller "
+                      "the reserve of 1 MiB, got 1 MiB (--set cluster.memory_mib=2 or more, or a smaller "
                       "scene.brick_size)");
 }
 
@@ -219,6 +218,30 @@ TEST(Sizing, DistributeAndScheduleTablesNameTheirUnits) {
     EXPECT_NE(s.err.find(unit), std::string::npos) << unit << " in " << s.err;
   }
   EXPECT_NE(s.err.find(" ms, lower bound "), std::string::npos) << s.err;
+}
+
+TEST(Sizing, RenderFrameRefusesAnOutputThatIsNotAPng) {
+  TempDir dir;
+  const std::string out = (dir.path() / "frame.jpg").string();
+  EXPECT_EQ(expect_input_error(run_brickyard({"render-frame", "--backend", "cpu", "--volume", "32", "--brick-size",
+                                              "16", "--image", "16", "--out", out})),
+            "--out: expected a file name ending in .png (render-frame writes PNG), got '" + out + "'");
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(Sizing, RenderFrameOnTheCpuUsesEveryCoreAndSaysHowFarItIs) {
+  TempDir dir;
+  const std::string out = (dir.path() / "frame.png").string();
+  const auto r = run_brickyard({"render-frame", "--backend", "cpu", "--volume", "32", "--brick-size", "16", "--image",
+                                "16", "--out", out, "--json"});
+  const json doc = parse_stdout<json>(r);
+  const unsigned cores = std::max(1U, std::thread::hardware_concurrency());
+  EXPECT_EQ(doc["threads"], cores);
+  EXPECT_GT(doc["samples"].get<std::int64_t>(), 0);
+  EXPECT_NE(r.err.find("cpu reference on " + std::to_string(cores) + " threads: 8 bricks, "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("8/8 bricks"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;  // a 32³ frame takes far less than a minute
 }
 
 TEST(Sizing, ThreadsDefaultToTheMachinesCores) {
