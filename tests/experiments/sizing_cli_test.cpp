@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "cli_support.hpp"
+#include "experiments/results.hpp"
 
 namespace brickyard {
 namespace {
@@ -242,6 +244,13 @@ TEST(Sizing, RenderFrameOnTheCpuUsesEveryCoreAndSaysHowFarItIs) {
       << r.err;
   EXPECT_NE(r.err.find("8/8 bricks"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;  // a 32³ frame takes far less than a minute
+}
+
+TEST(Sizing, EveryMetricOfTheSummaryIsDocumentedInTheReadme) {
+  std::ifstream in(std::string(BRICKYARD_SOURCE_DIR) + "/experiments/README.md");
+  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(readme.empty());
+  for (const auto& name : metric_names()) EXPECT_NE(readme.find("`" + name + "`"), std::string::npos) << name;
 }
 
 TEST(Sizing, ThreadsDefaultToTheMachinesCores) {

@@ -6,38 +6,16 @@
 
 #include <vector>
 
+#include "frame_plans.hpp"
+
 namespace brickyard {
 namespace {
 
-constexpr std::int64_t kMs = 1'000'000;  // ns
-constexpr std::int64_t kMegabytePixels = 62'500;
-
-struct J {
-  double ms;
-  std::int64_t pixels{0};
-  std::int32_t upload{-1};
-};
-
-FramePlan plan_of(const std::vector<std::vector<J>>& per_device, std::vector<FrameUpload> uploads = {},
-                  SimTime start = SimTime::zero()) {
-  FramePlan p;
-  p.start = start;
-  p.device_offset.push_back(0);
-  for (const auto& jobs : per_device) {
-    for (const J& j : jobs) p.jobs.push_back(FrameJob{SimTime::from_ms(j.ms), j.pixels, j.upload});
-    p.device_offset.push_back(static_cast<std::int32_t>(p.jobs.size()));
-  }
-  p.uploads = std::move(uploads);
-  return p;
-}
-
-EngineParams gigabit(int devices, SimTime latency = SimTime::zero()) {
-  EngineParams e;
-  e.devices = devices;
-  e.bytes_per_ns = 0.125;
-  e.latency = latency;
-  return e;
-}
+using test_plans::gigabit;
+using test_plans::J;
+using test_plans::kMegabytePixels;
+using test_plans::kMs;
+using test_plans::plan_of;
 
 EngineParams with_images(EngineParams e, int compositor = 0) {
   e.image_transfer = true;

@@ -476,5 +476,31 @@ TEST(EffectsParams, ListsTheEnabledEffectsRenderFirstInAFixedOrder) {
   EXPECT_EQ(e.enabled(), (std::vector<std::string>{"render", "image_transfer", "compositing", "device_speeds"}));
 }
 
+// A run with every network effect: each frame's parts add up to its frame time, the means to the mean frame time, and
+// the mean bytes per frame is the mean of the frames' bytes.
+TEST(Simulator, ARunsMeanFrameTimePartsAddUpToItsMeanFrameTime) {
+  SimConfig c = small_config();
+  c.effects.image_transfer.emplace();
+  c.effects.compositing.emplace();
+  c.effects.timing_broadcast.emplace();
+  c.effects.scheduler_time.emplace();
+  const RunResult r = simulate(c);
+  ASSERT_EQ(r.frames.size(), 12U);
+  double bytes = 0;
+  for (const FrameRecord& f : r.frames) {
+    const FrameTimeParts& p = f.parts;
+    const double sum = p.schedule_ms + p.render_ms + p.upload_wait_ms + p.transfer_ms + p.composite_ms + p.broadcast_ms;
+    EXPECT_NEAR(sum, f.frame_ms, 1e-12 * f.frame_ms) << "frame " << f.frame;
+    EXPECT_GT(p.schedule_ms, 0);  // 50 ns per job
+    EXPECT_LE(p.render_ms, f.max_render_ms);
+    bytes += static_cast<double>(f.bytes_moved);
+  }
+  const FrameTimeParts& m = r.metrics.frame_parts;
+  const double sum = m.schedule_ms + m.render_ms + m.upload_wait_ms + m.transfer_ms + m.composite_ms + m.broadcast_ms;
+  EXPECT_NEAR(sum, r.metrics.mean_frame_ms, 1e-12 * r.metrics.mean_frame_ms);
+  EXPECT_GT(m.transfer_ms + m.composite_ms, 0);
+  EXPECT_DOUBLE_EQ(r.metrics.bytes_moved_per_frame, bytes / 12);
+}
+
 }  // namespace
 }  // namespace brickyard
