@@ -92,7 +92,10 @@ std::vector<std::uint8_t> encode(const std::vector<PointResult>& results, const 
         {{"index", i},
          {"metrics",
           {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame, m.frames,
-           m.events, m.sim_wall_s, m.mean_bytes_moved, m.mean_scheduler_ms, m.bricks_moved_per_frame}},
+           m.events, m.sim_wall_s, m.bytes_moved_per_frame, m.mean_scheduler_ms, m.bricks_moved_per_frame}},
+         {"frame_parts",
+          {m.frame_parts.schedule_ms, m.frame_parts.render_ms, m.frame_parts.upload_wait_ms, m.frame_parts.transfer_ms,
+           m.frame_parts.composite_ms, m.frame_parts.broadcast_ms}},
          {"listing2",
           {r.listing2.rounds, r.listing2.swaps, r.listing2.pairs_searched, r.listing2.work, r.listing2.converged,
            r.listing2.table_too_large}},
@@ -118,9 +121,12 @@ void decode(const std::vector<std::uint8_t>& bytes, std::vector<PointResult>& re
     m.frames = v[5].get<std::int64_t>();
     m.events = v[6].get<std::int64_t>();
     m.sim_wall_s = v[7].get<double>();
-    m.mean_bytes_moved = v[8].get<double>();
+    m.bytes_moved_per_frame = v[8].get<double>();
     m.mean_scheduler_ms = v[9].get<double>();
     m.bricks_moved_per_frame = v[10].get<double>();
+    const Json& parts = item["frame_parts"];
+    m.frame_parts = {parts[0].get<double>(), parts[1].get<double>(), parts[2].get<double>(),
+                     parts[3].get<double>(), parts[4].get<double>(), parts[5].get<double>()};
     const Json& l = item["listing2"];
     OptimizeStats& stats = p.result.listing2;
     stats.rounds = l[0].get<int>();

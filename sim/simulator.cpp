@@ -151,6 +151,21 @@ SimTime scheduler_delay(const EffectsParams& e, std::chrono::steady_clock::durat
   return SimTime::from_ns_rounded(e.scheduler_time->ns_per_job * static_cast<double>(decisions));
 }
 
+void add_parts(FrameBreakdown& sum, const FrameBreakdown& b) {
+  sum.schedule += b.schedule;
+  sum.render += b.render;
+  sum.upload_wait += b.upload_wait;
+  sum.transfer += b.transfer;
+  sum.composite += b.composite;
+  sum.broadcast += b.broadcast;
+}
+
+// The parts in ms, each divided by `frames` (1 for one frame's, the frame count for the means).
+FrameTimeParts parts_ms(const FrameBreakdown& b, double frames) {
+  const auto ms = [&](SimTime t) { return static_cast<double>(t.ns()) * 1e-6 / frames; };
+  return {ms(b.schedule), ms(b.render), ms(b.upload_wait), ms(b.transfer), ms(b.composite), ms(b.broadcast)};
+}
+
 EngineParams engine_params(const SimConfig& c) {
   const EffectsParams& e = c.effects;
   EngineParams p;
@@ -306,6 +321,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   result.metrics.setup_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::int64_t sum_max_ns = 0, sum_min_ns = 0, sum_frame_ns = 0, sum_jobs = 0, sum_bytes = 0, sum_scheduler_ns = 0;
   std::int64_t sum_moved = 0;
+  FrameBreakdown sum_parts;  // integer ns, so that the means add up as the frames do
   const std::int32_t frames = config.camera.frames;
   std::int32_t done = 0;
   const auto record = [&](std::int32_t f, const FrameOutcome& out, std::int64_t n, JobForest::UpdateStats stats,
@@ -318,6 +334,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     sum_bytes += out.bytes_moved;
     sum_scheduler_ns += scheduler.ns();
     sum_moved += moved;
+    add_parts(sum_parts, out.breakdown);
     result.metrics.events += out.events;
     if (!options.keep_frames) return;
     FrameRecord r;
@@ -335,6 +352,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     r.lower_bound_ms = lower_bound_ms;
     r.scheduler_ms = scheduler.ms();
     r.bricks_moved = moved;
+    r.parts = parts_ms(out.breakdown, 1.0);
     result.frames.push_back(std::move(r));
   };
   for (std::int32_t f = 0; f < frames; ++f) {
@@ -442,9 +460,10 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     m.mean_min_render_ms = static_cast<double>(sum_min_ns) * 1e-6 / frames_done;
     m.mean_frame_ms = static_cast<double>(sum_frame_ns) * 1e-6 / frames_done;
     m.jobs_per_frame = static_cast<double>(sum_jobs) / frames_done;
-    m.mean_bytes_moved = static_cast<double>(sum_bytes) / frames_done;
+    m.bytes_moved_per_frame = static_cast<double>(sum_bytes) / frames_done;
     m.mean_scheduler_ms = static_cast<double>(sum_scheduler_ns) * 1e-6 / frames_done;
     m.bricks_moved_per_frame = static_cast<double>(sum_moved) / frames_done;
+    m.frame_parts = parts_ms(sum_parts, frames_done);
   }
   m.sim_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

@@ -53,10 +53,23 @@ TEST(Run, TheSummaryHasOnePointPerSweepValueWithEveryDocumentedMetric) {
   const json s = run_json(dir, tiny_experiment());
   EXPECT_EQ(s["experiment"], "tiny");
   ASSERT_EQ(s["points"].size(), 2u);
-  const std::set<std::string> metrics{
-      "mean_max_render_ms", "mean_min_render_ms", "mean_frame_ms",          "redundancy", "jobs_per_frame",
-      "mean_bytes_moved",   "mean_scheduler_ms",  "bricks_moved_per_frame", "frames",     "events",
-      "sim_wall_s"};
+  const std::set<std::string> metrics{"mean_max_render_ms",
+                                      "mean_min_render_ms",
+                                      "mean_frame_ms",
+                                      "redundancy",
+                                      "jobs_per_frame",
+                                      "frame_schedule_ms",
+                                      "frame_render_ms",
+                                      "frame_upload_wait_ms",
+                                      "frame_transfer_ms",
+                                      "frame_composite_ms",
+                                      "frame_broadcast_ms",
+                                      "bytes_moved_per_frame",
+                                      "mean_scheduler_ms",
+                                      "bricks_moved_per_frame",
+                                      "frames",
+                                      "events",
+                                      "sim_wall_s"};
   for (std::size_t i = 0; i < 2; ++i) {
     const json& p = s["points"][i];
     EXPECT_EQ(p["params"], json({{"cluster.devices", i + 2}}));
@@ -297,7 +310,8 @@ INSTANTIATE_TEST_SUITE_P(
                       "ns_per_pixel_layer?), got the unknown key \"ns_per_pixel\""},
         BadExperiment{"MemoryTooSmall", R"({"cluster": {"memory_mib": 1, "reserve_mib": 1}})",
                       "/cluster/memory_mib: expected room for at least one brick of 78608 bytes (0.07 MiB) above the "
-                      "reserve of 1 MiB, got 1 MiB (at point 0: cluster.devices=2)"},
+                      "reserve of 1 MiB, got 1 MiB (--set cluster.memory_mib=2 or more, or a smaller scene.brick_size) "
+                      "(at point 0: cluster.devices=2)"},
         BadExperiment{"SpeedsOfTheWrongLength", R"({"cluster": {"speeds": [1, 2, 3]}, "effects": ["device_speeds"]})",
                       "/cluster/speeds: expected no speeds or 2 (one per device), got 3 (at point 0: "
                       "cluster.devices=2)"}),

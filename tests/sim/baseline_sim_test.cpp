@@ -85,7 +85,7 @@ TEST(Baselines, LptMovesBricksAndEveryMoveSendsTheBrickOverTheNetwork) {
   }
   EXPECT_GT(moved, 0);
   EXPECT_DOUBLE_EQ(r.metrics.bricks_moved_per_frame, static_cast<double>(moved) / 12);
-  EXPECT_DOUBLE_EQ(r.metrics.mean_bytes_moved, static_cast<double>(moved * brick_bytes) / 12);
+  EXPECT_DOUBLE_EQ(r.metrics.bytes_moved_per_frame, static_cast<double>(moved * brick_bytes) / 12);
 }
 
 TEST(Baselines, TheEqualizerRendersAllTheWorkFromItsWindows) {
