@@ -15,6 +15,7 @@
 #include "experiments/mpi_points.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/results.hpp"
+#include "experiments/resume_log.hpp"
 #include "experiments/runner.hpp"
 #include "experiments/table1.hpp"
 
@@ -94,13 +95,16 @@ int cmd_run(int argc, char** argv) {
       ("frames", po::value<std::int64_t>(), "shorthand for --set camera.frames=N")
       ("out", po::value<std::string>(), "write summary.json, frames.csv and config.json into this directory")
       ("force", "let --out overwrite an earlier result")
+      ("resume", po::value<std::string>(),
+       "DIR: finish the run whose --out was DIR (killed, interrupted or out of disk): only the points its log lacks "
+       "run, and the results are those of an uninterrupted run")
       ("threads", po::value<std::int64_t>()->default_value(2), "points run on up to this many threads")
       ("json", "print the summary as one JSON document on stdout");
   // clang-format on
   po::positional_options_description positional;
   positional.add("file", 1);
   const CommandSpec spec{"run",
-                         "FILE [--set KEY=VALUE[,VALUE...]]... [--frames N] [--out DIR] [--force] "
+                         "FILE [--set KEY=VALUE[,VALUE...]]... [--frames N] [--out DIR [--force] | --resume DIR] "
                          "[--threads N] [--json]",
                          "Runs every point of the experiment's sweep (keys cross) through the simulator and prints a "
                          "table on stderr, or the summary on stdout with --json."};
@@ -118,14 +122,25 @@ int cmd_run(int argc, char** argv) {
   }
   const int threads = static_cast<int>(option_int(vm, "threads", 1, 1024));
   const bool json = vm.count("json") != 0;
-  const std::string out_dir = vm.count("out") != 0 ? vm["out"].as<std::string>() : "";
+  const bool resume = vm.count("resume") != 0;
+  const std::string out_option = vm.count("out") != 0 ? vm["out"].as<std::string>() : "";
+  const std::string out_dir =
+      resume ? resume_dir(vm["resume"].as<std::string>(), out_option, vm.count("force") != 0) : out_option;
   const std::vector<Point> points = expand_points(experiment);
   // The experiment file and the traces it replays are inputs: no result file may replace them, even with --force.
   std::vector<std::string> inputs{vm["file"].as<std::string>()};
   for (const Point& p : points) {
     if (p.config.costs.source == CostSourceKind::trace) inputs.push_back(p.config.costs.trace_path);
   }
-  if (vm.count("out") != 0) check_out_dir(out_dir, vm.count("force") != 0, inputs);  // "" too: it is refused
+  if (vm.count("out") != 0 || resume) check_out_dir(out_dir, vm.count("force") != 0 || resume, inputs);  // "" too
+  // Every point's resolved configuration is what a resume must find in the log; the points it holds are not run.
+  const Json identity = run_identity(experiment, points);
+  std::vector<PointResult> logged = resume ? read_resume_logs("--resume " + out_dir, out_dir, identity, points.size())
+                                           : std::vector<PointResult>(points.size());
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!logged[i].finished) todo.push_back(i);
+  }
   std::vector<std::string> command_line{"brickyard"};
   for (int i = 0; i < argc; ++i) command_line.emplace_back(argv[i]);
 
@@ -144,9 +159,16 @@ int cmd_run(int argc, char** argv) {
   run.stop_requested = [&] { return sigint.interrupted(); };
   run.on_progress = [&](std::int64_t done, std::int64_t total) { bar.update(done, total); };
   std::size_t finished = 0;
-  const std::size_t mine = mpi ? points_of_rank(points.size(), mpi->rank(), mpi->size()).size() : points.size();
+  const std::size_t mine = mpi ? points_of_rank(todo.size(), mpi->rank(), mpi->size()).size() : todo.size();
+  std::optional<ResumeLogWriter> log;
+  if (!out_dir.empty()) log.emplace("--out " + out_dir, resume_log_path(out_dir, mpi ? mpi->rank() : 0), identity);
+  if (resume && root) {
+    std::cerr << "resuming " << out_dir << ": " << points.size() - todo.size() << " of " << points.size()
+              << " points from its log, " << todo.size() << " to run" << std::endl;
+  }
   const std::string rank_note = mpi ? " on rank " + std::to_string(mpi->rank()) : "";
   run.on_point_done = [&](std::size_t i, const RunResult& r) {
+    if (log) log->append(i, r);
     ++finished;
     if (tty) return;
     std::cerr << "point " << i << " done (" << finished << "/" << mine << rank_note
@@ -156,7 +178,13 @@ int cmd_run(int argc, char** argv) {
   };
   const auto run_all = [&] {
     try {
-      return mpi ? run_points_mpi(points, run, *mpi) : run_points(points, run);
+      if (log) {
+        // --force: the earlier run's logs go first, on every rank before any rank starts its own.
+        if (!resume && root) remove_resume_logs(out_dir);
+        if (mpi) mpi->barrier();
+        log->open();
+      }
+      return mpi ? run_points_mpi(points, run, *mpi, &todo) : run_points(points, run, &todo);
     } catch (const SimTimeOverflow& e) {
       throw InputError(experiment.source + ": " + e.what() +
                        "; check the cost coefficients (costs.alpha, beta, gamma), the network (cluster.network) and "
@@ -176,6 +204,9 @@ int cmd_run(int argc, char** argv) {
   }
   bar.finish();
   if (!root) return sigint.interrupted() ? 130 : 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (logged[i].finished) results[i] = std::move(logged[i]);
+  }
 
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (!results[i].finished || results[i].result.listing2.converged) continue;
@@ -184,7 +215,7 @@ int cmd_run(int argc, char** argv) {
   }
   RunRecord record{experiment, points, results, command_line, threads, ranks, sigint.interrupted()};
   const Json summary = summary_json(record);
-  if (!out_dir.empty()) write_results(out_dir, record, summary, vm.count("force") != 0);
+  if (!out_dir.empty()) write_results(out_dir, record, summary, vm.count("force") != 0 || resume);
   if (json) {
     print_json(summary);
   } else {

@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "experiments/json_input.hpp"
+#include "experiments/point_record.hpp"
 #endif
 
 namespace brickyard {
@@ -31,82 +32,20 @@ namespace {
 constexpr int kTagSize = 1;
 constexpr int kTagData = 2;
 
-Json frames_json(const std::vector<FrameRecord>& frames) {
-  Json list = Json::array();
-  for (const FrameRecord& f : frames) {
-    list.push_back({f.frame, f.max_render_ms, f.min_render_ms, f.frame_ms, f.jobs, f.splits, f.merges, f.bytes_moved,
-                    f.events, f.lower_bound_ms, f.device_render_ms});
-  }
-  return list;
-}
-
-std::vector<FrameRecord> frames_from(const Json& list) {
-  std::vector<FrameRecord> frames;
-  frames.reserve(list.size());
-  for (const Json& f : list) {
-    FrameRecord r;
-    r.frame = f[0].get<std::int32_t>();
-    r.max_render_ms = f[1].get<double>();
-    r.min_render_ms = f[2].get<double>();
-    r.frame_ms = f[3].get<double>();
-    r.jobs = f[4].get<std::int32_t>();
-    r.splits = f[5].get<std::int32_t>();
-    r.merges = f[6].get<std::int32_t>();
-    r.bytes_moved = f[7].get<std::int64_t>();
-    r.events = f[8].get<std::int64_t>();
-    r.lower_bound_ms = f[9].get<double>();
-    r.device_render_ms = f[10].get<std::vector<double>>();
-    frames.push_back(std::move(r));
-  }
-  return frames;
-}
-
 // One rank's finished points. CBOR keeps every double bit for bit.
 std::vector<std::uint8_t> encode(const std::vector<PointResult>& results, const std::vector<std::size_t>& mine) {
   Json list = Json::array();
   for (const std::size_t i : mine) {
-    if (!results[i].finished) continue;
-    const RunResult& r = results[i].result;
-    const RunMetrics& m = r.metrics;
-    list.push_back({{"index", i},
-                    {"metrics",
-                     {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame,
-                      m.frames, m.events, m.sim_wall_s}},
-                    {"listing2",
-                     {r.listing2.rounds, r.listing2.swaps, r.listing2.pairs_searched, r.listing2.work,
-                      r.listing2.converged, r.listing2.table_too_large}},
-                    {"effects", r.effects},
-                    {"reproducible", r.reproducible},
-                    {"frames", frames_json(r.frames)}});
+    if (results[i].finished) list.push_back(point_record_json(i, results[i].result));
   }
   return Json::to_cbor(list);
 }
 
 void decode(const std::vector<std::uint8_t>& bytes, std::vector<PointResult>& results) {
   for (const Json& item : Json::from_cbor(bytes)) {
-    PointResult& p = results.at(item["index"].get<std::size_t>());
-    RunMetrics& m = p.result.metrics;
-    const Json& v = item["metrics"];
-    m.mean_max_render_ms = v[0].get<double>();
-    m.mean_min_render_ms = v[1].get<double>();
-    m.mean_frame_ms = v[2].get<double>();
-    m.redundancy = v[3].get<double>();
-    m.jobs_per_frame = v[4].get<double>();
-    m.frames = v[5].get<std::int64_t>();
-    m.events = v[6].get<std::int64_t>();
-    m.sim_wall_s = v[7].get<double>();
-    const Json& l = item["listing2"];
-    OptimizeStats& stats = p.result.listing2;
-    stats.rounds = l[0].get<int>();
-    stats.swaps = l[1].get<std::int64_t>();
-    stats.pairs_searched = l[2].get<std::int64_t>();
-    stats.work = l[3].get<std::int64_t>();
-    stats.converged = l[4].get<bool>();
-    stats.table_too_large = l[5].get<bool>();
-    p.result.effects = item["effects"].get<std::vector<std::string>>();
-    p.result.reproducible = item["reproducible"].get<bool>();
-    p.result.frames = frames_from(item["frames"]);
-    p.finished = true;
+    PointResult p;
+    const std::size_t i = point_record_from(item, p);
+    results.at(i) = std::move(p);
   }
 }
 
@@ -149,9 +88,15 @@ void MpiSession::abort(int code) const {
   std::_Exit(code);  // MPI_Abort does not return; should it, this rank still ends
 }
 
+void MpiSession::barrier() const { MPI_Barrier(MPI_COMM_WORLD); }
+
 std::vector<PointResult> run_points_mpi(const std::vector<Point>& points, const RunnerOptions& options,
-                                        const MpiSession& mpi) {
-  const std::vector<std::size_t> mine = points_of_rank(points.size(), mpi.rank(), mpi.size());
+                                        const MpiSession& mpi, const std::vector<std::size_t>* todo) {
+  std::vector<std::size_t> mine =
+      points_of_rank(todo != nullptr ? todo->size() : points.size(), mpi.rank(), mpi.size());
+  if (todo != nullptr) {
+    for (std::size_t& k : mine) k = (*todo)[k];
+  }
   std::vector<PointResult> results = run_points(points, options, &mine);
   if (mpi.rank() != 0) {
     send_bytes(encode(results, mine));
@@ -166,9 +111,10 @@ std::vector<PointResult> run_points_mpi(const std::vector<Point>& points, const 
 MpiSession::MpiSession() { throw std::logic_error("brickyard was built without MPI"); }
 MpiSession::~MpiSession() = default;
 void MpiSession::abort(int code) const { std::_Exit(code); }
+void MpiSession::barrier() const {}
 std::vector<PointResult> run_points_mpi(const std::vector<Point>& points, const RunnerOptions& options,
-                                        const MpiSession&) {
-  return run_points(points, options);
+                                        const MpiSession&, const std::vector<std::size_t>* todo) {
+  return run_points(points, options, todo);
 }
 
 #endif

@@ -25,6 +25,8 @@ class MpiSession {
   // Ends every rank of the job with `code` (MPI_Abort): for an error on one rank, which the others would wait for
   // forever (in a receive, or in MPI_Finalize).
   [[noreturn]] void abort(int code) const;
+  // Returns on every rank once all have called it (MPI_Barrier).
+  void barrier() const;
 
  private:
   int rank_{0};
@@ -33,8 +35,9 @@ class MpiSession {
 
 // Runs this rank's points and gathers every rank's results on rank 0: there, all points in order (per-frame records
 // included when options.keep_frames); elsewhere only this rank's own. Distributions are not gathered (the results
-// files do not use them).
+// files do not use them). With `todo`, only those points are shared out (round robin over the list; a resumed run's
+// missing points) and the others come back unfinished.
 std::vector<PointResult> run_points_mpi(const std::vector<Point>& points, const RunnerOptions& options,
-                                        const MpiSession& mpi);
+                                        const MpiSession& mpi, const std::vector<std::size_t>* todo = nullptr);
 
 }  // namespace brickyard

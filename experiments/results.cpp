@@ -12,6 +12,7 @@
 
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
+#include "experiments/resume_log.hpp"
 #include "experiments/table1.hpp"
 #include "experiments/version.hpp"
 
@@ -172,6 +173,13 @@ void check_out_dir(const std::string& dir, bool force, const std::vector<std::st
       // Each result file as write_out_file will find it: links followed, not an input, not a special file.
       check_out_file("--out", (fs::path(dir) / name).string(), true, inputs);
     }
+    const std::vector<std::string> logs = resume_log_paths(dir);
+    if (!force && !logs.empty()) {
+      throw InputError("--out " + dir + ": expected a directory without an earlier result, got one with " +
+                       fs::path(logs.front()).filename().string() + ", an earlier run's log (pass --resume " + dir +
+                       " to finish that run, or --force to start over)");
+    }
+    for (const std::string& log : logs) check_out_file("--out", log, true, inputs);
     return;
   }
   // Nothing is made before the run (a failed run leaves nothing behind): the nearest existing folder must take a

@@ -1,0 +1,84 @@
+#include "experiments/point_record.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace brickyard {
+
+namespace {
+
+Json frames_json(const std::vector<FrameRecord>& frames) {
+  Json list = Json::array();
+  for (const FrameRecord& f : frames) {
+    list.push_back({f.frame, f.max_render_ms, f.min_render_ms, f.frame_ms, f.jobs, f.splits, f.merges, f.bytes_moved,
+                    f.events, f.lower_bound_ms, f.device_render_ms});
+  }
+  return list;
+}
+
+std::vector<FrameRecord> frames_from(const Json& list) {
+  std::vector<FrameRecord> frames;
+  frames.reserve(list.size());
+  for (const Json& f : list) {
+    FrameRecord r;
+    r.frame = f.at(0).get<std::int32_t>();
+    r.max_render_ms = f.at(1).get<double>();
+    r.min_render_ms = f.at(2).get<double>();
+    r.frame_ms = f.at(3).get<double>();
+    r.jobs = f.at(4).get<std::int32_t>();
+    r.splits = f.at(5).get<std::int32_t>();
+    r.merges = f.at(6).get<std::int32_t>();
+    r.bytes_moved = f.at(7).get<std::int64_t>();
+    r.events = f.at(8).get<std::int64_t>();
+    r.lower_bound_ms = f.at(9).get<double>();
+    r.device_render_ms = f.at(10).get<std::vector<double>>();
+    frames.push_back(std::move(r));
+  }
+  return frames;
+}
+
+}  // namespace
+
+Json point_record_json(std::size_t index, const RunResult& r) {
+  const RunMetrics& m = r.metrics;
+  return {{"index", index},
+          {"metrics",
+           {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame, m.frames,
+            m.events, m.sim_wall_s, m.setup_wall_s}},
+          {"listing2",
+           {r.listing2.rounds, r.listing2.swaps, r.listing2.pairs_searched, r.listing2.work, r.listing2.converged,
+            r.listing2.table_too_large}},
+          {"effects", r.effects},
+          {"reproducible", r.reproducible},
+          {"frames", frames_json(r.frames)}};
+}
+
+std::size_t point_record_from(const Json& item, PointResult& p) {
+  RunMetrics& m = p.result.metrics;
+  const Json& v = item.at("metrics");
+  m.mean_max_render_ms = v.at(0).get<double>();
+  m.mean_min_render_ms = v.at(1).get<double>();
+  m.mean_frame_ms = v.at(2).get<double>();
+  m.redundancy = v.at(3).get<double>();
+  m.jobs_per_frame = v.at(4).get<double>();
+  m.frames = v.at(5).get<std::int64_t>();
+  m.events = v.at(6).get<std::int64_t>();
+  m.sim_wall_s = v.at(7).get<double>();
+  m.setup_wall_s = v.at(8).get<double>();
+  const Json& l = item.at("listing2");
+  OptimizeStats& stats = p.result.listing2;
+  stats.rounds = l.at(0).get<int>();
+  stats.swaps = l.at(1).get<std::int64_t>();
+  stats.pairs_searched = l.at(2).get<std::int64_t>();
+  stats.work = l.at(3).get<std::int64_t>();
+  stats.converged = l.at(4).get<bool>();
+  stats.table_too_large = l.at(5).get<bool>();
+  p.result.effects = item.at("effects").get<std::vector<std::string>>();
+  p.result.reproducible = item.at("reproducible").get<bool>();
+  p.result.frames = frames_from(item.at("frames"));
+  p.finished = true;
+  return item.at("index").get<std::size_t>();
+}
+
+}  // namespace brickyard
