@@ -193,9 +193,12 @@ LogRecords read_log_records(const std::string& path) {
 std::vector<PointResult> read_resume_logs(const std::string& option, const std::string& dir, const Json& identity,
                                           std::size_t point_count) {
   const std::vector<std::string> paths = resume_log_paths(dir);
-  if (paths.empty()) {
-    throw InputError(option + ": expected the --out directory of an earlier run, with its points.log, got " +
-                     (fs::is_directory(dir) ? "a directory without one" : "no directory"));
+  // A run killed before it began its log left no point: all run. Results without a log are no run to finish.
+  for (const char* name : {"summary.json", "frames.csv", "config.json"}) {
+    if (paths.empty() && fs::exists(fs::path(dir) / name)) {
+      throw InputError(option + ": expected the --out directory of a run with its points.log, got one with " + name +
+                       " but no log (pass --out DIR --force to run it again)");
+    }
   }
   std::vector<PointResult> results(point_count);
   for (const std::string& path : paths) {

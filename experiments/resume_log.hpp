@@ -54,9 +54,9 @@ LogRecords read_log_records(const std::string& path);
 // One record's bytes (for tests: a log written by hand).
 std::string log_record_bytes(const Json& payload);
 
-// The points the logs in DIR hold, finished; the others unfinished. `option` names DIR in errors ("--resume DIR"):
-// InputError when DIR holds no log, or when a log's identity is not `identity` (check_same_identity). A log whose
-// header is torn holds no point.
+// The points the logs in DIR hold, finished; the others unfinished (all of them where DIR or its log was never made:
+// a run killed before it began). `option` names DIR in errors ("--resume DIR"): InputError for result files without a
+// log, or a log whose identity is not `identity` (check_same_identity). A log whose header is torn holds no point.
 std::vector<PointResult> read_resume_logs(const std::string& option, const std::string& dir, const Json& identity,
                                           std::size_t point_count);
 

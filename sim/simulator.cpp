@@ -157,6 +157,24 @@ EngineParams engine_params(const SimConfig& c) {
 
 }  // namespace
 
+ModelTraceParams model_trace_params(const SimConfig& config) {
+  const SceneParams& scene = config.scene;
+  ModelTraceParams mp;
+  mp.volume = scene.volume;
+  mp.brick_size = scene.brick_size;
+  mp.voxel_bytes = scene.voxel_bytes;
+  mp.image_width = scene.image_width;
+  mp.image_height = scene.image_height;
+  mp.fov_y_deg = scene.fov_y_deg;
+  mp.step = scene.step;
+  mp.camera = config.camera;
+  mp.camera.volume = scene.volume;
+  mp.coefficients = config.costs.coefficients;
+  mp.subsample = config.costs.subsample;
+  mp.limits = config.policy.limits;
+  return mp;
+}
+
 RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCache* cache) {
   const auto wall_start = std::chrono::steady_clock::now();
   SimConfig config = config_in;
@@ -206,19 +224,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   ModelCostSource* model = nullptr;  // source, when it is the model's
   const std::vector<CameraPose>* poses = nullptr;
   if (config.costs.source == CostSourceKind::model) {
-    ModelTraceParams mp;
-    mp.volume = scene.volume;
-    mp.brick_size = scene.brick_size;
-    mp.voxel_bytes = scene.voxel_bytes;
-    mp.image_width = scene.image_width;
-    mp.image_height = scene.image_height;
-    mp.fov_y_deg = scene.fov_y_deg;
-    mp.step = scene.step;
-    mp.camera = config.camera;
-    mp.coefficients = config.costs.coefficients;
-    mp.subsample = config.costs.subsample;
-    mp.limits = limits;
-    ModelCosts& m = costs.model(mp);
+    ModelCosts& m = costs.model(model_trace_params(config));
     auto model_source = std::make_unique<ModelCostSource>(m);
     model = model_source.get();
     source = std::move(model_source);

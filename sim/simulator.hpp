@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/trace.hpp"
+#include "sim/model_trace.hpp"
 #include "sim/scene.hpp"
 
 namespace brickyard {
@@ -34,6 +35,10 @@ struct TraceMismatch {
 // The first key in which the scene and camera path of a point differ from those a trace (its header and frame
 // count) was captured for; nullopt when the trace fits.
 std::optional<TraceMismatch> trace_mismatch(const TraceHeader& trace, std::int32_t trace_frames, const SimConfig& c);
+
+// What the analytic model computes a point's costs from (its scene, camera path, cost coefficients and split limits):
+// model_trace of it is the trace those costs form.
+ModelTraceParams model_trace_params(const SimConfig& config);
 
 // Throws std::invalid_argument naming the field for an inconsistent configuration (e.g. a speed list whose length is
 // not the device count, a memory too small for one brick, a trace that does not match the scene).

@@ -17,6 +17,10 @@ brickyard_test_suite(brickyard_core_tests core brickyard_core)
 brickyard_test_suite(brickyard_sim_tests sim brickyard_sim)
 brickyard_test_suite(brickyard_gpu_tests gpu brickyard_gpu)
 brickyard_test_suite(brickyard_experiments_tests experiments brickyard_experiments)
+if(TARGET brickyard_experiments_tests AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  # The determinism test also runs the binary under mpirun with 1, 2 and 3 ranks.
+  target_compile_definitions(brickyard_experiments_tests PRIVATE BRICKYARD_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 
 if(BRICKYARD_BENCH)
   find_package(benchmark QUIET)

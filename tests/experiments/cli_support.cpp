@@ -1,6 +1,7 @@
 #include "cli_support.hpp"
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -93,6 +94,12 @@ CommandResult run_brickyard(const std::vector<std::string>& args, const std::str
   result.out = read_file(out_path);
   result.err = read_file(err_path);
   return result;
+}
+
+std::string result_files_without_wall_times(const std::filesystem::path& dir) {
+  auto summary = nlohmann::ordered_json::parse(read_file(dir / "summary.json"));
+  for (auto& p : summary["points"]) p["metrics"].erase("sim_wall_s");
+  return summary.dump(2) + "\n" + read_file(dir / "frames.csv");
 }
 
 std::string expect_input_error(const CommandResult& r) {

@@ -52,6 +52,10 @@ Json parse_stdout(const CommandResult& r) {
   return Json::parse(r.out);
 }
 
+// DIR/summary.json without the wall times (every point's metrics.sim_wall_s, the one value that may differ between
+// runs), then DIR/frames.csv: what two runs of one experiment must write byte for byte.
+std::string result_files_without_wall_times(const std::filesystem::path& dir);
+
 // Bad input: exit 2, nothing on stdout, exactly one line on stderr; returns that line.
 std::string expect_input_error(const CommandResult& r);
 
