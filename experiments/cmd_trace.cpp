@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "core/trace.hpp"
 #include "experiments/cli.hpp"
@@ -19,7 +21,7 @@ int cmd_trace(int argc, char** argv) {
   const SplitLimits limits;
   // clang-format off
   options.add_options()
-      ("out", po::value<std::string>()->required(), "the trace file to write")
+      ("out", po::value<std::string>(), "the trace file to write (with --resume: that file, unless given)")
       ("force", "overwrite an existing --out")
       ("max-depth", po::value<std::int64_t>()->default_value(3), "K: time every box reachable within K splits")
       ("min-edge", po::value<std::int64_t>()->default_value(limits.min_edge),
@@ -27,18 +29,36 @@ int cmd_trace(int argc, char** argv) {
       ("warmup", po::value<std::int64_t>()->default_value(3), "untimed renders of frame 0 before timing")
       ("time-limit", po::value<double>()->default_value(0.0),
        "stop after this many seconds and keep the frames measured so far (0: no limit)")
+      ("resume", po::value<std::string>(),
+       "FILE: continue the capture that FILE holds the first frames of (cut off by --time-limit, or a checkpoint of a "
+       "lost one), with the same options; the finished trace is the one a capture in one go would have measured")
+      ("checkpoint", po::value<double>()->default_value(60.0),
+       "every this many seconds of capture, write the frames measured so far to --out (0: after every frame), for "
+       "--resume after a lost machine")
       ("encoding", po::value<std::string>()->default_value("float16"), "cost encoding: float16 or float32")
       ("json", "print a summary as one JSON document on stdout");
   // clang-format on
-  const CommandSpec spec{"trace", "--out FILE [--frames N] [--brick-size S] [--max-depth K] [scene options]",
+  const CommandSpec spec{"trace",
+                         "--out FILE [--frames N] [--brick-size S] [--max-depth K] [--time-limit S] [--resume FILE] "
+                         "[scene options]",
                          "Walks the camera path of Sec. 6 and, in every frame, times every job box the split rule can "
                          "produce within K levels (all tie orders, the whole bricks included) with CUDA events "
                          "after a warm-up, and writes the trace (format: data/README.md)."};
   po::variables_map vm;
   if (!parse_command_line(spec, options, nullptr, argc, argv, vm)) return 0;
-  const std::string out = vm["out"].as<std::string>();
+  const std::string resume = vm.count("resume") != 0 ? vm["resume"].as<std::string>() : "";
+  if (vm.count("out") == 0 && resume.empty()) {
+    throw InputError("brickyard trace: expected --out FILE (see brickyard trace --help)");
+  }
+  const std::string out = vm.count("out") != 0 ? vm["out"].as<std::string>() : resume;
+  std::error_code ec;
+  const bool continues_out =
+      !resume.empty() && std::filesystem::weakly_canonical(out, ec) == std::filesystem::weakly_canonical(resume, ec);
   // Before the capture, which can take many minutes: a trace that cannot be written is known now.
-  check_out_file("--out", out, vm.count("force") != 0, scene_input_files(vm));
+  std::vector<std::string> inputs = scene_input_files(vm);
+  if (!resume.empty() && !continues_out) inputs.push_back(resume);
+  bool replace = vm.count("force") != 0 || continues_out;  // the trace continued is replaced by its continuation
+  check_out_file("--out", out, replace, inputs);
   const GpuScene scene = read_gpu_scene(vm, "brickyard trace");
   const std::string encoding = vm["encoding"].as<std::string>();
   if (encoding != "float16" && encoding != "float32") {
@@ -57,6 +77,7 @@ int cmd_trace(int argc, char** argv) {
   h.transfer_function = gpu::describe(scene.render.tf);
   params.warmup_frames = static_cast<int>(option_int(vm, "warmup", 0, 1000));
   params.time_limit_s = option_number(vm, "time-limit", 0.0, false);
+  params.checkpoint_s = option_number(vm, "checkpoint", 0.0, false);
   char ert[32];
   std::snprintf(ert, sizeof ert, "%g", scene.render.ert_opacity);
   h.renderer = std::string(scene.use_gpu ? "cuda raycaster" : "cpu reference") + "; voxels " +
@@ -80,14 +101,38 @@ int cmd_trace(int argc, char** argv) {
 
   const auto start = std::chrono::steady_clock::now();
   double last_report = -1e9;
+  int first_frame = 0;  // of this call: after those of the trace it continues
   params.progress = [&](int done, int total) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (done == total || s - last_report >= 5.0) {
       last_report = s;
       std::fprintf(stderr, "brickyard trace: frame %d/%d, %.0f s, about %.0f s left\n", done, total, s,
-                   s / done * (total - done));
+                   s / (done - first_frame) * (total - done));
     }
   };
+  Trace earlier;
+  if (!resume.empty()) {
+    earlier = read_trace(resume);
+    TraceHeader now = h;
+    now.camera.volume = now.volume;
+    if (const auto differs = gpu::resume_mismatch(earlier.header, earlier.frames, now)) {
+      throw InputError("--resume " + resume + ": expected a trace this capture continues, got one whose " + *differs);
+    }
+    if (earlier.frames == h.camera.frames) {
+      throw InputError("--resume " + resume + ": expected a capture cut off before its last frame, got one with all " +
+                       std::to_string(earlier.frames) + " frames");
+    }
+    params.resume = &earlier;
+    first_frame = earlier.frames;
+    std::fprintf(stderr, "brickyard trace: continuing %s after its %d of %d frames\n", resume.c_str(), earlier.frames,
+                 h.camera.frames);
+  }
+  const CostEncoding cost_encoding = encoding == "float16" ? CostEncoding::float16 : CostEncoding::float32;
+  const auto save = [&](const Trace& t) {
+    write_out_file("--out", out, replace, [&](const std::string& file) { write_trace(file, t, cost_encoding); });
+    replace = true;  // this capture's own file from now on
+  };
+  params.checkpoint = save;
   SceneRaycaster rc = make_scene_raycaster(scene);
   Trace trace;
   if (rc.gpu) {
@@ -98,9 +143,7 @@ int cmd_trace(int argc, char** argv) {
     trace = gpu::capture_trace(params, timer);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_out_file("--out", out, vm.count("force") != 0, [&](const std::string& file) {
-    write_trace(file, trace, encoding == "float16" ? CostEncoding::float16 : CostEncoding::float32);
-  });
+  save(trace);
   const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(out));
   double root_sum = 0;
   for (std::int32_t f = 0; f < trace.frames; ++f) {

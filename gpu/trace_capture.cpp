@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <iomanip>
+#include <sstream>
+#include <type_traits>
 
 #include "core/job_tree.hpp"
 
@@ -59,18 +62,44 @@ Trace capture_trace(const CaptureParams& params, JobTimer& timer) {
     jobs.push_back({trace.boxes[i].brick, job_voxels(grid, trace.boxes[i])});
   std::vector<float> ms(jobs.size());
   trace.cost_ms.resize(static_cast<std::size_t>(trace.frames) * trace.boxes.size());
-  for (int w = 0; w < params.warmup_frames; ++w) {
+  std::int32_t first = 0;
+  if (params.resume != nullptr) {
+    const Trace& earlier = *params.resume;
+    if (earlier.boxes != trace.boxes || earlier.frames > trace.frames) {
+      throw TraceError("the trace to continue has other boxes or more frames than this capture");
+    }
+    for (std::int32_t f = 0; f < earlier.frames && !earlier.poses.empty(); ++f) {
+      if (!(earlier.poses[static_cast<std::size_t>(f)] == trace.poses[static_cast<std::size_t>(f)])) {
+        throw TraceError("the trace to continue has another camera in frame " + std::to_string(f));
+      }
+    }
+    std::copy(earlier.cost_ms.begin(), earlier.cost_ms.end(), trace.cost_ms.begin());
+    first = earlier.frames;
+  }
+  const auto cut_to = [&](Trace& t, std::int32_t f) {
+    t.frames = f;
+    t.header.camera.frames = f;
+    t.poses.resize(static_cast<std::size_t>(f));
+    t.cost_ms.resize(static_cast<std::size_t>(f) * t.boxes.size());
+  };
+  for (int w = 0; w < params.warmup_frames && first < trace.frames; ++w) {
     timer.time(make_camera(trace.poses[0], h.fov_y_deg, h.image_width, h.image_height), jobs, ms);
   }
   const auto start = std::chrono::steady_clock::now();
-  for (std::int32_t f = 0; f < trace.frames; ++f) {
-    if (params.time_limit_s > 0 && f > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > params.time_limit_s) {
-      trace.frames = f;
-      trace.header.camera.frames = f;
-      trace.poses.resize(static_cast<std::size_t>(f));
-      trace.cost_ms.resize(static_cast<std::size_t>(f) * trace.boxes.size());
+  auto last_checkpoint = start;
+  for (std::int32_t f = first; f < trace.frames; ++f) {
+    const auto now = std::chrono::steady_clock::now();
+    if (params.time_limit_s > 0 && f > first &&
+        std::chrono::duration<double>(now - start).count() > params.time_limit_s) {
+      cut_to(trace, f);
       break;
+    }
+    if (params.checkpoint && f > first &&
+        std::chrono::duration<double>(now - last_checkpoint).count() >= params.checkpoint_s) {
+      Trace partial = trace;
+      cut_to(partial, f);
+      params.checkpoint(partial);
+      last_checkpoint = std::chrono::steady_clock::now();
     }
     const Camera cam =
         make_camera(trace.poses[static_cast<std::size_t>(f)], h.fov_y_deg, h.image_width, h.image_height);
@@ -80,6 +109,48 @@ Trace capture_trace(const CaptureParams& params, JobTimer& timer) {
     if (params.progress) params.progress(f + 1, trace.frames);
   }
   return trace;
+}
+
+std::optional<std::string> resume_mismatch(const TraceHeader& a, std::int32_t earlier_frames, const TraceHeader& b) {
+  const auto text = [](const auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::string>) {
+      return v;
+    } else if constexpr (std::is_same_v<std::decay_t<decltype(v)>, Extent3>) {
+      return std::to_string(v.x) + "x" + std::to_string(v.y) + "x" + std::to_string(v.z);
+    } else {
+      std::ostringstream out;
+      out << std::setprecision(17) << v;
+      return out.str();
+    }
+  };
+  std::optional<std::string> differs;
+  const auto check = [&](const char* key, const auto& x, const auto& y) {
+    if (!differs && !(x == y)) differs = std::string(key) + ": " + text(x) + " in the trace, " + text(y) + " now";
+  };
+  check("gpu", a.gpu, b.gpu);
+  check("driver", a.driver, b.driver);
+  check("cuda", a.cuda, b.cuda);
+  check("volume_source", a.volume_source, b.volume_source);
+  check("transfer_function", a.transfer_function, b.transfer_function);
+  check("renderer", a.renderer, b.renderer);
+  check("volume", a.volume, b.volume);
+  check("voxel_bytes", a.voxel_bytes, b.voxel_bytes);
+  check("brick_size", a.brick_size, b.brick_size);
+  check("image_width", a.image_width, b.image_width);
+  check("image_height", a.image_height, b.image_height);
+  check("fov_y_deg", a.fov_y_deg, b.fov_y_deg);
+  check("step", a.step, b.step);
+  check("camera.seed", a.camera.seed, b.camera.seed);
+  check("camera.candidates", a.camera.candidates, b.camera.candidates);
+  check("camera.max_distance", a.camera.max_distance, b.camera.max_distance);
+  check("camera.max_step", a.camera.max_step, b.camera.max_step);
+  check("max_depth", a.max_depth, b.max_depth);
+  check("min_edge", a.limits.min_edge, b.limits.min_edge);
+  if (!differs && earlier_frames > b.camera.frames) {
+    differs =
+        "frames: " + std::to_string(earlier_frames) + " in the trace, " + std::to_string(b.camera.frames) + " now";
+  }
+  return differs;
 }
 
 std::string utc_now() {

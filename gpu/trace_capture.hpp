@@ -3,6 +3,7 @@
 // K levels (reachable_boxes, all tie orders; the whole bricks are the roots) with a JobTimer.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -55,7 +56,22 @@ struct CaptureParams {
   double time_limit_s{0};
   // Called after every frame with (frames done, frames total).
   std::function<void(int, int)> progress;
+  // A capture of the same header cut off earlier (by its time limit, or a checkpoint of a lost one), to continue: its
+  // frames are kept and timing starts at the next, so the finished trace is the one a capture in one go would have
+  // measured. Its boxes and poses must be this capture's (TraceError otherwise; check resume_mismatch first).
+  const Trace* resume{nullptr};
+  // Called with the trace of the frames captured so far (header.camera.frames and frames cut to them) after the
+  // frame that ends each checkpoint_s seconds of capture (0: after every frame), so that a lost machine loses at most
+  // that much of it; never when null, nor after the last frame.
+  std::function<void(const Trace&)> checkpoint;
+  double checkpoint_s{60};
 };
+
+// The first field in which a trace's header differs from the one a capture would write, as "key: A in the trace, B
+// now", ignoring what may differ between the parts of one capture: the date, the command line and the frame count
+// (which must not be more than now). nullopt when the trace can be continued by this capture.
+std::optional<std::string> resume_mismatch(const TraceHeader& earlier, std::int32_t earlier_frames,
+                                           const TraceHeader& now);
 
 // The boxes of every brick (reachable_boxes with max_depth = header.max_depth and header.limits), and the order in
 // which a frame times them: round robin over the bricks (the i-th box of every brick, then the (i+1)-th), so

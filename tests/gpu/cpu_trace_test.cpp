@@ -105,5 +105,91 @@ TEST(CaptureTrace, StoresEveryTimingUnderTheBoxAndFrameItWasMeasuredFor) {
   }
 }
 
+// A timer whose "time" depends only on the camera and the job (not on how many calls came before): what a capture in
+// one go and one cut off and continued must then agree on exactly.
+class PoseTimer final : public JobTimer {
+ public:
+  void time(const Camera& cam, std::span<const JobSpec> jobs, std::span<float> ms_out) override {
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      ms_out[i] = static_cast<float>(cam.eye.x * 3 + cam.eye.y * 5 + cam.eye.z * 7) +
+                  LabellingTimer::label(0, jobs[i]) / 1000.0F;
+    }
+  }
+};
+
+void expect_same_trace(const Trace& a, const Trace& b) {
+  EXPECT_EQ(a.frames, b.frames);
+  EXPECT_EQ(a.header.camera.frames, b.header.camera.frames);
+  EXPECT_EQ(a.boxes, b.boxes);
+  EXPECT_EQ(a.brick_offset, b.brick_offset);
+  EXPECT_EQ(a.poses, b.poses);
+  ASSERT_EQ(a.cost_ms.size(), b.cost_ms.size());
+  for (std::size_t i = 0; i < a.cost_ms.size(); ++i) ASSERT_EQ(a.cost_ms[i], b.cost_ms[i]) << i;
+}
+
+// A capture cut off by its time limit after each frame and continued each time from what it kept, or continued
+// from a checkpoint (what a lost machine leaves), finishes with the trace of a capture in one go, frame for frame.
+TEST(CaptureTrace, ACaptureCutOffAndContinuedEqualsOneInOneGoFrameForFrame) {
+  CaptureParams p = small_capture(1);
+  p.header.camera.frames = 5;
+  PoseTimer timer;
+  const Trace whole = capture_trace(p, timer);
+  ASSERT_EQ(whole.frames, 5);
+  ASSERT_NE(whole.cost(0, 0), whole.cost(1, 0));  // the frames differ, so a frame out of place is caught
+
+  CaptureParams cut = p;
+  cut.time_limit_s = 1e-12;  // every call times one frame
+  Trace part = capture_trace(cut, timer);
+  ASSERT_EQ(part.frames, 1);
+  EXPECT_EQ(part.header.camera.frames, 1);
+  for (int calls = 1; part.frames < 5; ++calls) {
+    ASSERT_LT(calls, 5);
+    cut.resume = &part;
+    Trace next = capture_trace(cut, timer);
+    ASSERT_EQ(next.frames, part.frames + 1);
+    ASSERT_FALSE(resume_mismatch(part.header, part.frames, p.header));
+    part = std::move(next);
+  }
+  expect_same_trace(part, whole);
+
+  // Checkpoints after every frame: each a prefix of the path; continuing from the second equals the whole.
+  CaptureParams checked = p;
+  checked.checkpoint_s = 0;
+  std::vector<Trace> checkpoints;
+  checked.checkpoint = [&](const Trace& t) { checkpoints.push_back(t); };
+  expect_same_trace(capture_trace(checked, timer), whole);
+  ASSERT_EQ(checkpoints.size(), 4u);  // after frames 1 to 4; the last frame is the finished trace
+  for (std::size_t c = 0; c < checkpoints.size(); ++c) EXPECT_EQ(checkpoints[c].frames, static_cast<int>(c) + 1);
+  CaptureParams again = p;
+  again.resume = &checkpoints[1];
+  expect_same_trace(capture_trace(again, timer), whole);
+}
+
+TEST(CaptureTrace, ATraceOfAnotherCaptureIsNotContinuedAndTheFieldIsNamed) {
+  const CaptureParams p = small_capture(0);
+  TraceHeader other = p.header;
+  EXPECT_FALSE(resume_mismatch(other, 2, p.header));
+  other.date = "another day";
+  other.command = "another command";
+  EXPECT_FALSE(resume_mismatch(other, 2, p.header));  // what may differ between the parts of one capture
+  other.brick_size = 6;
+  EXPECT_EQ(resume_mismatch(other, 2, p.header), "brick_size: 6 in the trace, 12 now");
+  other = p.header;
+  other.camera.seed = 7;
+  EXPECT_EQ(resume_mismatch(other, 2, p.header), "camera.seed: 7 in the trace, 1 now");
+  other = p.header;
+  other.renderer = "cuda raycaster";
+  EXPECT_EQ(resume_mismatch(other, 2, p.header), "renderer: cuda raycaster in the trace,  now");
+  EXPECT_EQ(resume_mismatch(p.header, 4, p.header), "frames: 4 in the trace, 3 now");
+  // A trace whose boxes are not this capture's is refused by the capture itself.
+  CaptureParams deeper = small_capture(0);
+  deeper.header.max_depth = deeper.header.limits.max_depth = 1;
+  PoseTimer timer;
+  const Trace shallow = capture_trace(deeper, timer);
+  CaptureParams q = p;
+  q.resume = &shallow;
+  EXPECT_THROW(capture_trace(q, timer), TraceError);
+}
+
 }  // namespace
 }  // namespace brickyard::gpu
