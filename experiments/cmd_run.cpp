@@ -186,9 +186,13 @@ int cmd_run(int argc, char** argv) {
       }
       return mpi ? run_points_mpi(points, run, *mpi, &todo) : run_points(points, run, &todo);
     } catch (const SimTimeOverflow& e) {
+      if (log) log->abandon();
       throw InputError(experiment.source + ": " + e.what() +
                        "; check the cost coefficients (costs.alpha, beta, gamma), the network (cluster.network) and "
                        "the effects' parameters");
+    } catch (...) {
+      if (log) log->abandon();  // a run that kept no point leaves nothing behind
+      throw;
     }
   };
   std::vector<PointResult> results;

@@ -243,9 +243,14 @@ void ResumeLogWriter::fail(const std::string& what, int error) const {
 void ResumeLogWriter::open() {
   const fs::path dir = fs::path(path_).parent_path();
   std::error_code ec;
+  for (fs::path d = fs::absolute(dir, ec).lexically_normal(); !d.empty() && !fs::exists(d, ec); d = d.parent_path()) {
+    if (d.has_filename()) dirs_.push_back(d.string());
+    if (d == d.parent_path()) break;
+  }
   fs::create_directories(dir, ec);
   if (ec) fail("cannot make the directory of", ec.value());
   const bool existed = fs::exists(path_, ec);
+  made_ = !existed;
   std::uint64_t keep = 0;
   if (existed) {
     const LogRecords log = read_log_records(path_);
@@ -269,6 +274,17 @@ void ResumeLogWriter::open() {
 
 void ResumeLogWriter::append(std::size_t index, const RunResult& result) {
   write_record(log_record_bytes(point_record_json(index, result)));
+  ++appended_;
+}
+
+void ResumeLogWriter::abandon() {
+  if (!made_ || appended_ != 0) return;
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  std::error_code ec;
+  fs::remove(path_, ec);
+  for (const std::string& d : dirs_) fs::remove(d, ec);  // only while empty: another rank's log keeps it
+  made_ = false;
 }
 
 void ResumeLogWriter::write_record(const std::string& bytes) {

@@ -72,6 +72,9 @@ class ResumeLogWriter {
   ResumeLogWriter& operator=(const ResumeLogWriter&) = delete;
   void open();
   void append(std::size_t index, const RunResult& result);
+  // After an error: a log that this writer made and that holds no point goes, with the folders open() made for it,
+  // so that a run that failed on bad input leaves nothing behind. A log with points stays (for --resume).
+  void abandon();
 
  private:
   void write_record(const std::string& bytes);
@@ -81,6 +84,9 @@ class ResumeLogWriter {
   Json identity_;
   int fd_{-1};
   off_t size_{0};
+  bool made_{false};               // the file is this writer's
+  std::size_t appended_{0};        // points
+  std::vector<std::string> dirs_;  // folders open() made, deepest first
 };
 
 }  // namespace brickyard
