@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <span>
 #include <sstream>
@@ -84,11 +85,36 @@ bool is_header(const Json& record) {
          record.contains("identity");
 }
 
+// A replayed trace's contents: its size and the CRC-32 of all its bytes (a file rewritten under the same name changes
+// the results as much as a key does).
+Json file_identity(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> buffer(1 << 20);
+  std::uint32_t crc = 0;
+  std::uint64_t bytes = 0;
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    const auto n = static_cast<std::size_t>(in.gcount());
+    crc = crc32(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(buffer.data()), n), crc);
+    bytes += n;
+  }
+  return {{"bytes", bytes}, {"crc32", crc}};
+}
+
 }  // namespace
 
 Json run_identity(const Experiment& experiment, const std::vector<Point>& points) {
   Json list = Json::array();
-  for (const Point& p : points) list.push_back({{"params", p.params}, {"config", config_to_json(p.config)}});
+  std::map<std::string, Json> files;
+  for (const Point& p : points) {
+    Json point{{"params", p.params}, {"config", config_to_json(p.config)}};
+    if (p.config.costs.source == CostSourceKind::trace) {
+      const std::string& path = p.config.costs.trace_path;
+      if (!files.contains(path)) files[path] = file_identity(path);
+      point["trace_file"] = files[path];
+    }
+    list.push_back(std::move(point));
+  }
   return {{"brickyard_version", std::string(version())},
           {"name", experiment.name},
           {"compare", experiment.compare},
@@ -116,6 +142,9 @@ void check_same_identity(const std::string& option, const Json& logged, const Js
            "/params" + *d);
     }
     if (const auto d = first_difference(a[i].at("config"), b[i].at("config"), "")) name(dotted(*d), "/config" + *d);
+    if (a[i].value("trace_file", Json()) != b[i].value("trace_file", Json())) {
+      name("costs.trace file (its bytes, or their CRC-32)", "/trace_file");
+    }
   }
   if (a.size() != b.size()) {
     throw InputError(expected + "sweep (" + std::to_string(a.size()) + " points in the log, " +

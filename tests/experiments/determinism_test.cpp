@@ -133,6 +133,10 @@ TEST(Determinism, OneExperimentGivesByteIdenticalResultsHoweverItIsRun) {
   const CommandResult r = run_brickyard({"run", disk_file, "--out", out("disk"), "--threads", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(without_cost_source(out("disk")), without_cost_source(out("threads1"))) << "costs from a trace on disk";
+  // The same trace file with other bytes (float16 costs) changes the results: a resume of that run is refused.
+  write_trace(out("model.bytrace"), model_trace(model_trace_params(points[0].config)), CostEncoding::float16);
+  const std::string line = testing::expect_input_error(run_brickyard({"run", disk_file, "--resume", out("disk")}));
+  EXPECT_NE(line.find("got a different costs.trace file (its bytes, or their CRC-32)"), std::string::npos) << line;
 }
 
 }  // namespace
