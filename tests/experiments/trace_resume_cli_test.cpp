@@ -22,9 +22,9 @@ using testing::run_brickyard;
 using testing::TempDir;
 using Args = std::vector<std::string>;
 
-// 8 bricks of 32³ in 64³, a 48² image, 10 frames: some 0.1 s a frame here.
+// 8 bricks of 32³ in 64³, a 32² image, 10 frames: some 50 ms a frame here.
 Args capture(const std::string& out, Args extra) {
-  Args a{"trace", "--backend", "cpu", "--volume", "64", "--brick-size", "32",     "--image", "48", "--min-edge",
+  Args a{"trace", "--backend", "cpu", "--volume", "64", "--brick-size", "32",     "--image", "32", "--min-edge",
          "2",     "--frames",  "10",  "--warmup", "0",  "--encoding",   "float32"};
   if (!out.empty()) a.insert(a.end(), {"--out", out});
   a.insert(a.end(), extra.begin(), extra.end());
