@@ -283,7 +283,7 @@ def table1(plt, comparison, out_dir, written):
 BASELINE_METRICS = [
     ("mean_frame_ms", "frame time (ms)", 1.0),
     ("mean_max_render_ms", "max device render time (ms)", 1.0),
-    ("mean_bytes_moved", "bytes moved per frame (MB)", 1e-6),
+    ("bytes_moved_per_frame", "bytes moved per frame (MB)", 1e-6),
     ("mean_scheduler_ms", "scheduler time per frame (ms)", 1.0),
 ]
 
