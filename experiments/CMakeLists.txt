@@ -16,4 +16,7 @@ endif()
 
 add_executable(brickyard main.cpp)
 target_link_libraries(brickyard PRIVATE brickyard_experiments brickyard_warnings)
+if(TARGET brickyard_simgrid)
+  target_link_libraries(brickyard PRIVATE brickyard_simgrid)
+endif()
 set_target_properties(brickyard PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -13,6 +13,7 @@
 #include "experiments/commands.hpp"
 #include "experiments/config.hpp"
 #include "experiments/mpi_points.hpp"
+#include "experiments/network_compare.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/results.hpp"
 #include "experiments/runner.hpp"
@@ -192,7 +193,11 @@ int cmd_run(int argc, char** argv) {
     print_summary_table(record, std::cerr);
     if (summary.contains("comparison")) {
       std::cerr << '\n';
-      print_table1(summary["comparison"], std::cerr);
+      if (summary["comparison"]["table"] == "network") {
+        print_network_comparison(summary["comparison"], std::cerr);
+      } else {
+        print_table1(summary["comparison"], std::cerr);
+      }
     }
     if (!out_dir.empty()) std::cerr << "results in " << out_dir << "/ (summary.json, frames.csv, config.json)\n";
   }

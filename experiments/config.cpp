@@ -55,6 +55,9 @@ constexpr std::array kPolicyVariants{PolicyVariant::standard,      PolicyVariant
                                      PolicyVariant::no_redundancy, PolicyVariant::cluster_no_redundancy,
                                      PolicyVariant::no_split,      PolicyVariant::cluster_no_split};
 constexpr std::array kSchedulers{SchedulerKind::greedy, SchedulerKind::improved, SchedulerKind::exact};
+constexpr std::array kNetworkModels{NetworkModel::off, NetworkModel::serial, NetworkModel::fair, NetworkModel::simgrid};
+constexpr std::array kNetworkFactors{NetworkFactors::none, NetworkFactors::lv08};
+constexpr std::array kNetworkTopologies{NetworkTopology::star, NetworkTopology::backbone, NetworkTopology::fat_tree};
 
 std::string_view cost_source_name(CostSourceKind k) { return k == CostSourceKind::model ? "model" : "trace"; }
 
@@ -288,6 +291,26 @@ const std::vector<Field>& fields() {
       {"cluster.network.bandwidth_gbps",
        [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.bandwidth_gbps = read_number(v, w, 0.0, true); },
        [](const SimConfig& c) { return Json(c.cluster.network.bandwidth_gbps); }},
+      {"cluster.network.model",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.model = read_enum(v, w, kNetworkModels); },
+       [](const SimConfig& c) { return Json(std::string(to_string(c.cluster.network.model))); }},
+      {"cluster.network.factors",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.factors = read_enum(v, w, kNetworkFactors); },
+       [](const SimConfig& c) { return Json(std::string(to_string(c.cluster.network.factors))); }},
+      {"cluster.network.topology",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.topology = read_enum(v, w, kNetworkTopologies); },
+       [](const SimConfig& c) { return Json(std::string(to_string(c.cluster.network.topology))); }},
+      {"cluster.network.backbone_gbps",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.backbone_gbps = read_number(v, w, 0.0, true); },
+       [](const SimConfig& c) { return Json(c.cluster.network.backbone_gbps); }},
+      {"cluster.network.leaf_size",
+       [](SimConfig& c, const Json& v, W w, S) {
+         c.cluster.network.leaf_size = static_cast<int>(read_int(v, w, 1, 1 << 20));
+       },
+       [](const SimConfig& c) { return Json(c.cluster.network.leaf_size); }},
+      {"cluster.network.uplink_gbps",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.uplink_gbps = read_number(v, w, 0.0, true); },
+       [](const SimConfig& c) { return Json(c.cluster.network.uplink_gbps); }},
 
       {"policy.variant",
        [](SimConfig& c, const Json& v, W w, S) { c.policy.variant = read_enum(v, w, kPolicyVariants); },
@@ -592,7 +615,7 @@ Experiment parse_experiment(const Json& doc, const std::string& source, const st
     } else if (key == "description") {
       e.description = read_string(value, at);
     } else if (key == "compare") {
-      e.compare = read_choice(value, at, {"table1"});
+      e.compare = read_choice(value, at, {"table1", "network"});
     } else if (key == "sweep") {
       read_object(value, at);
       for (const auto& [axis_key, values] : value.items()) {

@@ -37,7 +37,7 @@ struct Experiment {
   std::string base_dir;  // relative paths inside the file (costs.trace) are relative to this
   std::string name;      // "name", or the file's stem
   std::string description;
-  std::string compare;  // "" or "table1": print the comparison with the paper's Table 1
+  std::string compare;  // "", "table1" (the paper's Table 1) or "network" (network models against SimGrid)
   SimConfig base;       // the file without its sweep
   Origins base_origins;
   std::vector<SweepAxis> sweep;     // crossed in this order, the first axis varying slowest

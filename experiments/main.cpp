@@ -8,6 +8,9 @@
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/version.hpp"
+#if BRICKYARD_HAVE_SIMGRID
+#include "sim/simgrid/simgrid_replay.hpp"
+#endif
 
 namespace {
 
@@ -47,6 +50,9 @@ void usage(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if BRICKYARD_HAVE_SIMGRID
+  brickyard::register_frame_replayer(brickyard::make_simgrid_replayer);  // cluster.network.model = simgrid
+#endif
   if (argc < 2) {
     usage(std::cerr);
     return 2;

@@ -12,6 +12,7 @@
 
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
+#include "experiments/network_compare.hpp"
 #include "experiments/table1.hpp"
 #include "experiments/version.hpp"
 
@@ -89,6 +90,7 @@ Json summary_json(const RunRecord& record) {
   }
   summary["points"] = std::move(points);
   if (record.experiment.compare == "table1") summary["comparison"] = compare_table1(record.points, record.results);
+  if (record.experiment.compare == "network") summary["comparison"] = compare_network(record.points, record.results);
   if (record.interrupted) summary["interrupted"] = true;
   return summary;
 }

@@ -17,6 +17,13 @@ FrameEngine::FrameEngine(const EngineParams& params) : params_(params) {
   if (network_ && !(params.bytes_per_ns > 0 && std::isfinite(params.bytes_per_ns))) {
     throw std::invalid_argument("network bandwidth: expected > 0, got " + std::to_string(params.bytes_per_ns));
   }
+  if (network_ && !(params.flow_bytes_per_ns > 0)) {
+    throw std::invalid_argument("flow rate cap: expected > 0, got " + std::to_string(params.flow_bytes_per_ns));
+  }
+  if (params.network_model == NetworkModel::simgrid) {
+    throw std::invalid_argument("network model simgrid: replayed outside the engine (sim/frame_replay.hpp)");
+  }
+  plain_sharing_ = params.network_model == NetworkModel::fair && std::isinf(params.flow_bytes_per_ns);
   const auto n = static_cast<std::size_t>(params.devices);
   next_job_.resize(n);
   waiting_.resize(n);
@@ -166,6 +173,10 @@ void FrameEngine::send(std::int32_t src, std::int32_t dst, std::int64_t bytes, M
                        SimTime t) {
   const auto m = static_cast<std::int32_t>(messages_.size());
   messages_.push_back(Message{bytes, src, dst, -1, upload, kind});
+  if (params_.network_model == NetworkModel::off) {
+    queue_.push_in_order(t, EventKind::arrival, m);
+    return;
+  }
   if (src < 0) {
     if (bytes > 0) {
       join_link(dst, m, t);
@@ -209,10 +220,18 @@ void FrameEngine::join_link(std::int32_t node, std::int32_t message, SimTime t) 
   reschedule(node, t);
 }
 
+double FrameEngine::flow_rate(const Link& link) const {
+  const double link_share = params_.network_model == NetworkModel::serial
+                                ? params_.bytes_per_ns
+                                : params_.bytes_per_ns / static_cast<double>(link.active.size());
+  return std::min(link_share, params_.flow_bytes_per_ns);
+}
+
 void FrameEngine::advance(Link& link, SimTime t) const {
   if (!link.active.empty()) {
+    const auto dt = static_cast<double>((t - link.last).ns());
     link.virtual_bytes +=
-        static_cast<double>((t - link.last).ns()) * params_.bytes_per_ns / static_cast<double>(link.active.size());
+        plain_sharing_ ? dt * params_.bytes_per_ns / static_cast<double>(link.active.size()) : dt * flow_rate(link);
   }
   link.last = t;
 }
@@ -225,7 +244,9 @@ void FrameEngine::reschedule(std::int32_t node, SimTime t) {
     return;
   }
   const double remaining = std::max(0.0, link.active.front().finish - link.virtual_bytes);
-  const double ns = std::ceil(remaining * static_cast<double>(link.active.size()) / params_.bytes_per_ns);
+  const double ns =
+      std::ceil(plain_sharing_ ? remaining * static_cast<double>(link.active.size()) / params_.bytes_per_ns
+                               : remaining / flow_rate(link));
   queue_.set_timer(timer, t + SimTime::from_ns_rounded(ns), EventKind::link_done, node);
 }
 

@@ -14,10 +14,12 @@
 //                     bytes over the device's inbound link (shared like any other transfer into it).
 // The frame ends with its last event. An effect that is off adds no events and its state is never sized.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/sim_time.hpp"
 #include "sim/event_queue.hpp"
+#include "sim/network.hpp"
 
 namespace brickyard {
 
@@ -35,6 +37,10 @@ struct EngineParams {
   SimTime upload_constant{};
   SimTime latency{};         // per message
   double bytes_per_ns{1.0};  // every node's inbound link
+  // The network model (sim/network.hpp): off delivers every message when it is sent; serial gives every transfer
+  // the whole inbound link; fair shares it. A transfer never runs faster than flow_bytes_per_ns (LV08's TCP window).
+  NetworkModel network_model{NetworkModel::fair};
+  double flow_bytes_per_ns{std::numeric_limits<double>::infinity()};
 };
 
 struct FrameJob {
@@ -110,12 +116,14 @@ class FrameEngine {
   void transmit_head(std::int32_t node, SimTime t);
   void join_link(std::int32_t node, std::int32_t message, SimTime t);
   void advance(Link& link, SimTime t) const;
+  [[nodiscard]] double flow_rate(const Link& link) const;  // bytes per ns of each active transfer
   void reschedule(std::int32_t node, SimTime t);
   void data_sent(std::int32_t message, SimTime t);
   void arrived(std::int32_t message, SimTime t);
 
   EngineParams params_;
   bool network_{false};
+  bool plain_sharing_{true};  // fair sharing without a rate cap: the original arithmetic, bit for bit
   EventQueue queue_;
   FrameOutcome out_;
   const FramePlan* plan_{nullptr};

@@ -134,8 +134,7 @@ void validate_config(const SimConfig& c) {
                 " bytes after cluster.reserve_mib = " + std::to_string(cl.reserve_mib) + " MiB",
             std::to_string(cl.memory_mib[d]) + " MiB");
   }
-  require_at_least(cl.network.latency_us, 0, "cluster.network.latency_us");
-  require_positive(cl.network.bandwidth_gbps, "cluster.network.bandwidth_gbps");
+  validate_network(cl.network);
 
   const PolicyParams& p = c.policy;
   require_at_least(p.r_ms, 0, "policy.r_ms");

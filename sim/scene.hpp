@@ -15,6 +15,7 @@
 #include "core/job_tree.hpp"
 #include "core/scheduler.hpp"
 #include "sim/cost_presets.hpp"
+#include "sim/network.hpp"
 
 namespace brickyard {
 
@@ -33,11 +34,6 @@ struct SceneParams {
   int image_height{1024};
   double fov_y_deg{30};
   double step{1.0};  // ray step in voxels
-};
-
-struct NetworkParams {
-  double latency_us{50};       // per message, per link
-  double bandwidth_gbps{1.0};  // per node link, gigabits per second (both directions, full duplex)
 };
 
 struct ClusterParams {

@@ -6,7 +6,10 @@
 #include <chrono>
 #include <condition_variable>
 #include <exception>
+#include <limits>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -15,6 +18,7 @@
 #include "core/rng.hpp"
 #include "core/trace.hpp"
 #include "sim/frame_engine.hpp"
+#include "sim/frame_replay.hpp"
 #include "sim/model_trace.hpp"
 #include "sim/trace_cost_source.hpp"
 
@@ -125,16 +129,25 @@ void check_trace_matches(const Trace& trace, const SimConfig& c, const std::stri
   }
 }
 
-double transfer_ms(std::int64_t bytes, const NetworkParams& n) {
+double transfer_ms(std::int64_t bytes, const NetworkParams& network) {
+  const NetworkParams n = effective_network(network);
+  if (n.model == NetworkModel::off) return 0;
   return n.latency_us * 1e-3 + static_cast<double>(bytes) * 8.0 / (n.bandwidth_gbps * 1e6);
 }
 
+// The effects in engine units; the network's latency and bandwidth as the model sees them (after its factors),
+// except for the reference, which applies its own.
 EngineParams engine_params(const SimConfig& c) {
   const EffectsParams& e = c.effects;
+  const NetworkParams& raw = c.cluster.network;
+  const NetworkParams n = raw.model == NetworkModel::simgrid ? raw : effective_network(raw);
   EngineParams p;
   p.devices = c.cluster.devices;
-  p.latency = SimTime::from_ns_rounded(c.cluster.network.latency_us * 1e3);
-  p.bytes_per_ns = c.cluster.network.bandwidth_gbps / 8.0;
+  p.latency = SimTime::from_ns_rounded(n.latency_us * 1e3);
+  p.bytes_per_ns = n.bandwidth_gbps / 8.0;
+  p.network_model = n.model;
+  p.flow_bytes_per_ns =
+      n.model == NetworkModel::simgrid ? std::numeric_limits<double>::infinity() : flow_cap_gbps(raw) / 8.0;
   if (e.image_transfer) {
     p.image_transfer = true;
     p.compositor = e.image_transfer->compositor;
@@ -144,7 +157,8 @@ EngineParams engine_params(const SimConfig& c) {
     p.compositing = true;
     p.ns_per_pixel_layer = e.compositing->ns_per_pixel_layer;
   }
-  if (e.timing_broadcast) {
+  if (e.image_transfer && n.model == NetworkModel::off) p.image_transfer = false;  // arrives as it leaves
+  if (e.timing_broadcast && n.model != NetworkModel::off) {
     p.timing_broadcast = true;
     p.bytes_per_job = e.timing_broadcast->bytes_per_job;
   }
@@ -232,7 +246,14 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   }
 
   // Effects.
-  FrameEngine engine(engine_params(config));
+  const EngineParams engine_setup = engine_params(config);
+  std::optional<FrameEngine> engine;
+  std::unique_ptr<FrameReplayer> reference;
+  if (engine_setup.network_model == NetworkModel::simgrid) {
+    reference = make_frame_replayer(engine_setup, cluster.network);
+  } else {
+    engine.emplace(engine_setup);
+  }
   const bool speeds_on = effects.device_speeds && !cluster.speeds.empty();
   ScheduleProblem problem;
   problem.devices = devices;
@@ -336,7 +357,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
                        ? SimTime::from_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(sched_wall).count())
                        : SimTime::from_ns_rounded(effects.scheduler_time->ns_per_job * static_cast<double>(n));
     }
-    const FrameOutcome& out = engine.run(plan);
+    const FrameOutcome& out = reference ? reference->run(plan) : engine->run(plan);
 
     const auto [lo, hi] = std::minmax_element(out.busy.begin(), out.busy.end());
     sum_max_ns += hi->ns();

@@ -15,6 +15,9 @@ endfunction()
 
 brickyard_test_suite(brickyard_core_tests core brickyard_core)
 brickyard_test_suite(brickyard_sim_tests sim brickyard_sim)
+if(TARGET brickyard_simgrid)
+  target_link_libraries(brickyard_sim_tests PRIVATE brickyard_simgrid)
+endif()
 brickyard_test_suite(brickyard_gpu_tests gpu brickyard_gpu)
 brickyard_test_suite(brickyard_experiments_tests experiments brickyard_experiments)
 
