@@ -91,7 +91,12 @@ const std::vector<EffectSpec>& effect_specs() {
          [](EffectsParams& e, const Json& v, const JsonWhere& w) {
            e.image_transfer->compositor = static_cast<int>(read_int(v, w, 0, 1 << 20));
          },
-         [](const EffectsParams& e) { return Json(e.image_transfer->compositor); }}}},
+         [](const EffectsParams& e) { return Json(e.image_transfer->compositor); }},
+        {"compositors",
+         [](EffectsParams& e, const Json& v, const JsonWhere& w) {
+           e.image_transfer->compositors = static_cast<int>(read_int(v, w, 1, 1 << 20));
+         },
+         [](const EffectsParams& e) { return Json(e.image_transfer->compositors); }}}},
       {"compositing",
        [](const EffectsParams& e) { return e.compositing.has_value(); },
        [](EffectsParams& e) { e.compositing.emplace(); },
@@ -545,6 +550,10 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
   if (c.effects.image_transfer && c.effects.image_transfer->compositor >= c.cluster.devices) {
     at("effects").fail_text("a compositor device id below " + std::to_string(devices),
                             std::to_string(c.effects.image_transfer->compositor));
+  }
+  if (c.effects.image_transfer && c.effects.image_transfer->compositors > c.cluster.devices) {
+    at("effects").fail_text("at most " + std::to_string(devices) + " compositors (one per device)",
+                            std::to_string(c.effects.image_transfer->compositors));
   }
   if (c.costs.source == CostSourceKind::trace) {
     std::error_code ec;

@@ -8,16 +8,27 @@ namespace brickyard {
 
 namespace {
 
+// What picks the network model and its topology; every other key must agree between a point and its reference.
 bool is_network_rung_key(const std::string& key) {
-  return key == "cluster.network.model" || key == "cluster.network.factors" || key == "cluster.network.topology";
+  for (const char* k : {"model", "factors", "topology", "backbone_gbps", "leaf_size", "uplink_gbps"}) {
+    if (key == std::string("cluster.network.") + k) return true;
+  }
+  return false;
+}
+
+// Adds `value` at `key` to `out` as dotted keys (a section's object as its fields), without the rung's keys.
+void flatten_into(Json& out, const std::string& key, const Json& value) {
+  if (value.is_object()) {
+    for (const auto& [child, v] : value.items()) flatten_into(out, key + "." + child, v);
+  } else if (!is_network_rung_key(key)) {
+    out[key] = value;
+  }
 }
 
 // The point's swept keys without the rung's.
 Json group_of(const Json& params) {
   Json g = Json::object();
-  for (const auto& [key, value] : params.items()) {
-    if (!is_network_rung_key(key)) g[key] = value;
-  }
+  for (const auto& [key, value] : params.items()) flatten_into(g, key, value);
   return g;
 }
 

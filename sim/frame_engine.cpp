@@ -24,7 +24,12 @@ FrameEngine::FrameEngine(const EngineParams& params) : params_(params) {
     throw std::invalid_argument("network model simgrid: replayed outside the engine (sim/frame_replay.hpp)");
   }
   plain_sharing_ = params.network_model == NetworkModel::fair && std::isinf(params.flow_bytes_per_ns);
+  if (params.compositors < 1 || params.compositors > params.devices) {
+    throw std::invalid_argument("compositors: expected a count in [1, " + std::to_string(params.devices) + "], got " +
+                                std::to_string(params.compositors));
+  }
   const auto n = static_cast<std::size_t>(params.devices);
+  if (params.image_transfer || params.compositing) regions_.resize(static_cast<std::size_t>(params.compositors));
   next_job_.resize(n);
   waiting_.resize(n);
   out_.busy.resize(n);
@@ -48,17 +53,19 @@ const FrameOutcome& FrameEngine::run(const FramePlan& plan) {
   std::fill(out_.busy.begin(), out_.busy.end(), SimTime::zero());
   std::fill(waiting_.begin(), waiting_.end(), -1);
   devices_done_ = 0;
-  composite_started_ = false;
-  images_arrived_ = 0;
-  images_expected_ = 0;
-  layer_pixels_ = 0;
-  if (params_.compositing) {
-    for (const FrameJob& j : plan.jobs) layer_pixels_ += j.pixels;
-  }
-  if (params_.image_transfer) {
-    const auto c = static_cast<std::size_t>(params_.compositor);
-    images_expected_ =
-        static_cast<std::int64_t>(plan.jobs.size()) - (plan.device_offset[c + 1] - plan.device_offset[c]);
+  const auto parts = static_cast<std::int64_t>(regions_.size());
+  for (std::size_t k = 0; k < regions_.size(); ++k) {
+    Region& r = regions_[k];
+    r = Region{};
+    if (params_.compositing) {
+      for (const FrameJob& j : plan.jobs)
+        r.layer_pixels += direct_send_part(j.pixels, static_cast<std::int64_t>(k), parts);
+    }
+    if (params_.image_transfer) {
+      const auto c = static_cast<std::size_t>(compositor_node(static_cast<std::int32_t>(k)));
+      r.images_expected =
+          static_cast<std::int64_t>(plan.jobs.size()) - (plan.device_offset[c + 1] - plan.device_offset[c]);
+    }
   }
   if (network_) {
     messages_.clear();
@@ -99,9 +106,17 @@ void FrameEngine::handle(const Event& e) {
       const auto d = static_cast<std::size_t>(e.a);
       const FrameJob& job = plan_->jobs[static_cast<std::size_t>(next_job_[d])];
       out_.busy[d] += job.render;
-      // The compositor's own sub-images are already where they are blended (and not in images_expected_).
-      if (params_.image_transfer && e.a != params_.compositor) {
-        send(e.a, params_.compositor, job.pixels * params_.bytes_per_pixel, MessageKind::image, -1, e.time);
+      // A compositor's own share is already where it is blended (and not in its images_expected). With several
+      // compositors a device sends its shares in staggered order, starting after its own position.
+      if (params_.image_transfer) {
+        const std::int32_t parts = params_.compositors;
+        for (std::int32_t i = 0; i < parts; ++i) {
+          const std::int32_t k = (e.a + i) % parts;
+          const std::int32_t node = compositor_node(k);
+          if (node == e.a) continue;
+          send(e.a, node, direct_send_part(job.pixels, k, parts) * params_.bytes_per_pixel, MessageKind::image, -1,
+               e.time);
+        }
       }
       ++next_job_[d];
       start_next_job(e.a, e.time);
@@ -158,14 +173,15 @@ void FrameEngine::device_finished(std::int32_t device, SimTime t) {
       send(device, (device + k) % params_.devices, bytes, MessageKind::broadcast, -1, t);
     }
   }
-  maybe_composite(t);
+  for (std::int32_t k = 0; k < static_cast<std::int32_t>(regions_.size()); ++k) maybe_composite(k, t);
 }
 
-void FrameEngine::maybe_composite(SimTime t) {
-  if (!params_.compositing || composite_started_ || devices_done_ < params_.devices) return;
-  if (params_.image_transfer && images_arrived_ < images_expected_) return;
-  composite_started_ = true;
-  const SimTime ns = SimTime::from_ns_rounded(params_.ns_per_pixel_layer * static_cast<double>(layer_pixels_));
+void FrameEngine::maybe_composite(std::int32_t region, SimTime t) {
+  Region& r = regions_[static_cast<std::size_t>(region)];
+  if (!params_.compositing || r.composite_started || devices_done_ < params_.devices) return;
+  if (params_.image_transfer && r.images_arrived < r.images_expected) return;
+  r.composite_started = true;
+  const SimTime ns = SimTime::from_ns_rounded(params_.ns_per_pixel_layer * static_cast<double>(r.layer_pixels));
   queue_.push(t + ns, EventKind::composite_done);
 }
 
@@ -265,8 +281,8 @@ void FrameEngine::arrived(std::int32_t message, SimTime t) {
   out_.bytes_moved += msg.bytes;
   switch (msg.kind) {
     case MessageKind::image:
-      ++images_arrived_;
-      maybe_composite(t);
+      ++regions_[static_cast<std::size_t>(region_of(msg.dst))].images_arrived;
+      maybe_composite(region_of(msg.dst), t);
       break;
     case MessageKind::broadcast:
       break;

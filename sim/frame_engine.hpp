@@ -5,7 +5,8 @@
 //                     time, in order (its outbound link is never oversubscribed); the receiver's inbound link is
 //                     shared fairly by every transfer into it (processor sharing: n concurrent transfers each get
 //                     1/n of the bandwidth, finish times recomputed whenever one starts or ends); a message arrives
-//                     one latency after its last byte left. Sending overlaps the rendering of the next job.
+//                     one latency after its last byte left. Sending overlaps the rendering of the next job. With
+//                     direct send (compositors > 1) each job sends every compositor its share of its pixels.
 //   compositing       once every sub-image is at the compositor (its own need no transfer) and every device has
 //                     finished, the compositor blends all layers: ns_per_pixel_layer × the sum of their pixels.
 //   timing_broadcast  a device that finished rendering sends bytes_per_job × its job count to every other node,
@@ -28,6 +29,9 @@ struct EngineParams {
   int devices{1};
   bool image_transfer{false};
   std::int32_t compositor{0};  // also the compositing node when compositing is on without image transfer
+  // Direct send: the image is split into this many regions, region k composited on node (compositor + k) % devices;
+  // every job sends each compositor its share of its pixels (part k of pixels: pixels·(k+1)/K − pixels·k/K).
+  std::int32_t compositors{1};
   std::int64_t bytes_per_pixel{0};
   bool compositing{false};
   double ns_per_pixel_layer{0};
@@ -42,6 +46,11 @@ struct EngineParams {
   NetworkModel network_model{NetworkModel::fair};
   double flow_bytes_per_ns{std::numeric_limits<double>::infinity()};
 };
+
+// Direct send's share k of `pixels` in `parts` regions: the shares differ by at most one pixel and sum to pixels.
+constexpr std::int64_t direct_send_part(std::int64_t pixels, std::int64_t k, std::int64_t parts) {
+  return pixels * (k + 1) / parts - pixels * k / parts;
+}
 
 struct FrameJob {
   SimTime render;           // on its device (speed already applied)
@@ -111,7 +120,7 @@ class FrameEngine {
   void handle(const Event& e);
   void start_next_job(std::int32_t device, SimTime t);
   void device_finished(std::int32_t device, SimTime t);
-  void maybe_composite(SimTime t);
+  void maybe_composite(std::int32_t region, SimTime t);
   void send(std::int32_t src, std::int32_t dst, std::int64_t bytes, MessageKind kind, std::int32_t upload, SimTime t);
   void transmit_head(std::int32_t node, SimTime t);
   void join_link(std::int32_t node, std::int32_t message, SimTime t);
@@ -131,8 +140,19 @@ class FrameEngine {
   std::vector<std::int32_t> next_job_;  // per device: index into plan jobs
   std::vector<std::int32_t> waiting_;   // per device: the upload it waits for, or -1
   std::int32_t devices_done_{0};
-  std::int64_t images_expected_{0}, images_arrived_{0}, layer_pixels_{0};
-  bool composite_started_{false};
+  // Per compositing region (one without direct send), sized only when image transfer or compositing is on.
+  struct Region {
+    std::int64_t images_expected{0}, images_arrived{0}, layer_pixels{0};
+    bool composite_started{false};
+  };
+  std::vector<Region> regions_;
+  [[nodiscard]] std::int32_t compositor_node(std::int32_t region) const {
+    return (params_.compositor + region) % params_.devices;
+  }
+  [[nodiscard]] std::int32_t region_of(std::int32_t node) const {  // -1: not a compositor
+    const std::int32_t k = (node - params_.compositor + params_.devices) % params_.devices;
+    return k < params_.compositors ? k : -1;
+  }
 
   // Network state, sized only when an effect uses the network.
   std::vector<Message> messages_;

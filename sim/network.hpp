@@ -24,7 +24,8 @@ std::string_view to_string(NetworkFactors f);
 std::string_view to_string(NetworkTopology t);
 
 // SimGrid 3.32's LV08 constants (the network/latency-factor, network/bandwidth-factor, network/TCP-gamma and
-// network/weight-S it sets): latency × 13.01, bandwidth × 0.97, and one flow's rate at most TCP-gamma / (2 × route latency).
+// network/weight-S it sets): latency × 13.01, bandwidth × 0.97, and one flow's rate at most TCP-gamma / (2 × route
+// latency).
 inline constexpr double kLv08LatencyFactor = 13.01;
 inline constexpr double kLv08BandwidthFactor = 0.97;
 inline constexpr double kLv08TcpGammaBytes = 4194304;

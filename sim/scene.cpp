@@ -164,6 +164,9 @@ void validate_config(const SimConfig& c) {
     require(e.image_transfer->compositor >= 0 && e.image_transfer->compositor < cl.devices,
             "effects.image_transfer.compositor", "a device id in [0, " + std::to_string(cl.devices) + ")",
             std::to_string(e.image_transfer->compositor));
+    require(e.image_transfer->compositors >= 1 && e.image_transfer->compositors <= cl.devices,
+            "effects.image_transfer.compositors", "a count in [1, " + std::to_string(cl.devices) + "]",
+            std::to_string(e.image_transfer->compositors));
   }
   if (e.compositing) require_at_least(e.compositing->ns_per_pixel_layer, 0, "effects.compositing.ns_per_pixel_layer");
   if (e.timing_broadcast) {

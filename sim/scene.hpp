@@ -65,6 +65,7 @@ struct CostParams {
 struct ImageTransferEffect {
   int bytes_per_pixel{16};  // RGBA fp32 sub-images
   int compositor{0};        // device id of the compositing node
+  int compositors{1};       // direct send: regions composited on nodes compositor, compositor + 1, … (mod devices)
 };
 struct CompositingEffect {
   double ns_per_pixel_layer{0.4};  // time to blend one pixel of one sub-image at the compositor

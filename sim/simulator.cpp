@@ -151,6 +151,7 @@ EngineParams engine_params(const SimConfig& c) {
   if (e.image_transfer) {
     p.image_transfer = true;
     p.compositor = e.image_transfer->compositor;
+    p.compositors = e.image_transfer->compositors;
     p.bytes_per_pixel = e.image_transfer->bytes_per_pixel;
   }
   if (e.compositing) {

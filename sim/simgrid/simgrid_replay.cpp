@@ -142,23 +142,28 @@ class SimGridReplayer final : public FrameReplayer {
   void spawn_frame() {
     const FramePlan& plan = *plan_;
     const std::int32_t devices = p_.devices;
-    const auto c = static_cast<std::size_t>(p_.compositor);
-    devices_done_ = sg4::Semaphore::create(0);
-
+    const std::int32_t parts = p_.compositors;
+    devices_done_.clear();
     if (p_.image_transfer || p_.compositing) {
-      const std::int64_t images = p_.image_transfer ? static_cast<std::int64_t>(plan.jobs.size()) -
-                                                          (plan.device_offset[c + 1] - plan.device_offset[c])
-                                                    : 0;
-      std::int64_t layer_pixels = 0;
-      for (const FrameJob& j : plan.jobs) layer_pixels += j.pixels;
-      const double blend_s =
-          seconds(SimTime::from_ns_rounded(p_.ns_per_pixel_layer * static_cast<double>(layer_pixels)));
-      sg4::Actor::create("compositor", hosts_[c], [this, c, images, blend_s, devices] {
-        receive_all(box("image", c), images);
-        if (!p_.compositing) return;
-        for (std::int32_t d = 0; d < devices; ++d) devices_done_->acquire();
-        sg4::this_actor::sleep_for(blend_s);
-      });
+      for (std::int32_t k = 0; k < parts; ++k) {
+        const auto node = static_cast<std::size_t>((p_.compositor + k) % devices);
+        const std::int64_t images = p_.image_transfer ? static_cast<std::int64_t>(plan.jobs.size()) -
+                                                            (plan.device_offset[node + 1] - plan.device_offset[node])
+                                                      : 0;
+        std::int64_t layer_pixels = 0;
+        for (const FrameJob& j : plan.jobs) layer_pixels += direct_send_part(j.pixels, k, parts);
+        const double blend_s =
+            seconds(SimTime::from_ns_rounded(p_.ns_per_pixel_layer * static_cast<double>(layer_pixels)));
+        sg4::SemaphorePtr done = sg4::Semaphore::create(0);
+        devices_done_.push_back(done);
+        sg4::Actor::create("compositor" + std::to_string(k), hosts_[node],
+                           [this, node, images, blend_s, done, devices] {
+                             receive_all(box("image", node), images);
+                             if (!p_.compositing) return;
+                             for (std::int32_t d = 0; d < devices; ++d) done->acquire();
+                             sg4::this_actor::sleep_for(blend_s);
+                           });
+      }
     }
     if (p_.timing_broadcast) {
       for (std::size_t d = 0; d < hosts_.size(); ++d) {
@@ -194,8 +199,12 @@ class SimGridReplayer final : public FrameReplayer {
         pending = nullptr;  // later jobs on the same brick do not wait again
       }
       sg4::this_actor::sleep_for(seconds(job.render));
-      if (p_.image_transfer && d != p_.compositor) {
-        send(box("image", static_cast<std::size_t>(p_.compositor)), job.pixels * p_.bytes_per_pixel);
+      for (std::int32_t k = 0; p_.image_transfer && k < p_.compositors; ++k) {
+        const std::int32_t node = (p_.compositor + k) % p_.devices;
+        if (node != d) {
+          send(box("image", static_cast<std::size_t>(node)),
+               direct_send_part(job.pixels, k, p_.compositors) * p_.bytes_per_pixel);
+        }
       }
     }
     if (p_.timing_broadcast) {
@@ -204,7 +213,7 @@ class SimGridReplayer final : public FrameReplayer {
         send(box("timing", static_cast<std::size_t>((d + k) % p_.devices)), bytes);
       }
     }
-    devices_done_->release();
+    for (const sg4::SemaphorePtr& done : devices_done_) done->release();
   }
 
   std::unique_lock<std::mutex> lock_;
@@ -212,7 +221,7 @@ class SimGridReplayer final : public FrameReplayer {
   std::unique_ptr<sg4::Engine> engine_;
   std::vector<sg4::Host*> hosts_;
   sg4::Host* storage_{nullptr};
-  sg4::SemaphorePtr devices_done_;
+  std::vector<sg4::SemaphorePtr> devices_done_;  // per compositor: released once by every device that finished
   FrameOutcome out_;
   const FramePlan* plan_{nullptr};
   double t0_{0};

@@ -6,8 +6,9 @@
 // (waiting first for a brick upload where a job needs one); a finished job's sub-image goes to the compositor as an
 // asynchronous message (a device's messages in flight share its uplink, where ours sends them one after another);
 // a device that finished sends its timing broadcast to every other node; the compositor blends once every sub-image
-// arrived and every device finished. Every receive is posted when the frame starts, so a transfer starts when it is
-// sent. SimGrid shares links by max-min fairness over whole routes.
+// arrived and every device finished (with direct send, each compositor its region's shares). Every receive is posted
+// when the frame starts, so a transfer starts when it is sent. SimGrid shares links by max-min fairness over whole
+// routes.
 //
 // Platform: a full zone with an explicit route between every pair of hosts. Node i has a split-duplex link of the
 // network's bandwidth and half its latency (a route crosses two, so a message sees latency_us once);

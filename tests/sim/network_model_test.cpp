@@ -88,6 +88,23 @@ TEST(NetworkLadder, ATransferNeverRunsFasterThanTheFlowCap) {
   EXPECT_EQ(engine.run(senders_plan(3, 10)).end.ns(), 30 * kMs + 50'000);
 }
 
+TEST(NetworkLadder, DirectSendSplitsEveryImageOverTheCompositorsLinks) {
+  EngineParams p = images_over(NetworkModel::fair, 3);
+  p.compositors = 2;  // regions on nodes 0 and 1
+  p.compositing = true;
+  p.ns_per_pixel_layer = 1.0;
+  FramePlan plan;
+  plan.device_offset = {0, 0, 0, 1};  // only device 2 renders: one 10 ms job of 2 MB (125,000 pixels)
+  plan.jobs.push_back(FrameJob{SimTime::from_ms(10), 2 * kMegabyte, -1});
+  FrameEngine engine(p);
+  const FrameOutcome& o = engine.run(plan);
+  // Device 2 sends 1 MB to node 0, then 1 MB to node 1 (one after another: its uplink): arrivals at
+  // 18.05 and 26.05 ms. Each region blends its 62,500 pixels in 62.5 µs: the frame ends at 26.1125 ms.
+  EXPECT_EQ(o.end.ns(), 26 * kMs + 50'000 + 62'500);
+  EXPECT_EQ(o.bytes_moved, 2'000'000);
+  EXPECT_EQ(direct_send_part(7, 0, 3) + direct_send_part(7, 1, 3) + direct_send_part(7, 2, 3), 7);
+}
+
 TEST(NetworkLadder, TheEngineLeavesTheReferenceToAReplayer) {
   EXPECT_THROW(FrameEngine(images_over(NetworkModel::simgrid, 2)), std::invalid_argument);
 }

@@ -120,6 +120,18 @@ TEST(SimGridReplay, AFatTreeLimitsOnlyTransfersBetweenLeaves) {
   EXPECT_NEAR(simgrid_end_ms(images(4, 50, 1), n, plan), 42.05, 42.05e-9);
 }
 
+TEST(SimGridReplay, DirectSendSendsEveryShareAtOnce) {
+  REQUIRE_SIMGRID();
+  EngineParams e = images(3, 50, 1);
+  e.compositors = 2;
+  e.compositing = true;
+  e.ns_per_pixel_layer = 1.0;
+  // Device 2's two 1 MB shares leave together at 10 ms and share its 1 Gb/s uplink: both done at 26 ms,
+  // arriving at 26.05 ms; each region blends 62,500 pixels in 62.5 µs: 26.1125 ms.
+  const FramePlan plan = plan_of({{}, {}, {{10, 2 * kMegabyte}}});
+  EXPECT_NEAR(simgrid_end_ms(e, network(50, 1), plan), 26.1125, 0.6e-6);
+}
+
 TEST(SimGridReplay, OneImagePerDeviceGivesOurFairModelsEndTimes) {
   REQUIRE_SIMGRID();
   // With one sub-image per sender, max-min fairness on the one shared link is our processor sharing: the two
@@ -171,7 +183,7 @@ TEST(SimGridReplay, ASimulationWithTheReferenceStaysCloseToTheFairModel) {
     EXPECT_GT(ref.frames[f].frame_ms, ref.frames[f].max_render_ms);
   }
   // The models differ in how a node's own messages share its uplink (SimGrid: at once; ours: one after another),
-  // never in what crosses the compositor's link: measured within 1% on this scene.
+  // not in what crosses the compositor's link, which both keep busy while it has work: the frames end close.
   EXPECT_NEAR(ref.metrics.mean_frame_ms, fair.metrics.mean_frame_ms, 0.01 * fair.metrics.mean_frame_ms);
 }
 
