@@ -12,6 +12,7 @@
 #include "sim/frame_replay.hpp"
 #include "sim/network.hpp"
 #include "sim/simulator.hpp"
+#include "small_scene.hpp"
 
 namespace brickyard {
 namespace {
@@ -107,23 +108,6 @@ TEST(NetworkLadder, DirectSendSplitsEveryImageOverTheCompositorsLinks) {
 
 TEST(NetworkLadder, TheEngineLeavesTheReferenceToAReplayer) {
   EXPECT_THROW(FrameEngine(images_over(NetworkModel::simgrid, 2)), std::invalid_argument);
-}
-
-SimConfig small_scene() {  // as simulator_test's: 27 bricks of 32³, a 48² image, 4 devices
-  SimConfig c;
-  c.scene.volume = {96, 96, 96};
-  c.scene.brick_size = 32;
-  c.scene.image_width = 48;
-  c.scene.image_height = 48;
-  c.cluster.devices = 4;
-  c.cluster.memory_mib = {1};
-  c.cluster.reserve_mib = 0;
-  c.camera.frames = 6;
-  c.costs.subsample = 2;
-  c.policy.r_ms = 0.0005;
-  c.policy.limits.min_edge = 4;
-  c.costs.coefficients = {1e-6, 1e-5, 1e-4};
-  return c;
 }
 
 TEST(NetworkLadder, AModelWithoutNetworkEffectsAddsNoEvents) {

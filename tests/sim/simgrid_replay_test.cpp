@@ -11,6 +11,7 @@
 #include "sim/frame_replay.hpp"
 #include "sim/network.hpp"
 #include "sim/simulator.hpp"
+#include "small_scene.hpp"
 #if BRICKYARD_HAVE_SIMGRID
 #include "sim/simgrid/simgrid_replay.hpp"
 #endif
@@ -157,19 +158,8 @@ TEST(SimGridReplay, ASimulationWithTheReferenceStaysCloseToTheFairModel) {
 #if BRICKYARD_HAVE_SIMGRID
   register_frame_replayer(make_simgrid_replayer);
 #endif
-  SimConfig c;
-  c.scene.volume = {96, 96, 96};
-  c.scene.brick_size = 32;
-  c.scene.image_width = 48;
-  c.scene.image_height = 48;
-  c.cluster.devices = 4;
-  c.cluster.memory_mib = {1};
-  c.cluster.reserve_mib = 0;
+  SimConfig c = small_scene();
   c.camera.frames = 6;
-  c.costs.subsample = 2;
-  c.policy.r_ms = 0.0005;
-  c.policy.limits.min_edge = 4;
-  c.costs.coefficients = {1e-6, 1e-5, 1e-4};
   c.effects.image_transfer = ImageTransferEffect{};
   c.effects.compositing = CompositingEffect{};
   c.effects.timing_broadcast = TimingBroadcastEffect{};

@@ -9,26 +9,12 @@
 #include <thread>
 #include <vector>
 
+#include "small_scene.hpp"
+
 namespace brickyard {
 namespace {
 
-// 27 bricks of 32³ in 96³, a 48² image, 4 devices holding 13 bricks each: small enough for a few ms per run.
-SimConfig small_config() {
-  SimConfig c;
-  c.scene.volume = {96, 96, 96};
-  c.scene.brick_size = 32;
-  c.scene.image_width = 48;
-  c.scene.image_height = 48;
-  c.cluster.devices = 4;
-  c.cluster.memory_mib = {1};
-  c.cluster.reserve_mib = 0;
-  c.camera.frames = 12;
-  c.costs.subsample = 2;
-  c.policy.r_ms = 0.0005;  // the small scene's jobs cost a few µs: let them split
-  c.policy.limits.min_edge = 4;
-  c.costs.coefficients = {1e-6, 1e-5, 1e-4};
-  return c;
-}
+SimConfig small_config() { return small_scene(); }
 
 RunResult run(const SimConfig& c, CostCache* cache = nullptr) { return simulate(c, {}, cache); }
 
