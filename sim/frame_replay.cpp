@@ -13,14 +13,17 @@ void register_frame_replayer(FrameReplayerFactory factory) { g_factory.store(fac
 
 bool has_frame_replayer() { return g_factory.load() != nullptr; }
 
-std::unique_ptr<FrameReplayer> make_frame_replayer(const EngineParams& engine, const NetworkParams& network) {
-  const FrameReplayerFactory factory = g_factory.load();
-  if (factory == nullptr) {
+void require_frame_replayer() {
+  if (!has_frame_replayer()) {
     throw std::invalid_argument(
         "cluster.network.model: expected a model of this build (off, serial, fair; simgrid needs a build that "
         "found SimGrid, libsimgrid-dev), got simgrid");
   }
-  return factory(engine, network);
+}
+
+std::unique_ptr<FrameReplayer> make_frame_replayer(const EngineParams& engine, const NetworkParams& network) {
+  require_frame_replayer();
+  return g_factory.load()(engine, network);
 }
 
 }  // namespace brickyard

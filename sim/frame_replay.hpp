@@ -22,7 +22,8 @@ using FrameReplayerFactory = std::unique_ptr<FrameReplayer> (*)(const EnginePara
 
 void register_frame_replayer(FrameReplayerFactory factory);
 [[nodiscard]] bool has_frame_replayer();
-// Throws std::invalid_argument ("cluster.network.model: ...") when no reference is registered.
+// Both throw std::invalid_argument ("cluster.network.model: ...") when no reference is registered.
+void require_frame_replayer();
 std::unique_ptr<FrameReplayer> make_frame_replayer(const EngineParams& engine, const NetworkParams& network);
 
 }  // namespace brickyard

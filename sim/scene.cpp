@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/number_text.hpp"
+#include "sim/frame_replay.hpp"
 
 namespace brickyard {
 
@@ -135,6 +136,7 @@ void validate_config(const SimConfig& c) {
             std::to_string(cl.memory_mib[d]) + " MiB");
   }
   validate_network(cl.network);
+  if (cl.network.model == NetworkModel::simgrid) require_frame_replayer();
 
   const PolicyParams& p = c.policy;
   require_at_least(p.r_ms, 0, "policy.r_ms");
