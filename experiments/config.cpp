@@ -60,6 +60,9 @@ constexpr std::array kSchedulers{SchedulerKind::greedy, SchedulerKind::improved,
 constexpr std::array kBaselines{BaselineKind::none,     BaselineKind::round_robin, BaselineKind::contiguous,
                                 BaselineKind::random,   BaselineKind::replicated,  BaselineKind::lpt,
                                 BaselineKind::equalizer};
+constexpr std::array kNetworkModels{NetworkModel::off, NetworkModel::serial, NetworkModel::fair, NetworkModel::simgrid};
+constexpr std::array kNetworkFactors{NetworkFactors::none, NetworkFactors::lv08};
+constexpr std::array kNetworkTopologies{NetworkTopology::star, NetworkTopology::backbone, NetworkTopology::fat_tree};
 
 std::string_view cost_source_name(CostSourceKind k) { return k == CostSourceKind::model ? "model" : "trace"; }
 
@@ -93,7 +96,12 @@ const std::vector<EffectSpec>& effect_specs() {
          [](EffectsParams& e, const Json& v, const JsonWhere& w) {
            e.image_transfer->compositor = static_cast<int>(read_int(v, w, 0, 1 << 20));
          },
-         [](const EffectsParams& e) { return Json(e.image_transfer->compositor); }}}},
+         [](const EffectsParams& e) { return Json(e.image_transfer->compositor); }},
+        {"compositors",
+         [](EffectsParams& e, const Json& v, const JsonWhere& w) {
+           e.image_transfer->compositors = static_cast<int>(read_int(v, w, 1, 1 << 20));
+         },
+         [](const EffectsParams& e) { return Json(e.image_transfer->compositors); }}}},
       {"compositing",
        [](const EffectsParams& e) { return e.compositing.has_value(); },
        [](EffectsParams& e) { e.compositing.emplace(); },
@@ -293,6 +301,26 @@ const std::vector<Field>& fields() {
       {"cluster.network.bandwidth_gbps",
        [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.bandwidth_gbps = read_number(v, w, 0.0, true); },
        [](const SimConfig& c) { return Json(c.cluster.network.bandwidth_gbps); }},
+      {"cluster.network.model",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.model = read_enum(v, w, kNetworkModels); },
+       [](const SimConfig& c) { return Json(std::string(to_string(c.cluster.network.model))); }},
+      {"cluster.network.factors",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.factors = read_enum(v, w, kNetworkFactors); },
+       [](const SimConfig& c) { return Json(std::string(to_string(c.cluster.network.factors))); }},
+      {"cluster.network.topology",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.topology = read_enum(v, w, kNetworkTopologies); },
+       [](const SimConfig& c) { return Json(std::string(to_string(c.cluster.network.topology))); }},
+      {"cluster.network.backbone_gbps",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.backbone_gbps = read_number(v, w, 0.0, true); },
+       [](const SimConfig& c) { return Json(c.cluster.network.backbone_gbps); }},
+      {"cluster.network.leaf_size",
+       [](SimConfig& c, const Json& v, W w, S) {
+         c.cluster.network.leaf_size = static_cast<int>(read_int(v, w, 1, 1 << 20));
+       },
+       [](const SimConfig& c) { return Json(c.cluster.network.leaf_size); }},
+      {"cluster.network.uplink_gbps",
+       [](SimConfig& c, const Json& v, W w, S) { c.cluster.network.uplink_gbps = read_number(v, w, 0.0, true); },
+       [](const SimConfig& c) { return Json(c.cluster.network.uplink_gbps); }},
 
       {"policy.variant",
        [](SimConfig& c, const Json& v, W w, S) { c.policy.variant = read_enum(v, w, kPolicyVariants); },
@@ -553,6 +581,10 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
     at("effects").fail_text("a compositor device id below " + std::to_string(devices),
                             std::to_string(c.effects.image_transfer->compositor));
   }
+  if (c.effects.image_transfer && c.effects.image_transfer->compositors > c.cluster.devices) {
+    at("effects").fail_text("at most " + std::to_string(devices) + " compositors (one per device)",
+                            std::to_string(c.effects.image_transfer->compositors));
+  }
   if (c.costs.source == CostSourceKind::trace) {
     std::error_code ec;
     if (c.costs.trace_path.empty()) at("costs.trace").fail_text("a trace file for costs.source \"trace\"", "none");
@@ -623,7 +655,7 @@ Experiment parse_experiment(const Json& doc, const std::string& source, const st
     } else if (key == "description") {
       e.description = read_string(value, at);
     } else if (key == "compare") {
-      e.compare = read_choice(value, at, {"table1"});
+      e.compare = read_choice(value, at, {"table1", "network"});
     } else if (key == "render") {
       read_render_options(value, at);  // brickyard render's section: checked here, used there
     } else if (key == "sweep") {

@@ -17,7 +17,19 @@ FrameEngine::FrameEngine(const EngineParams& params) : params_(params) {
   if (network_ && !(params.bytes_per_ns > 0 && std::isfinite(params.bytes_per_ns))) {
     throw std::invalid_argument("network bandwidth: expected > 0, got " + std::to_string(params.bytes_per_ns));
   }
+  if (network_ && !(params.flow_bytes_per_ns > 0)) {
+    throw std::invalid_argument("flow rate cap: expected > 0, got " + std::to_string(params.flow_bytes_per_ns));
+  }
+  if (params.network_model == NetworkModel::simgrid) {
+    throw std::invalid_argument("network model simgrid: replayed outside the engine (sim/frame_replay.hpp)");
+  }
+  plain_sharing_ = params.network_model == NetworkModel::fair && std::isinf(params.flow_bytes_per_ns);
+  if (params.compositors < 1 || params.compositors > params.devices) {
+    throw std::invalid_argument("compositors: expected a count in [1, " + std::to_string(params.devices) + "], got " +
+                                std::to_string(params.compositors));
+  }
   const auto n = static_cast<std::size_t>(params.devices);
+  if (params.image_transfer || params.compositing) regions_.resize(static_cast<std::size_t>(params.compositors));
   next_job_.resize(n);
   waiting_.resize(n);
   out_.busy.resize(n);
@@ -43,17 +55,19 @@ const FrameOutcome& FrameEngine::run(const FramePlan& plan) {
   devices_done_ = 0;
   last_device_ = -1;
   render_done_ = images_done_ = composite_done_ = plan.start;
-  composite_started_ = false;
-  images_arrived_ = 0;
-  images_expected_ = 0;
-  layer_pixels_ = 0;
-  if (params_.compositing) {
-    for (const FrameJob& j : plan.jobs) layer_pixels_ += j.pixels;
-  }
-  if (params_.image_transfer) {
-    const auto c = static_cast<std::size_t>(params_.compositor);
-    images_expected_ =
-        static_cast<std::int64_t>(plan.jobs.size()) - (plan.device_offset[c + 1] - plan.device_offset[c]);
+  const auto parts = static_cast<std::int64_t>(regions_.size());
+  for (std::size_t k = 0; k < regions_.size(); ++k) {
+    Region& r = regions_[k];
+    r = Region{};
+    if (params_.compositing) {
+      for (const FrameJob& j : plan.jobs)
+        r.layer_pixels += direct_send_part(j.pixels, static_cast<std::int64_t>(k), parts);
+    }
+    if (params_.image_transfer) {
+      const auto c = static_cast<std::size_t>(compositor_node(static_cast<std::int32_t>(k)));
+      r.images_expected =
+          static_cast<std::int64_t>(plan.jobs.size()) - (plan.device_offset[c + 1] - plan.device_offset[c]);
+    }
   }
   if (network_) {
     messages_.clear();
@@ -98,9 +112,17 @@ void FrameEngine::handle(const Event& e) {
       if (trace_ != nullptr) {
         trace_->push_back({EngineTraceEvent::Kind::job, e.a, next_job_[d], e.time - job.render, e.time, 0});
       }
-      // The compositor's own sub-images are already where they are blended (and not in images_expected_).
-      if (params_.image_transfer && e.a != params_.compositor) {
-        send(e.a, params_.compositor, job.pixels * params_.bytes_per_pixel, MessageKind::image, -1, e.time);
+      // A compositor's own share is already where it is blended (and not in its images_expected). With several
+      // compositors a device sends its shares in staggered order, starting after its own position.
+      if (params_.image_transfer) {
+        const std::int32_t parts = params_.compositors;
+        for (std::int32_t i = 0; i < parts; ++i) {
+          const std::int32_t k = (e.a + i) % parts;
+          const std::int32_t node = compositor_node(k);
+          if (node == e.a) continue;
+          send(e.a, node, direct_send_part(job.pixels, k, parts) * params_.bytes_per_pixel, MessageKind::image, -1,
+               e.time);
+        }
       }
       ++next_job_[d];
       start_next_job(e.a, e.time);
@@ -164,17 +186,20 @@ void FrameEngine::device_finished(std::int32_t device, SimTime t) {
       send(device, (device + k) % params_.devices, bytes, MessageKind::broadcast, -1, t);
     }
   }
-  maybe_composite(t);
+  for (std::int32_t k = 0; k < static_cast<std::int32_t>(regions_.size()); ++k) maybe_composite(k, t);
 }
 
-void FrameEngine::maybe_composite(SimTime t) {
-  if (!params_.compositing || composite_started_ || devices_done_ < params_.devices) return;
-  if (params_.image_transfer && images_arrived_ < images_expected_) return;
-  composite_started_ = true;
-  const SimTime ns = SimTime::from_ns_rounded(params_.ns_per_pixel_layer * static_cast<double>(layer_pixels_));
-  composite_done_ = t + ns;
-  queue_.push(composite_done_, EventKind::composite_done);
-  if (trace_ != nullptr) trace_->push_back({EngineTraceEvent::Kind::composite, params_.compositor, -1, t, t + ns, 0});
+void FrameEngine::maybe_composite(std::int32_t region, SimTime t) {
+  Region& r = regions_[static_cast<std::size_t>(region)];
+  if (!params_.compositing || r.composite_started || devices_done_ < params_.devices) return;
+  if (params_.image_transfer && r.images_arrived < r.images_expected) return;
+  r.composite_started = true;
+  const SimTime ns = SimTime::from_ns_rounded(params_.ns_per_pixel_layer * static_cast<double>(r.layer_pixels));
+  composite_done_ = std::max(composite_done_, t + ns);
+  queue_.push(t + ns, EventKind::composite_done);
+  if (trace_ != nullptr) {
+    trace_->push_back({EngineTraceEvent::Kind::composite, compositor_node(region), -1, t, t + ns, 0});
+  }
 }
 
 void FrameEngine::fill_breakdown() {
@@ -195,6 +220,10 @@ void FrameEngine::send(std::int32_t src, std::int32_t dst, std::int64_t bytes, M
                        SimTime t) {
   const auto m = static_cast<std::int32_t>(messages_.size());
   messages_.push_back(Message{bytes, src, dst, -1, upload, kind, t});
+  if (params_.network_model == NetworkModel::off) {
+    queue_.push_in_order(t, EventKind::arrival, m);
+    return;
+  }
   if (src < 0) {
     if (bytes > 0) {
       join_link(dst, m, t);
@@ -238,10 +267,18 @@ void FrameEngine::join_link(std::int32_t node, std::int32_t message, SimTime t) 
   reschedule(node, t);
 }
 
+double FrameEngine::flow_rate(const Link& link) const {
+  const double link_share = params_.network_model == NetworkModel::serial
+                                ? params_.bytes_per_ns
+                                : params_.bytes_per_ns / static_cast<double>(link.active.size());
+  return std::min(link_share, params_.flow_bytes_per_ns);
+}
+
 void FrameEngine::advance(Link& link, SimTime t) const {
   if (!link.active.empty()) {
+    const auto dt = static_cast<double>((t - link.last).ns());
     link.virtual_bytes +=
-        static_cast<double>((t - link.last).ns()) * params_.bytes_per_ns / static_cast<double>(link.active.size());
+        plain_sharing_ ? dt * params_.bytes_per_ns / static_cast<double>(link.active.size()) : dt * flow_rate(link);
   }
   link.last = t;
 }
@@ -254,7 +291,9 @@ void FrameEngine::reschedule(std::int32_t node, SimTime t) {
     return;
   }
   const double remaining = std::max(0.0, link.active.front().finish - link.virtual_bytes);
-  const double ns = std::ceil(remaining * static_cast<double>(link.active.size()) / params_.bytes_per_ns);
+  const double ns =
+      std::ceil(plain_sharing_ ? remaining * static_cast<double>(link.active.size()) / params_.bytes_per_ns
+                               : remaining / flow_rate(link));
   queue_.set_timer(timer, t + SimTime::from_ns_rounded(ns), EventKind::link_done, node);
 }
 
@@ -278,9 +317,9 @@ void FrameEngine::arrived(std::int32_t message, SimTime t) {
   }
   switch (msg.kind) {
     case MessageKind::image:
-      ++images_arrived_;
+      ++regions_[static_cast<std::size_t>(region_of(msg.dst))].images_arrived;
       images_done_ = t;
-      maybe_composite(t);
+      maybe_composite(region_of(msg.dst), t);
       break;
     case MessageKind::broadcast:
       break;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/number_text.hpp"
+#include "sim/frame_replay.hpp"
 
 namespace brickyard {
 
@@ -134,8 +135,8 @@ void validate_config(const SimConfig& c) {
                 " bytes after cluster.reserve_mib = " + std::to_string(cl.reserve_mib) + " MiB",
             std::to_string(cl.memory_mib[d]) + " MiB");
   }
-  require_at_least(cl.network.latency_us, 0, "cluster.network.latency_us");
-  require_positive(cl.network.bandwidth_gbps, "cluster.network.bandwidth_gbps");
+  validate_network(cl.network);
+  if (cl.network.model == NetworkModel::simgrid) require_frame_replayer();
 
   const PolicyParams& p = c.policy;
   require_at_least(p.r_ms, 0, "policy.r_ms");
@@ -167,6 +168,9 @@ void validate_config(const SimConfig& c) {
     require(e.image_transfer->compositor >= 0 && e.image_transfer->compositor < cl.devices,
             "effects.image_transfer.compositor", "a device id in [0, " + std::to_string(cl.devices) + ")",
             std::to_string(e.image_transfer->compositor));
+    require(e.image_transfer->compositors >= 1 && e.image_transfer->compositors <= cl.devices,
+            "effects.image_transfer.compositors", "a count in [1, " + std::to_string(cl.devices) + "]",
+            std::to_string(e.image_transfer->compositors));
   }
   if (e.compositing) require_at_least(e.compositing->ns_per_pixel_layer, 0, "effects.compositing.ns_per_pixel_layer");
   if (e.timing_broadcast) {

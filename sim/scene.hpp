@@ -17,6 +17,7 @@
 #include "core/scheduler.hpp"
 #include "sim/cost_presets.hpp"
 #include "sim/frame_engine.hpp"
+#include "sim/network.hpp"
 
 namespace brickyard {
 
@@ -35,11 +36,6 @@ struct SceneParams {
   int image_height{1024};
   double fov_y_deg{30};
   double step{1.0};  // ray step in voxels
-};
-
-struct NetworkParams {
-  double latency_us{50};       // per message, per link
-  double bandwidth_gbps{1.0};  // per node link, gigabits per second (both directions, full duplex)
 };
 
 struct ClusterParams {
@@ -75,6 +71,7 @@ struct CostParams {
 struct ImageTransferEffect {
   int bytes_per_pixel{16};  // RGBA fp32 sub-images
   int compositor{0};        // device id of the compositing node
+  int compositors{1};       // direct send: regions composited on nodes compositor, compositor + 1, … (mod devices)
 };
 struct CompositingEffect {
   double ns_per_pixel_layer{0.4};  // time to blend one pixel of one sub-image at the compositor

@@ -6,7 +6,10 @@
 #include <chrono>
 #include <condition_variable>
 #include <exception>
+#include <limits>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -16,6 +19,7 @@
 #include "core/trace.hpp"
 #include "sim/baseline_planner.hpp"
 #include "sim/frame_engine.hpp"
+#include "sim/frame_replay.hpp"
 #include "sim/model_trace.hpp"
 #include "sim/trace_cost_source.hpp"
 
@@ -137,7 +141,9 @@ void check_trace_matches(const Trace& trace, const SimConfig& c, const std::stri
   }
 }
 
-double transfer_ms(std::int64_t bytes, const NetworkParams& n) {
+double transfer_ms(std::int64_t bytes, const NetworkParams& network) {
+  const NetworkParams n = effective_network(network);
+  if (n.model == NetworkModel::off) return 0;
   return n.latency_us * 1e-3 + static_cast<double>(bytes) * 8.0 / (n.bandwidth_gbps * 1e6);
 }
 
@@ -166,22 +172,31 @@ FrameTimeParts parts_ms(const FrameBreakdown& b, double frames) {
   return {ms(b.schedule), ms(b.render), ms(b.upload_wait), ms(b.transfer), ms(b.composite), ms(b.broadcast)};
 }
 
+// The effects in engine units; the network's latency and bandwidth as the model sees them (after its factors),
+// except for the reference, which applies its own.
 EngineParams engine_params(const SimConfig& c) {
   const EffectsParams& e = c.effects;
+  const NetworkParams& raw = c.cluster.network;
+  const NetworkParams n = raw.model == NetworkModel::simgrid ? raw : effective_network(raw);
   EngineParams p;
   p.devices = c.cluster.devices;
-  p.latency = SimTime::from_ns_rounded(c.cluster.network.latency_us * 1e3);
-  p.bytes_per_ns = c.cluster.network.bandwidth_gbps / 8.0;
+  p.latency = SimTime::from_ns_rounded(n.latency_us * 1e3);
+  p.bytes_per_ns = n.bandwidth_gbps / 8.0;
+  p.network_model = n.model;
+  p.flow_bytes_per_ns =
+      n.model == NetworkModel::simgrid ? std::numeric_limits<double>::infinity() : flow_cap_gbps(raw) / 8.0;
   if (e.image_transfer) {
     p.image_transfer = true;
     p.compositor = e.image_transfer->compositor;
+    p.compositors = e.image_transfer->compositors;
     p.bytes_per_pixel = e.image_transfer->bytes_per_pixel;
   }
   if (e.compositing) {
     p.compositing = true;
     p.ns_per_pixel_layer = e.compositing->ns_per_pixel_layer;
   }
-  if (e.timing_broadcast) {
+  if (e.image_transfer && n.model == NetworkModel::off) p.image_transfer = false;  // arrives as it leaves
+  if (e.timing_broadcast && n.model != NetworkModel::off) {
     p.timing_broadcast = true;
     p.bytes_per_job = e.timing_broadcast->bytes_per_job;
   }
@@ -299,7 +314,13 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     engine_setup.brick_upload = true;
     engine_setup.upload_constant = SimTime::zero();
   }
-  FrameEngine engine(engine_setup);
+  std::optional<FrameEngine> engine;
+  std::unique_ptr<FrameReplayer> reference;
+  if (engine_setup.network_model == NetworkModel::simgrid) {
+    reference = make_frame_replayer(engine_setup, cluster.network);
+  } else {
+    engine.emplace(engine_setup);
+  }
   const bool speeds_on = effects.device_speeds && !cluster.speeds.empty();
   ScheduleProblem problem;
   problem.devices = devices;
@@ -366,13 +387,13 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
         make_camera((*poses)[static_cast<std::size_t>(f)], scene.fov_y_deg, scene.image_width, scene.image_height);
     const double pixel_scale = camera.pixel_scale();  // one tan() per frame, not one per job's footprint
     source->begin_frame(FrameIndex(f), camera);
-    engine.set_trace(f == options.trace_frame ? &result.trace : nullptr);
+    if (engine) engine->set_trace(f == options.trace_frame ? &result.trace : nullptr);
     if (planner) {
       const auto plan_start = std::chrono::steady_clock::now();
       planner->plan(camera, pixel_scale, *source, footprints, plan);
       const auto plan_wall = std::chrono::steady_clock::now() - plan_start;
       plan.start = scheduler_delay(effects, plan_wall, planner->decisions());
-      const FrameOutcome& out = engine.run(plan);
+      const FrameOutcome& out = reference ? reference->run(plan) : engine->run(plan);
       record(f, out, static_cast<std::int64_t>(plan.jobs.size()), {}, 0.0, plan.start, planner->bricks_moved());
       planner->observe(out);
       ++done;
@@ -444,7 +465,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
       }
     }
     plan.start = scheduler_delay(effects, sched_wall, static_cast<std::int64_t>(n));
-    const FrameOutcome& out = engine.run(plan);
+    const FrameOutcome& out = reference ? reference->run(plan) : engine->run(plan);
     record(f, out, static_cast<std::int64_t>(n), stats, sched.lower_bound, plan.start, 0);
 
     // This frame's costs are the next frame's estimates, as measured (with noise when the scene asks for it).

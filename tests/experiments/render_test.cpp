@@ -15,7 +15,7 @@
 namespace brickyard {
 namespace {
 
-SimConfig small_scene() {
+SimConfig small_config() {
   SimConfig c;
   c.scene.volume = {48, 48, 48};
   c.scene.voxel_bytes = 2;
@@ -40,7 +40,7 @@ RenderOptions options() {
 }
 
 TEST(RenderLoop, OneDevicesRunReplaysAlikeAndCompositesTheOneProcessImage) {
-  RenderSetup setup{small_scene(), options(), std::nullopt, {}};
+  RenderSetup setup{small_config(), options(), std::nullopt, {}};
   std::vector<gpu::Image> images;
   setup.on_frame = [&](const RenderFrameResult&, const gpu::Image& image) { images.push_back(image); };
   const RenderResult r = render_distributed(setup, 0, 1);
@@ -91,7 +91,7 @@ TEST(RenderLoop, OneDevicesRunReplaysAlikeAndCompositesTheOneProcessImage) {
 }
 
 TEST(RenderPrediction, OneDeviceRendersItsJobsBackToBack) {
-  SimConfig c = small_scene();
+  SimConfig c = small_config();
   c.policy.variant = PolicyVariant::no_split;
   // Two frames of whole-brick jobs; brick b takes 0.1 + 0.01 b ms in frame 0 and twice that in frame 1.
   std::vector<MeasuredFrame> frames(2);
@@ -118,7 +118,7 @@ TEST(RenderPrediction, OneDeviceRendersItsJobsBackToBack) {
 }
 
 TEST(RenderPrediction, AJobBoxTheSplitRuleCannotReachIsRefused) {
-  SimConfig c = small_scene();
+  SimConfig c = small_config();
   std::vector<MeasuredFrame> frames(1);
   JobBox deep{BrickId(0)};
   deep.level = {4, 0, 0};  // deeper than max_depth 3
@@ -161,7 +161,7 @@ TEST(RenderOptionsSection, IsCheckedByTheExperimentLoaderToo) {
 }
 
 TEST(RenderLoop, RefusesEffectsTheRealRendererDoesNotHaveAndAWrongDeviceCount) {
-  SimConfig c = small_scene();
+  SimConfig c = small_config();
   EXPECT_NO_THROW(check_renderable(c, 1));
   EXPECT_THROW(check_renderable(c, 2), std::invalid_argument);
   c.effects.estimate_noise = EstimateNoiseEffect{};
