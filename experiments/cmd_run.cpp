@@ -1,6 +1,7 @@
 // brickyard run: every point of an experiment's sweep through the simulator, and the result files.
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "core/sim_time.hpp"
+#include "core/stats.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/config.hpp"
@@ -59,7 +61,7 @@ void print_summary_table(const RunRecord& record, std::ostream& out) {
   std::vector<std::string> headers{"#"};
   for (const auto& axis : record.experiment.sweep) headers.push_back(axis.key);
   for (const char* h :
-       {"max render ms", "min render ms", "frame ms", "redundancy", "jobs/frame", "frames", "events", "wall s"}) {
+       {"max render ms", "min render ms", "frame ms", "seeds", "redundancy", "jobs/frame", "frames", "events", "wall s"}) {
     headers.emplace_back(h);
   }
   TextTable table(headers);
@@ -68,9 +70,18 @@ void print_summary_table(const RunRecord& record, std::ostream& out) {
     const RunMetrics& m = record.results[i].result.metrics;
     std::vector<std::string> row{std::to_string(i)};
     for (const auto& axis : record.experiment.sweep) row.push_back(value_text(record.points[i].params[axis.key]));
-    row.push_back(fixed(m.mean_max_render_ms, 2));
-    row.push_back(fixed(m.mean_min_render_ms, 2));
-    row.push_back(fixed(m.mean_frame_ms, 2));
+    // The mean over the camera seeds, with its 95% interval when there are several.
+    const std::vector<const RunResult*> per_seed = seed_runs(record.results[i]);
+    const auto with_ci = [&](double mean, double RunMetrics::*metric) {
+      if (per_seed.size() < 2) return fixed(mean, 2);
+      std::vector<double> v;
+      for (const RunResult* r : per_seed) v.push_back(r->metrics.*metric);
+      return fixed(mean, 2) + " +- " + fixed(mean_interval(v).half_width, 2);
+    };
+    row.push_back(with_ci(m.mean_max_render_ms, &RunMetrics::mean_max_render_ms));
+    row.push_back(with_ci(m.mean_min_render_ms, &RunMetrics::mean_min_render_ms));
+    row.push_back(with_ci(m.mean_frame_ms, &RunMetrics::mean_frame_ms));
+    row.push_back(std::to_string(per_seed.size()));
     row.push_back(fixed(m.redundancy, 3));
     row.push_back(fixed(m.jobs_per_frame, 1));
     row.push_back(std::to_string(m.frames));
@@ -92,6 +103,9 @@ int cmd_run(int argc, char** argv) {
       ("set", po::value<std::vector<std::string>>()->composing(),
        "KEY=VALUE[,VALUE...]: override a key, or sweep it when given several values (repeatable)")
       ("frames", po::value<std::int64_t>(), "shorthand for --set camera.frames=N")
+      ("seeds", po::value<std::int64_t>(),
+       "shorthand for --set camera.seeds=N: repeat every point on N camera paths (seeds camera.seed, +1, ...) and "
+       "report the mean and its 95% interval")
       ("out", po::value<std::string>(), "write summary.json, frames.csv and config.json into this directory")
       ("force", "let --out overwrite an earlier result")
       ("threads", po::value<std::int64_t>()->default_value(2), "points run on up to this many threads")
@@ -100,7 +114,7 @@ int cmd_run(int argc, char** argv) {
   po::positional_options_description positional;
   positional.add("file", 1);
   const CommandSpec spec{"run",
-                         "FILE [--set KEY=VALUE[,VALUE...]]... [--frames N] [--out DIR] [--force] "
+                         "FILE [--set KEY=VALUE[,VALUE...]]... [--frames N] [--seeds N] [--out DIR] [--force] "
                          "[--threads N] [--json]",
                          "Runs every point of the experiment's sweep (keys cross) through the simulator and prints a "
                          "table on stderr, or the summary on stdout with --json."};
@@ -115,6 +129,9 @@ int cmd_run(int argc, char** argv) {
   if (vm.count("frames") != 0) {
     const std::int64_t frames = option_int(vm, "frames", 1, 100'000'000);
     apply_set(experiment, SetOption{"camera.frames", {Json(frames)}});
+  }
+  if (vm.count("seeds") != 0) {
+    apply_set(experiment, SetOption{"camera.seeds", {Json(option_int(vm, "seeds", 1, 1000))}});
   }
   const int threads = static_cast<int>(option_int(vm, "threads", 1, 1024));
   const bool json = vm.count("json") != 0;

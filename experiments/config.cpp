@@ -20,6 +20,8 @@ namespace {
 
 constexpr std::int64_t kMaxVoxels = std::int64_t{1} << 30;
 constexpr std::int64_t kMaxMib = std::int64_t{1} << 40;
+constexpr std::int64_t kMaxCameraSeeds = 1000;
+constexpr std::uint64_t kMaxSeed = (std::uint64_t{1} << 63) - 1;
 
 std::string join(const std::vector<std::string>& names, std::string_view separator = ", ") {
   std::string out;
@@ -309,6 +311,28 @@ const std::vector<Field>& fields() {
        [](const SimConfig& c) { return Json(c.camera.frames); }},
       {"camera.seed", [](SimConfig& c, const Json& v, W w, S) { c.camera.seed = read_seed(v, w); },
        [](const SimConfig& c) { return Json(c.camera.seed); }},
+      {"camera.seeds",
+       [](SimConfig& c, const Json& v, W w, S) {
+         c.camera_seeds.list.clear();
+         c.camera_seeds.count = 1;
+         if (v.is_number()) {
+           c.camera_seeds.count = static_cast<int>(read_int(v, w, 1, kMaxCameraSeeds));
+           return;
+         }
+         const std::string expected = "a count in [1, " + std::to_string(kMaxCameraSeeds) +
+                                      "] or a non-empty list of at most that many distinct camera seeds";
+         if (!v.is_array() || v.empty() || v.size() > static_cast<std::size_t>(kMaxCameraSeeds)) w.fail(expected, v);
+         for (std::size_t i = 0; i < v.size(); ++i) {
+           const std::uint64_t s = read_seed(v[i], w / i);
+           if (std::find(c.camera_seeds.list.begin(), c.camera_seeds.list.end(), s) != c.camera_seeds.list.end()) {
+             (w / i).fail("a seed not listed before", v[i]);
+           }
+           c.camera_seeds.list.push_back(s);
+         }
+       },
+       [](const SimConfig& c) {
+         return c.camera_seeds.list.empty() ? Json(c.camera_seeds.count) : Json(c.camera_seeds.list);
+       }},
       {"camera.candidates",
        [](SimConfig& c, const Json& v, W w, S) {
          c.camera.candidates = static_cast<int>(read_int(v, w, 1, 1'000'000));
@@ -484,6 +508,13 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
   } catch (const std::invalid_argument& e) {
     at("scene.brick_size").fail_text("a brick size that gives a usable grid", e.what());
   }
+  if (c.camera_seeds.list.empty() &&
+      c.camera.seed > kMaxSeed - static_cast<std::uint64_t>(c.camera_seeds.count - 1)) {
+    at("camera.seeds")
+        .fail_text("at most " + std::to_string(kMaxSeed - c.camera.seed + 1) + " seeds from camera.seed " +
+                       std::to_string(c.camera.seed) + " (seeds end at 2^63 - 1)",
+                   std::to_string(c.camera_seeds.count));
+  }
   const auto devices = static_cast<std::size_t>(c.cluster.devices);
   const auto& memory = c.cluster.memory_mib;
   if (memory.size() != 1 && memory.size() != devices) {
@@ -532,10 +563,18 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
           .fail_text("an existing trace file",
                      "\"" + c.costs.trace_path + "\" (" + (dir ? "a directory" : "no such file") + ")");
     }
-    // Before any point runs: a trace of another scene is named at the key that differs.
+    // Before any point runs: a trace of another scene is named at the key that differs; a trace has one camera
+    // path, so every camera seed of the point must be its seed.
     const TraceSummary& t = trace_summary(c.costs.trace_path);
-    if (const auto m = trace_mismatch(t.header, t.frames, c)) {
-      at(m->key).fail_text(m->trace_value + " as in the trace " + c.costs.trace_path, m->value);
+    for (const std::uint64_t s : camera_seeds_of(c)) {
+      SimConfig one = c;
+      one.camera.seed = s;
+      if (const auto m = trace_mismatch(t.header, t.frames, one)) {
+        const bool seeds = m->key == "camera.seed" && camera_seeds_of(c).size() > 1;
+        at(seeds ? "camera.seeds" : m->key)
+            .fail_text(m->trace_value + " as in the trace " + c.costs.trace_path + (seeds ? " (its one camera path)" : ""),
+                       seeds ? std::to_string(s) + " among the camera seeds" : m->value);
+      }
     }
   }
   // The simulator's own checks, in case it knows a rule this schema does not (its message names the field).
@@ -768,6 +807,7 @@ std::vector<Point> expand_points(const Experiment& experiment) {
       if (count == 1) throw;
       throw InputError(std::string(e.what()) + " (at point " + std::to_string(n) + ": " + params_text(p.params) + ")");
     }
+    p.camera_seeds = camera_seeds_of(p.config);
     points.push_back(std::move(p));
     // Odometer: the last axis varies fastest.
     for (std::size_t a = experiment.sweep.size(); a-- > 0;) {
@@ -776,6 +816,13 @@ std::vector<Point> expand_points(const Experiment& experiment) {
     }
   }
   return points;
+}
+
+std::vector<std::uint64_t> camera_seeds_of(const SimConfig& config) {
+  if (!config.camera_seeds.list.empty()) return config.camera_seeds.list;
+  std::vector<std::uint64_t> seeds;
+  for (int k = 0; k < config.camera_seeds.count; ++k) seeds.push_back(config.camera.seed + static_cast<std::uint64_t>(k));
+  return seeds;
 }
 
 Json config_to_json(const SimConfig& config) {

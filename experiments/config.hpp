@@ -48,6 +48,7 @@ struct Point {
   Json params;  // every swept key → its value at this point, in sweep order
   SimConfig config;
   Origins origins;
+  std::vector<std::uint64_t> camera_seeds;  // the camera paths the point runs on (camera_seeds_of(config))
 };
 
 // Reads and validates a file; InputError on any problem.
@@ -69,6 +70,9 @@ void apply_set(Experiment& experiment, const SetOption& option);
 // Every point of the sweep, validated as a whole (memory for one brick, list lengths against the device count,
 // the trace file, ...). Throws InputError naming the value and, for a swept experiment, the point.
 std::vector<Point> expand_points(const Experiment& experiment);
+
+// The camera seeds a point repeats over: camera.seeds' list, or its count of seeds from camera.seed on.
+std::vector<std::uint64_t> camera_seeds_of(const SimConfig& config);
 
 // A configuration in the schema's own form, every key present: what config.json records for each point. Parsing it
 // back (with an empty base_dir) gives the same configuration.

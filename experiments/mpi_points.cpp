@@ -61,23 +61,53 @@ std::vector<FrameRecord> frames_from(const Json& list) {
   return frames;
 }
 
-// One rank's finished points. CBOR keeps every double bit for bit.
+Json run_json(const RunResult& r) {
+  const RunMetrics& m = r.metrics;
+  return {{"metrics",
+           {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame, m.frames,
+            m.events, m.sim_wall_s}},
+          {"listing2",
+           {r.listing2.rounds, r.listing2.swaps, r.listing2.pairs_searched, r.listing2.work, r.listing2.converged,
+            r.listing2.table_too_large}},
+          {"effects", r.effects},
+          {"reproducible", r.reproducible},
+          {"frames", frames_json(r.frames)}};
+}
+
+RunResult run_from(const Json& item) {
+  RunResult r;
+  RunMetrics& m = r.metrics;
+  const Json& v = item["metrics"];
+  m.mean_max_render_ms = v[0].get<double>();
+  m.mean_min_render_ms = v[1].get<double>();
+  m.mean_frame_ms = v[2].get<double>();
+  m.redundancy = v[3].get<double>();
+  m.jobs_per_frame = v[4].get<double>();
+  m.frames = v[5].get<std::int64_t>();
+  m.events = v[6].get<std::int64_t>();
+  m.sim_wall_s = v[7].get<double>();
+  const Json& l = item["listing2"];
+  OptimizeStats& stats = r.listing2;
+  stats.rounds = l[0].get<int>();
+  stats.swaps = l[1].get<std::int64_t>();
+  stats.pairs_searched = l[2].get<std::int64_t>();
+  stats.work = l[3].get<std::int64_t>();
+  stats.converged = l[4].get<bool>();
+  stats.table_too_large = l[5].get<bool>();
+  r.effects = item["effects"].get<std::vector<std::string>>();
+  r.reproducible = item["reproducible"].get<bool>();
+  r.frames = frames_from(item["frames"]);
+  return r;
+}
+
+// One rank's finished points, each as its runs over the camera seeds. CBOR keeps every double bit for bit.
 std::vector<std::uint8_t> encode(const std::vector<PointResult>& results, const std::vector<std::size_t>& mine) {
   Json list = Json::array();
   for (const std::size_t i : mine) {
     if (!results[i].finished) continue;
-    const RunResult& r = results[i].result;
-    const RunMetrics& m = r.metrics;
-    list.push_back({{"index", i},
-                    {"metrics",
-                     {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame,
-                      m.frames, m.events, m.sim_wall_s}},
-                    {"listing2",
-                     {r.listing2.rounds, r.listing2.swaps, r.listing2.pairs_searched, r.listing2.work,
-                      r.listing2.converged, r.listing2.table_too_large}},
-                    {"effects", r.effects},
-                    {"reproducible", r.reproducible},
-                    {"frames", frames_json(r.frames)}});
+    Json seeds = Json::array();
+    for (const RunResult& r : results[i].per_seed) seeds.push_back(run_json(r));
+    list.push_back({{"index", i}, {"seeds", std::move(seeds)}});
   }
   return Json::to_cbor(list);
 }
@@ -85,27 +115,9 @@ std::vector<std::uint8_t> encode(const std::vector<PointResult>& results, const 
 void decode(const std::vector<std::uint8_t>& bytes, std::vector<PointResult>& results) {
   for (const Json& item : Json::from_cbor(bytes)) {
     PointResult& p = results.at(item["index"].get<std::size_t>());
-    RunMetrics& m = p.result.metrics;
-    const Json& v = item["metrics"];
-    m.mean_max_render_ms = v[0].get<double>();
-    m.mean_min_render_ms = v[1].get<double>();
-    m.mean_frame_ms = v[2].get<double>();
-    m.redundancy = v[3].get<double>();
-    m.jobs_per_frame = v[4].get<double>();
-    m.frames = v[5].get<std::int64_t>();
-    m.events = v[6].get<std::int64_t>();
-    m.sim_wall_s = v[7].get<double>();
-    const Json& l = item["listing2"];
-    OptimizeStats& stats = p.result.listing2;
-    stats.rounds = l[0].get<int>();
-    stats.swaps = l[1].get<std::int64_t>();
-    stats.pairs_searched = l[2].get<std::int64_t>();
-    stats.work = l[3].get<std::int64_t>();
-    stats.converged = l[4].get<bool>();
-    stats.table_too_large = l[5].get<bool>();
-    p.result.effects = item["effects"].get<std::vector<std::string>>();
-    p.result.reproducible = item["reproducible"].get<bool>();
-    p.result.frames = frames_from(item["frames"]);
+    p.per_seed.clear();
+    for (const Json& seed : item["seeds"]) p.per_seed.push_back(run_from(seed));
+    p.result = aggregate_seeds(p.per_seed);
     p.finished = true;
   }
 }

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "core/stats.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/table1.hpp"
@@ -30,6 +31,24 @@ Json metrics_json(const RunMetrics& m) {
   j["events"] = m.events;
   j["sim_wall_s"] = m.sim_wall_s;
   return j;
+}
+
+// A point's camera seeds; a Point made without expand_points runs camera.seed alone.
+std::vector<std::uint64_t> seeds_of(const Point& p) {
+  return p.camera_seeds.empty() ? std::vector<std::uint64_t>{p.config.camera.seed} : p.camera_seeds;
+}
+
+// Every metric's 95% confidence half-width over the camera seeds (Student t, seeds − 1 degrees of freedom).
+Json metrics_ci95(const std::vector<const RunResult*>& runs) {
+  std::vector<Json> each;
+  for (const RunResult* r : runs) each.push_back(metrics_json(r->metrics));
+  Json ci = Json::object();
+  for (const auto& [key, first] : each.front().items()) {
+    std::vector<double> values;
+    for (const Json& m : each) values.push_back(m[key].get<double>());
+    ci[key] = mean_interval(values).half_width;
+  }
+  return ci;
 }
 
 // Shortest text that reads back as the same double.
@@ -75,9 +94,18 @@ Json summary_json(const RunRecord& record) {
     point["index"] = i;
     point["params"] = p.params;
     point["metrics"] = metrics_json(r.metrics);
+    const std::vector<std::uint64_t> seeds = seeds_of(p);
+    point["camera_seeds"] = seeds;
+    const std::vector<const RunResult*> runs = seed_runs(record.results[i]);
+    if (runs.size() >= 2) point["metrics_ci95"] = metrics_ci95(runs);
+    Json per_seed = Json::array();
+    for (std::size_t k = 0; k < seeds.size() && k < runs.size(); ++k) {
+      per_seed.push_back({{"camera_seed", seeds[k]}, {"metrics", metrics_json(runs[k]->metrics)}});
+    }
+    point["per_seed"] = std::move(per_seed);
     point["effects"] = r.effects;
     point["seed"] = p.config.seed;
-    point["camera_seed"] = p.config.camera.seed;
+    point["camera_seed"] = seeds.front();
     point["r_ms"] = p.config.policy.r_ms;
     point["costs"] = costs_json(p.config.costs);
     point["listing2"] = {{"converged", r.listing2.converged},
@@ -119,7 +147,7 @@ Json config_record_json(const RunRecord& record, const std::string& date) {
     point["finished"] = record.results[i].finished;
     point["params"] = p.params;
     point["seed"] = p.config.seed;
-    point["camera_seed"] = p.config.camera.seed;
+    point["camera_seeds"] = seeds_of(p);
     point["config"] = config_to_json(p.config);
     points.push_back(std::move(point));
   }
@@ -133,7 +161,7 @@ void write_frames_csv(std::ostream& out, const RunRecord& record) {
     if (record.results[i].finished)
       devices = std::max(devices, static_cast<std::size_t>(record.points[i].config.cluster.devices));
   }
-  std::string line = "point,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits,merges,bytes_moved,events";
+  std::string line = "point,camera_seed,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits,merges,bytes_moved,events";
   for (std::size_t d = 0; d < devices; ++d) {
     line += ",render_ms_d";
     line += std::to_string(d);
@@ -141,19 +169,24 @@ void write_frames_csv(std::ostream& out, const RunRecord& record) {
   out << line << '\n';
   for (std::size_t i = 0; i < record.points.size(); ++i) {
     if (!record.results[i].finished) continue;
-    for (const FrameRecord& f : record.results[i].result.frames) {
-      line = std::to_string(i);
-      (line += ',') += std::to_string(f.frame);
-      for (const double v : {f.max_render_ms, f.min_render_ms, f.frame_ms}) put_number(line += ',', v);
-      for (const std::int64_t v :
-           {std::int64_t{f.jobs}, std::int64_t{f.splits}, std::int64_t{f.merges}, f.bytes_moved, f.events}) {
-        (line += ',') += std::to_string(v);
+    const std::vector<std::uint64_t> seeds = seeds_of(record.points[i]);
+    const std::vector<const RunResult*> runs = seed_runs(record.results[i]);
+    for (std::size_t k = 0; k < runs.size() && k < seeds.size(); ++k) {
+      for (const FrameRecord& f : runs[k]->frames) {
+        line = std::to_string(i);
+        (line += ',') += std::to_string(seeds[k]);
+        (line += ',') += std::to_string(f.frame);
+        for (const double v : {f.max_render_ms, f.min_render_ms, f.frame_ms}) put_number(line += ',', v);
+        for (const std::int64_t v :
+             {std::int64_t{f.jobs}, std::int64_t{f.splits}, std::int64_t{f.merges}, f.bytes_moved, f.events}) {
+          (line += ',') += std::to_string(v);
+        }
+        for (std::size_t d = 0; d < devices; ++d) {
+          line += ',';
+          if (d < f.device_render_ms.size()) put_number(line, f.device_render_ms[d]);
+        }
+        out << line << '\n';
       }
-      for (std::size_t d = 0; d < devices; ++d) {
-        line += ',';
-        if (d < f.device_render_ms.size()) put_number(line, f.device_render_ms[d]);
-      }
-      out << line << '\n';
     }
   }
 }

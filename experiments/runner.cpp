@@ -18,6 +18,41 @@ std::vector<std::size_t> points_of_rank(std::size_t point_count, int rank, int r
   return mine;
 }
 
+std::vector<const RunResult*> seed_runs(const PointResult& r) {
+  std::vector<const RunResult*> runs;
+  for (const RunResult& s : r.per_seed) runs.push_back(&s);
+  if (runs.empty()) runs.push_back(&r.result);
+  return runs;
+}
+
+RunResult aggregate_seeds(const std::vector<RunResult>& per_seed) {
+  RunResult a;
+  const RunResult& first = per_seed.front();
+  a.distribution = first.distribution;
+  a.listing2 = first.listing2;
+  a.effects = first.effects;
+  const auto n = static_cast<double>(per_seed.size());
+  RunMetrics& m = a.metrics;
+  double frames = 0, events = 0;
+  for (const RunResult& r : per_seed) {
+    const RunMetrics& s = r.metrics;
+    m.mean_max_render_ms += s.mean_max_render_ms / n;
+    m.mean_min_render_ms += s.mean_min_render_ms / n;
+    m.mean_frame_ms += s.mean_frame_ms / n;
+    m.redundancy += s.redundancy / n;
+    m.jobs_per_frame += s.jobs_per_frame / n;
+    m.sim_wall_s += s.sim_wall_s / n;
+    m.setup_wall_s += s.setup_wall_s / n;
+    frames += static_cast<double>(s.frames);
+    events += static_cast<double>(s.events);
+    a.reproducible = a.reproducible && r.reproducible;
+  }
+  // Integers stay integers: the seeds' mean, rounded (the frame count is the same on every finished seed).
+  m.frames = static_cast<std::int64_t>(frames / n + 0.5);
+  m.events = static_cast<std::int64_t>(events / n + 0.5);
+  return a;
+}
+
 std::vector<PointResult> run_points(const std::vector<Point>& points, const RunnerOptions& options,
                                     const std::vector<std::size_t>* only) {
   std::vector<PointResult> results(points.size());
@@ -28,19 +63,38 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
     order.resize(points.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   }
+  // One task per point and camera seed, seed by seed, so that the points running together share one path's costs.
+  struct Task {
+    std::size_t point, seed;
+  };
+  std::vector<Task> tasks;
+  std::size_t most_seeds = 0;
+  for (const std::size_t i : order) most_seeds = std::max(most_seeds, std::max<std::size_t>(1, points[i].camera_seeds.size()));
+  for (std::size_t k = 0; k < most_seeds; ++k) {
+    for (const std::size_t i : order) {
+      if (k < std::max<std::size_t>(1, points[i].camera_seeds.size())) tasks.push_back({i, k});
+    }
+  }
   std::int64_t total_frames = 0;
-  for (const std::size_t i : order) total_frames += points[i].config.camera.frames;
+  std::vector<std::size_t> seeds_left(points.size(), 0);
+  for (const std::size_t i : order) {
+    const std::size_t seeds = std::max<std::size_t>(1, points[i].camera_seeds.size());
+    total_frames += points[i].config.camera.frames * static_cast<std::int64_t>(seeds);
+    seeds_left[i] = seeds;
+    results[i].per_seed.resize(seeds);
+  }
 
   CostCache cache;
-  std::mutex mutex;  // serialises the callbacks
+  std::mutex mutex;  // serialises the callbacks and seeds_left
   std::atomic<std::size_t> next{0};
   std::atomic<std::int64_t> frames_done{0};
   std::atomic<bool> failed{false};
   std::exception_ptr error;
 
   auto worker = [&] {
-    for (std::size_t k = next++; k < order.size() && !failed; k = next++) {
-      const std::size_t i = order[k];
+    for (std::size_t t = next++; t < tasks.size() && !failed; t = next++) {
+      const std::size_t i = tasks[t].point;
+      const std::size_t k = tasks[t].seed;
       if (options.stop_requested && options.stop_requested()) return;
       bool stopped = false;
       std::int64_t seen = 0;
@@ -57,13 +111,16 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
         return !stopped;
       };
       try {
-        RunResult r = simulate(points[i].config, run, &cache);
+        SimConfig config = points[i].config;
+        if (!points[i].camera_seeds.empty()) config.camera.seed = points[i].camera_seeds[k];
+        RunResult r = simulate(config, run, &cache);
         if (stopped) return;
-        results[i].result = std::move(r);
-        results[i].finished = true;
-        if (options.on_point_done) {
-          const std::lock_guard lock(mutex);
-          options.on_point_done(i, results[i].result);
+        const std::lock_guard lock(mutex);
+        results[i].per_seed[k] = std::move(r);
+        if (--seeds_left[i] == 0) {
+          results[i].result = aggregate_seeds(results[i].per_seed);
+          results[i].finished = true;
+          if (options.on_point_done) options.on_point_done(i, results[i].result);
         }
       } catch (...) {
         const std::lock_guard lock(mutex);
@@ -74,7 +131,7 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
   };
 
   const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)),
-                                                    std::max<std::size_t>(1, order.size()));
+                                                    std::max<std::size_t>(1, tasks.size()));
   if (threads == 1) {
     worker();
   } else {
@@ -83,6 +140,9 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
     for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
   }
   if (error) std::rethrow_exception(error);
+  for (PointResult& r : results) {
+    if (!r.finished) r.per_seed.clear();
+  }
   return results;
 }
 

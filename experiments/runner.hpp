@@ -10,17 +10,28 @@
 
 namespace brickyard {
 
+// A point runs once per camera seed (Point::camera_seeds). `result` is their aggregate: every metric the mean over
+// the seeds, the rest (distribution, Listing 2, effects) the first seed's, which the camera path does not change;
+// its frames stay in per_seed.
 struct PointResult {
-  bool finished{false};  // false: stopped before its last frame, or never started
+  bool finished{false};  // false: some seed stopped before its last frame, or never started
   RunResult result;
+  std::vector<RunResult> per_seed;  // in the order of Point::camera_seeds
 };
+
+// A point's runs, one per camera seed: per_seed, or `result` alone for a PointResult that has no per_seed (one made
+// by hand, from a single run).
+std::vector<const RunResult*> seed_runs(const PointResult& r);
+
+// The aggregate of one point's runs over its camera seeds (PointResult::result); `per_seed` must not be empty.
+RunResult aggregate_seeds(const std::vector<RunResult>& per_seed);
 
 struct RunnerOptions {
   int threads{2};
   bool keep_frames{false};  // per-frame records (for frames.csv)
-  // Called after every frame, serialised, with the frames done over all points and their total.
+  // Called after every frame, serialised, with the frames done over all points and seeds and their total.
   std::function<void(std::int64_t done, std::int64_t total)> on_progress;
-  // Called, serialised, when a point has finished.
+  // Called, serialised, when a point has finished on every camera seed (with the aggregate).
   std::function<void(std::size_t point, const RunResult& result)> on_point_done;
   // Polled after every frame: true stops every point after the frame in flight (SIGINT).
   std::function<bool()> stop_requested;

@@ -116,11 +116,19 @@ struct EffectsParams {
 //                            percentile 4.5%); the 12 Table 1 metrics move by at most 0.2% from subsample 8 to 32
 //                            (1000 frames). Precomputing 5000 frames takes 0.5–0.9 s on the 2-core machine, against
 //                            2.7 s at subsample 16 and 7.4 s at 8.
+// The camera paths experiments/ repeats a point over, to report a mean and its spread (simulate() runs one path,
+// camera.seed's): `count` seeds camera.seed, camera.seed + 1, …, or the seeds of a non-empty `list`.
+struct CameraSeeds {
+  int count{1};
+  std::vector<std::uint64_t> list;
+};
+
 struct SimConfig {
   SceneParams scene;
   ClusterParams cluster;
   PolicyParams policy;
   CameraPathParams camera{.max_distance = 2.0};  // camera.volume is overwritten with scene.volume
+  CameraSeeds camera_seeds;  // experiments/ only
   CostParams costs;
   EffectsParams effects;
   std::uint64_t seed{1};  // distribution and effect noise; the camera path has its own seed in camera.seed

@@ -52,9 +52,59 @@ struct CostCache::Impl {
     std::vector<CameraPose> poses;
   };
 
+  // A distribution (Listing 1 and 2) does not depend on the camera path: the runs of one point over several camera
+  // seeds, and points that differ only in the path, the cost model or the policy's split settings, share it.
+  struct Distributed {
+    Extent3 volume;
+    std::int64_t brick_size{0};
+    DistributionParams params;
+    Distribution distribution;
+    OptimizeStats stats;
+    std::once_flag once;
+    std::exception_ptr error;
+  };
+
   std::mutex mutex;
   std::vector<std::unique_ptr<Model>> models;
   std::vector<std::unique_ptr<Recorded>> traces;
+  std::vector<std::unique_ptr<Distributed>> distributions;
+
+  // The distribution for `params` on `grid`: found, or computed once (other threads asking for it wait).
+  const Distributed& distributed(const BrickGrid& grid, Extent3 volume, std::int64_t brick_size,
+                                 const DistributionParams& params) {
+    Distributed* d = nullptr;
+    {
+      const std::lock_guard lock(mutex);
+      for (const auto& e : distributions) {
+        const DistributionParams& p = e->params;
+        if (e->volume == volume && e->brick_size == brick_size && p.capacity == params.capacity &&
+            p.variant == params.variant && p.seed == params.seed && p.optimize == params.optimize &&
+            p.optimize_options.rel_tolerance == params.optimize_options.rel_tolerance &&
+            p.optimize_options.max_work == params.optimize_options.max_work &&
+            p.optimize_options.max_table_entries == params.optimize_options.max_table_entries &&
+            p.optimize_options.max_table_additions == params.optimize_options.max_table_additions) {
+          d = e.get();
+        }
+      }
+      if (d == nullptr) {
+        auto e = std::make_unique<Distributed>();
+        e->volume = volume;
+        e->brick_size = brick_size;
+        e->params = params;
+        d = e.get();
+        distributions.push_back(std::move(e));
+      }
+    }
+    std::call_once(d->once, [&] {
+      try {
+        d->distribution = distribute(grid, d->params, &d->stats);
+      } catch (...) {
+        d->error = std::current_exception();
+      }
+    });
+    if (d->error) std::rethrow_exception(d->error);
+    return *d;
+  }
 
   // The model for `params`: found, or made. An eager model comes back with every box frame computed (by the threads
   // that ask for it meanwhile, chunk by chunk); any other computes its frames as the points ask for them.
@@ -183,7 +233,11 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     dp.capacity.push_back(bricks_per_device(mib(memory), mib(cluster.reserve_mib), brick_bytes));
   }
   RunResult result;
-  result.distribution = distribute(grid, dp, &result.listing2);
+  {
+    const CostCache::Impl::Distributed& d = costs.distributed(grid, scene.volume, scene.brick_size, dp);
+    result.distribution = d.distribution;
+    result.listing2 = d.stats;
+  }
   result.effects = effects.enabled();
   result.metrics.redundancy = redundancy_factor(result.distribution, bricks);
   const std::vector<std::vector<DeviceId>> holders = holders_of(result.distribution, bricks);

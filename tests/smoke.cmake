@@ -145,6 +145,10 @@ brickyard_smoke_run(bricksize bricksize.json 10 10)
 brickyard_smoke_run(hetero hetero.json 4 20)
 brickyard_smoke_run(network network.json 6 20)
 brickyard_smoke_run(scale scale.json 2 2)
+# The regime map (24 regimes x 12 Table 1 points) and one curve, on two camera seeds each, for plot/regime.py.
+brickyard_smoke_run(regime regime.json 288 3 ARGS "--seeds|2")
+brickyard_smoke_run(regime_gamma regime.json 36 3
+                    ARGS "--seeds|2|--set|camera.max_distance=2|--set|scene.fov_deg=30|--set|costs.gamma=0,0.2,0.4")
 
 # Any other experiment file (e.g. the trace replays of the GPU issue) runs too, its points not counted; one whose
 # trace is not committed yet is skipped, saying so.
@@ -208,6 +212,17 @@ foreach(plot fig9:scaling fig10:variants table1:table1)
   set_tests_properties(plot.${script} PROPERTIES LABELS plot FIXTURES_REQUIRED smoke_${source} SKIP_RETURN_CODE 77
                                                  TIMEOUT 120)
 endforeach()
+
+# The regime plots: a map from the regime smoke run, curves from the one-key run, into a folder.
+if(BRICKYARD_PYTHON3)
+  add_test(NAME plot.regime
+           COMMAND ${BRICKYARD_PYTHON3} ${PROJECT_SOURCE_DIR}/plot/regime.py ${_smoke_out}/regime/summary.json
+                   ${_smoke_out}/regime_gamma/summary.json -o ${_smoke_out}/plot-regime)
+else()
+  add_test(NAME plot.regime COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
+endif()
+set_tests_properties(plot.regime PROPERTIES LABELS plot FIXTURES_REQUIRED "smoke_regime;smoke_regime_gamma"
+                                            SKIP_RETURN_CODE 77 TIMEOUT 120)
 
 # Fig. 8 from the committed trace, its statistics checked against `brickyard calibrate`'s.
 if(BRICKYARD_PYTHON3)

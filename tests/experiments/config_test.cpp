@@ -293,5 +293,33 @@ TEST(ExperimentSchema, Table1IsThePapersSetupCrossingSixVariantsWithFourAndEight
   EXPECT_EQ(cells.size(), 12u);
 }
 
+std::vector<std::uint64_t> seeds_of_text(const char* text) {
+  const std::vector<Point> points = expand_points(parse(text));
+  return points.at(0).camera_seeds;
+}
+
+TEST(ExperimentSchema, CameraSeedsAsACountRunTheSeedsFromCameraSeedOn) {
+  EXPECT_EQ(seeds_of_text(R"({"camera": {"seeds": 3, "seed": 7}})"), (std::vector<std::uint64_t>{7, 8, 9}));
+  EXPECT_EQ(seeds_of_text("{}"), (std::vector<std::uint64_t>{1}));
+}
+
+TEST(ExperimentSchema, CameraSeedsAsAListRunThoseSeeds) {
+  EXPECT_EQ(seeds_of_text(R"({"camera": {"seeds": [5, 2, 11]}})"), (std::vector<std::uint64_t>{5, 2, 11}));
+  const Experiment e = parse(R"({"camera": {"seeds": [5, 2, 11]}})");
+  EXPECT_EQ(config_to_json(e.base)["camera"]["seeds"], Json({5, 2, 11}));
+}
+
+TEST(ExperimentSchema, BadCameraSeedsAreRefusedAtTheirPointer) {
+  EXPECT_NE(error_of([] { (void)expand_points(parse(R"({"camera": {"seeds": 0}})")); }).find("/camera/seeds: expected an integer in [1, 1000]"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { (void)expand_points(parse(R"({"camera": {"seeds": [1, 2, 1]}})")); }).find("/camera/seeds/2: expected a seed not listed before"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { (void)expand_points(parse(R"({"camera": {"seeds": []}})")); }).find("/camera/seeds: expected a count in [1, 1000]"),
+            std::string::npos);
+  // The count runs past the largest seed.
+  EXPECT_NE(error_of([] { (void)expand_points(parse(R"({"camera": {"seed": 9223372036854775807, "seeds": 2}})")); }).find("/camera/seeds: expected at most 1 seeds"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace brickyard

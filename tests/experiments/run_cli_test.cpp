@@ -44,7 +44,10 @@ json run_json(const TempDir& dir, const json& experiment, std::vector<std::strin
 
 // The summary without the wall-clock times, which are the only values allowed to differ between runs.
 json without_wall_times(json summary) {
-  for (auto& p : summary["points"]) p["metrics"].erase("sim_wall_s");
+  for (auto& p : summary["points"]) {
+    p["metrics"].erase("sim_wall_s");
+    for (auto& s : p["per_seed"]) s["metrics"].erase("sim_wall_s");
+  }
   return summary;
 }
 
@@ -161,10 +164,10 @@ TEST(Run, OutWritesSummaryFramesAndResolvedConfiguration) {
 
   const auto rows = lines_of(read_file(out + "/frames.csv"));
   ASSERT_EQ(rows.size(), 1u + 2 * 4);  // header + 2 points × 4 frames
-  EXPECT_EQ(rows[0].rfind("point,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits", 0), 0u) << rows[0];
+  EXPECT_EQ(rows[0].rfind("point,camera_seed,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits", 0), 0u) << rows[0];
   EXPECT_NE(rows[0].find(",render_ms_d2"), std::string::npos) << "one column per device of the largest point";
-  EXPECT_EQ(rows[1].rfind("0,0,", 0), 0u);
-  EXPECT_EQ(rows[8].rfind("1,3,", 0), 0u);
+  EXPECT_EQ(rows[1].rfind("0,1,0,", 0), 0u);  // point 0, camera seed 1, frame 0
+  EXPECT_EQ(rows[8].rfind("1,1,3,", 0), 0u);
   // A row's max render time is the largest of its per-device times.
   const auto cells = [](const std::string& row) {
     std::vector<std::string> c;
@@ -182,7 +185,7 @@ TEST(Run, OutWritesSummaryFramesAndResolvedConfiguration) {
   for (std::size_t c = static_cast<std::size_t>(first_device); c < last.size(); ++c) {
     largest = std::max(largest, std::stod(last[c]));
   }
-  EXPECT_DOUBLE_EQ(std::stod(last[2]), largest);
+  EXPECT_DOUBLE_EQ(std::stod(last[3]), largest);
 
   const json config = json::parse(read_file(out + "/config.json"));
   EXPECT_EQ(config["brickyard_version"], BRICKYARD_VERSION);
