@@ -8,7 +8,8 @@
 namespace brickyard {
 
 double student_t_central_probability(double t, int dof) {
-  if (dof < 1) throw std::invalid_argument("student_t_central_probability: dof must be >= 1, got " + std::to_string(dof));
+  if (dof < 1)
+    throw std::invalid_argument("student_t_central_probability: dof must be >= 1, got " + std::to_string(dof));
   if (!(t >= 0.0)) throw std::invalid_argument("student_t_central_probability: t must be >= 0");
   if (std::isinf(t)) return 1.0;
   const double theta = std::atan(t / std::sqrt(static_cast<double>(dof)));
@@ -37,7 +38,8 @@ double student_t_central_probability(double t, int dof) {
 }
 
 double student_t_quantile(double confidence, int dof) {
-  if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("student_t_quantile: confidence must be in (0, 1)");
+  if (!(confidence > 0.0 && confidence < 1.0))
+    throw std::invalid_argument("student_t_quantile: confidence must be in (0, 1)");
   if (dof < 1) throw std::invalid_argument("student_t_quantile: dof must be >= 1, got " + std::to_string(dof));
   double lo = 0.0, hi = 1.0;
   while (student_t_central_probability(hi, dof) < confidence) hi *= 2.0;

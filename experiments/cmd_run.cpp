@@ -60,8 +60,8 @@ std::string params_line(const Json& params) {
 void print_summary_table(const RunRecord& record, std::ostream& out) {
   std::vector<std::string> headers{"#"};
   for (const auto& axis : record.experiment.sweep) headers.push_back(axis.key);
-  for (const char* h :
-       {"max render ms", "min render ms", "frame ms", "seeds", "redundancy", "jobs/frame", "frames", "events", "wall s"}) {
+  for (const char* h : {"max render ms", "min render ms", "frame ms", "seeds", "redundancy", "jobs/frame", "frames",
+                        "events", "wall s"}) {
     headers.emplace_back(h);
   }
   TextTable table(headers);

@@ -508,8 +508,7 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
   } catch (const std::invalid_argument& e) {
     at("scene.brick_size").fail_text("a brick size that gives a usable grid", e.what());
   }
-  if (c.camera_seeds.list.empty() &&
-      c.camera.seed > kMaxSeed - static_cast<std::uint64_t>(c.camera_seeds.count - 1)) {
+  if (c.camera_seeds.list.empty() && c.camera.seed > kMaxSeed - static_cast<std::uint64_t>(c.camera_seeds.count - 1)) {
     at("camera.seeds")
         .fail_text("at most " + std::to_string(kMaxSeed - c.camera.seed + 1) + " seeds from camera.seed " +
                        std::to_string(c.camera.seed) + " (seeds end at 2^63 - 1)",
@@ -572,8 +571,9 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
       if (const auto m = trace_mismatch(t.header, t.frames, one)) {
         const bool seeds = m->key == "camera.seed" && camera_seeds_of(c).size() > 1;
         at(seeds ? "camera.seeds" : m->key)
-            .fail_text(m->trace_value + " as in the trace " + c.costs.trace_path + (seeds ? " (its one camera path)" : ""),
-                       seeds ? std::to_string(s) + " among the camera seeds" : m->value);
+            .fail_text(
+                m->trace_value + " as in the trace " + c.costs.trace_path + (seeds ? " (its one camera path)" : ""),
+                seeds ? std::to_string(s) + " among the camera seeds" : m->value);
       }
     }
   }
@@ -792,7 +792,7 @@ std::vector<Point> expand_points(const Experiment& experiment) {
   points.reserve(count);
   std::vector<std::size_t> index(experiment.sweep.size(), 0);
   for (std::size_t n = 0; n < count; ++n) {
-    Point p{Json::object(), experiment.base, experiment.base_origins};
+    Point p{Json::object(), experiment.base, experiment.base_origins, {}};
     for (std::size_t a = 0; a < experiment.sweep.size(); ++a) {
       const SweepAxis& axis = experiment.sweep[a];
       const Json& value = axis.values[index[a]];
@@ -821,7 +821,8 @@ std::vector<Point> expand_points(const Experiment& experiment) {
 std::vector<std::uint64_t> camera_seeds_of(const SimConfig& config) {
   if (!config.camera_seeds.list.empty()) return config.camera_seeds.list;
   std::vector<std::uint64_t> seeds;
-  for (int k = 0; k < config.camera_seeds.count; ++k) seeds.push_back(config.camera.seed + static_cast<std::uint64_t>(k));
+  for (int k = 0; k < config.camera_seeds.count; ++k)
+    seeds.push_back(config.camera.seed + static_cast<std::uint64_t>(k));
   return seeds;
 }
 

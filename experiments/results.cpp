@@ -161,7 +161,8 @@ void write_frames_csv(std::ostream& out, const RunRecord& record) {
     if (record.results[i].finished)
       devices = std::max(devices, static_cast<std::size_t>(record.points[i].config.cluster.devices));
   }
-  std::string line = "point,camera_seed,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits,merges,bytes_moved,events";
+  std::string line =
+      "point,camera_seed,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits,merges,bytes_moved,events";
   for (std::size_t d = 0; d < devices; ++d) {
     line += ",render_ms_d";
     line += std::to_string(d);

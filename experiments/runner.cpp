@@ -69,7 +69,8 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
   };
   std::vector<Task> tasks;
   std::size_t most_seeds = 0;
-  for (const std::size_t i : order) most_seeds = std::max(most_seeds, std::max<std::size_t>(1, points[i].camera_seeds.size()));
+  for (const std::size_t i : order)
+    most_seeds = std::max(most_seeds, std::max<std::size_t>(1, points[i].camera_seeds.size()));
   for (std::size_t k = 0; k < most_seeds; ++k) {
     for (const std::size_t i : order) {
       if (k < std::max<std::size_t>(1, points[i].camera_seeds.size())) tasks.push_back({i, k});
@@ -91,8 +92,11 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
   std::atomic<bool> failed{false};
   std::exception_ptr error;
 
+  // Seed by seed: the tasks of one camera seed run together, then that path's model costs are released, so that
+  // memory holds one path's costs at a time.
+  std::size_t batch_end = 0;
   auto worker = [&] {
-    for (std::size_t t = next++; t < tasks.size() && !failed; t = next++) {
+    for (std::size_t t = next++; t < batch_end && !failed; t = next++) {
       const std::size_t i = tasks[t].point;
       const std::size_t k = tasks[t].seed;
       if (options.stop_requested && options.stop_requested()) return;
@@ -130,14 +134,22 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
     }
   };
 
-  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)),
-                                                    std::max<std::size_t>(1, tasks.size()));
-  if (threads == 1) {
-    worker();
-  } else {
-    std::vector<std::jthread> pool;
-    pool.reserve(threads);
-    for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (std::size_t begin = 0; begin < tasks.size() && !failed;) {
+    batch_end = begin;
+    while (batch_end < tasks.size() && tasks[batch_end].seed == tasks[begin].seed) ++batch_end;
+    next = begin;
+    const std::size_t threads =
+        std::min<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)), batch_end - begin);
+    if (threads == 1) {
+      worker();
+    } else {
+      std::vector<std::jthread> pool;
+      pool.reserve(threads);
+      for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
+    }
+    if (options.stop_requested && options.stop_requested()) break;
+    if (batch_end < tasks.size()) cache.release_models();
+    begin = batch_end;
   }
   if (error) std::rethrow_exception(error);
   for (PointResult& r : results) {

@@ -215,7 +215,8 @@ Json compare_table1(const std::vector<Point>& points, const std::vector<PointRes
     }
     members[g].push_back(i);
   }
-  if (keys.size() <= 1) return compare_group(points, results, members.empty() ? std::vector<std::size_t>{} : members[0]);
+  if (keys.size() <= 1)
+    return compare_group(points, results, members.empty() ? std::vector<std::size_t>{} : members[0]);
   Json comparison;
   comparison["table"] = "table1";
   comparison["metric"] = "mean_max_render_ms";
@@ -246,8 +247,8 @@ void print_groups(const Json& comparison, std::ostream& out) {
     std::vector<std::string> row{regime};
     const int seeds = g["camera_seeds"].get<int>();
     for (const Json& f : g["findings"]) {
-      row.push_back(std::string(f["holds"].get<bool>() ? "yes " : "no ") + std::to_string(f["seeds_holding"].get<int>()) +
-                    "/" + std::to_string(seeds));
+      row.push_back(std::string(f["holds"].get<bool>() ? "yes " : "no ") +
+                    std::to_string(f["seeds_holding"].get<int>()) + "/" + std::to_string(seeds));
     }
     row.push_back(std::to_string(g["findings_held"].get<int>()) + "/" + std::to_string(g["findings"].size()));
     const Json& e = g["ratio_error_over_seeds"];
@@ -312,8 +313,8 @@ void print_table1(const Json& comparison, std::ostream& out) {
   TextTable findings({"finding", "paper", "ours", "holds", "seeds"});
   for (const Json& f : comparison["findings"]) {
     findings.add_row({f["text"].get<std::string>(), fixed(f["paper"].get<double>(), 3),
-                   fixed(number_of(f["ours"]), 3) + pm(f["ours_ci95"], 1, 3), f["holds"].get<bool>() ? "yes" : "no",
-                   std::to_string(f["seeds_holding"].get<int>()) + "/" + std::to_string(seeds)});
+                      fixed(number_of(f["ours"]), 3) + pm(f["ours_ci95"], 1, 3), f["holds"].get<bool>() ? "yes" : "no",
+                      std::to_string(f["seeds_holding"].get<int>()) + "/" + std::to_string(seeds)});
   }
   findings.print(out);
   out << comparison["findings_held"].get<int>() << " of " << comparison["findings"].size() << " findings hold\n";

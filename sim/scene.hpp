@@ -109,7 +109,16 @@ struct EffectsParams {
 //   camera.max_distance = 2  diagonals from the centre. The near end of the eye's range touches the volume (the
 //                            path keeps it outside); at the far end the whole volume (bounding sphere of radius
 //                            diag/2) fits the 30° view, which needs 1 / (2 sin 15°) = 1.93 diagonals: the path spans
-//                            close-ups to the whole data set, as an interactive session does.
+//                            close-ups to the whole data set, as an interactive session does. The paper states no
+//                            distance, and Table 1's findings depend on it (experiments/README.md, "Where the findings
+//                            hold"), so the value was then checked by one disclosed fit, not by hand: at fov 30°, the
+//                            camera distance that minimises the mean over 10 camera paths (2000 frames each) of each
+//                            path's mean relative error of the 10 Table 1 ratios, over 1.4 … 3.0 diagonals. The
+//                            minimum is 2.0 (9.0% ± 1.5%; 1.8 gives 9.3%, 2.4 9.4%, 1.4 13.0%, 3.0 10.2%), so the
+//                            value stays. The field of view is not fitted beside it: distance and view angle act
+//                            together through the volume's size on screen, and along that ridge the objective is
+//                            flat within its interval (the regime map). The paper experiments run every point on 10
+//                            camera paths of 5000 frames (camera.seeds): single paths do not converge (ibid.).
 //   scene.step = 1 voxel     one sample per voxel along the ray, the usual rate of GPU raycasters of the time.
 //   costs.subsample = 32     measured against subsample 1 on frames 0, 1000, …, 4000 of the path: whole-brick costs
 //                            within 0.2% (median; 95th percentile 0.7%), boxes 4–6 levels deep within 1.1% (95th
@@ -128,7 +137,7 @@ struct SimConfig {
   ClusterParams cluster;
   PolicyParams policy;
   CameraPathParams camera{.max_distance = 2.0};  // camera.volume is overwritten with scene.volume
-  CameraSeeds camera_seeds;  // experiments/ only
+  CameraSeeds camera_seeds;                      // experiments/ only
   CostParams costs;
   EffectsParams effects;
   std::uint64_t seed{1};  // distribution and effect noise; the camera path has its own seed in camera.seed

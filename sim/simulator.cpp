@@ -157,6 +157,10 @@ struct CostCache::Impl {
 };
 
 CostCache::CostCache() : impl_(std::make_unique<Impl>()) {}
+void CostCache::release_models() {
+  const std::lock_guard lock(impl_->mutex);
+  impl_->models.clear();
+}
 CostCache::~CostCache() = default;
 
 namespace {

@@ -20,6 +20,10 @@ class CostCache {
   CostCache(const CostCache&) = delete;
   CostCache& operator=(const CostCache&) = delete;
 
+  // Drops the analytic model's costs computed so far, to bound memory between the camera paths of a run (a later
+  // point that needs them computes them again); distributions and traces stay. Not while a point runs.
+  void release_models();
+
   struct Impl;
   Impl& impl() { return *impl_; }
 

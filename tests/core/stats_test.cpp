@@ -12,10 +12,9 @@ namespace {
 // Two-sided 95% quantiles of Student's t from published tables (NIST/SEMATECH e-Handbook of Statistical Methods,
 // 1.3.6.7.2, upper 0.025 critical values; R's qt(0.975, df) gives the same digits).
 TEST(StudentT, TheTwoSidedNinetyFivePercentQuantileMatchesThePublishedTable) {
-  const std::vector<std::pair<int, double>> table{{1, 12.706},  {2, 4.303},  {3, 3.182},  {4, 2.776},  {5, 2.571},
-                                                  {6, 2.447},   {7, 2.365},  {8, 2.306},  {9, 2.262},  {10, 2.228},
-                                                  {15, 2.131},  {20, 2.086}, {30, 2.042}, {40, 2.021}, {60, 2.000},
-                                                  {100, 1.984}};
+  const std::vector<std::pair<int, double>> table{
+      {1, 12.706}, {2, 4.303},  {3, 3.182},  {4, 2.776},  {5, 2.571},  {6, 2.447},  {7, 2.365},  {8, 2.306},
+      {9, 2.262},  {10, 2.228}, {15, 2.131}, {20, 2.086}, {30, 2.042}, {40, 2.021}, {60, 2.000}, {100, 1.984}};
   for (const auto& [dof, t] : table) EXPECT_NEAR(student_t_quantile(0.95, dof), t, 6e-4) << dof;
 }
 
@@ -33,7 +32,10 @@ TEST(StudentT, OneDegreeOfFreedomIsTheCauchyDistribution) {
 }
 
 TEST(StudentT, ManyDegreesOfFreedomApproachTheNormalQuantile) {
-  EXPECT_NEAR(student_t_quantile(0.95, 10000), 1.959964, 2e-4);
+  // Cornish-Fisher to first order in 1/dof: t = z + (z^3 + z) / (4 dof), z = 1.959964 (the normal's 0.975 quantile);
+  // the next term is below 1e-8 at dof = 10000.
+  const double z = 1.959963985;
+  EXPECT_NEAR(student_t_quantile(0.95, 10000), z + (z * z * z + z) / 40000.0, 1e-6);
 }
 
 TEST(StudentT, ArgumentsOutOfRangeAreRefused) {

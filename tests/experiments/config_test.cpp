@@ -310,14 +310,22 @@ TEST(ExperimentSchema, CameraSeedsAsAListRunThoseSeeds) {
 }
 
 TEST(ExperimentSchema, BadCameraSeedsAreRefusedAtTheirPointer) {
-  EXPECT_NE(error_of([] { (void)expand_points(parse(R"({"camera": {"seeds": 0}})")); }).find("/camera/seeds: expected an integer in [1, 1000]"),
+  EXPECT_NE(error_of([] {
+              (void)expand_points(parse(R"({"camera": {"seeds": 0}})"));
+            }).find("/camera/seeds: expected an integer in [1, 1000]"),
             std::string::npos);
-  EXPECT_NE(error_of([] { (void)expand_points(parse(R"({"camera": {"seeds": [1, 2, 1]}})")); }).find("/camera/seeds/2: expected a seed not listed before"),
+  EXPECT_NE(error_of([] {
+              (void)expand_points(parse(R"({"camera": {"seeds": [1, 2, 1]}})"));
+            }).find("/camera/seeds/2: expected a seed not listed before"),
             std::string::npos);
-  EXPECT_NE(error_of([] { (void)expand_points(parse(R"({"camera": {"seeds": []}})")); }).find("/camera/seeds: expected a count in [1, 1000]"),
+  EXPECT_NE(error_of([] {
+              (void)expand_points(parse(R"({"camera": {"seeds": []}})"));
+            }).find("/camera/seeds: expected a count in [1, 1000]"),
             std::string::npos);
   // The count runs past the largest seed.
-  EXPECT_NE(error_of([] { (void)expand_points(parse(R"({"camera": {"seed": 9223372036854775807, "seeds": 2}})")); }).find("/camera/seeds: expected at most 1 seeds"),
+  EXPECT_NE(error_of([] {
+              (void)expand_points(parse(R"({"camera": {"seed": 9223372036854775807, "seeds": 2}})"));
+            }).find("/camera/seeds: expected at most 1 seeds"),
             std::string::npos);
 }
 

@@ -164,7 +164,8 @@ TEST(Run, OutWritesSummaryFramesAndResolvedConfiguration) {
 
   const auto rows = lines_of(read_file(out + "/frames.csv"));
   ASSERT_EQ(rows.size(), 1u + 2 * 4);  // header + 2 points × 4 frames
-  EXPECT_EQ(rows[0].rfind("point,camera_seed,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits", 0), 0u) << rows[0];
+  EXPECT_EQ(rows[0].rfind("point,camera_seed,frame,max_render_ms,min_render_ms,frame_ms,jobs,splits", 0), 0u)
+      << rows[0];
   EXPECT_NE(rows[0].find(",render_ms_d2"), std::string::npos) << "one column per device of the largest point";
   EXPECT_EQ(rows[1].rfind("0,1,0,", 0), 0u);  // point 0, camera seed 1, frame 0
   EXPECT_EQ(rows[8].rfind("1,1,3,", 0), 0u);

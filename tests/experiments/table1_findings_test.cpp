@@ -151,7 +151,107 @@ TEST(Table1Findings, BrickClusteringHurtsMoreAtFourDevicesThanAtEight) {
   EXPECT_GT(ratio(c, PolicyVariant::cluster_no_split, 4), 1.0);
 }
 
-// REGIME-DEPENDENT FINDINGS (filled in below from the measured regime).
+TEST(Table1Findings, TheRatioErrorStaysWithinItsMeasuredBound) {
+  // Measured with these settings (2026-12-20): 7.6% on the seed-mean cells, 10.7% +- 5.9% per path (6 seeds).
+  const SeedCells& s = shipped();
+  EXPECT_LT(ratio_error(s.mean), 0.10);
+  double sum = 0;
+  for (const Cells& c : s.per_seed) sum += ratio_error(c);
+  EXPECT_LT(sum / kSeeds, 0.14);
+}
+
+// No Redundancy at 8 devices: on the mean over the paths it is 25% slower than Standard (the paper: 34%), but on most
+// single paths less than 15%: one path in six (seed 2) is far above the others, and 5000-frame paths give 1.186 +-
+// 0.051 over 10 seeds, 4 of them >= 1.15 (experiments/README.md). The finding depends on the path, so the test pins
+// both halves: the mean holds, a majority of paths does not.
+TEST(Table1Findings, AtEightDevicesNoRedundancyIsSlowerOnTheSeedMeanButNotOnMostSinglePaths) {
+  EXPECT_TRUE(no_redundancy_slower_8(shipped().mean));
+  EXPECT_LE(2 * seeds_holding(no_redundancy_slower_8), kSeeds);
+}
+
+// No Job Split at 8 devices does not reproduce in the fitted regime (the paper: +36%; ours +11% on these paths, +5% on
+// 10 paths of 5000 frames, no path >= 15%). With the volume 2 diagonals away, a 30-degree view rarely has one brick
+// hold most of a frame's cost, which is what makes an unsplit brick the bottleneck. Closer cameras bring it
+// (Table1RegimeFindings below), at the price of the 4-device findings.
+TEST(Table1Findings, AtEightDevicesNoJobSplitIsNotFifteenPercentSlowerOnTheMeanNorOnMostPaths) {
+  EXPECT_FALSE(no_split_slower_8(shipped().mean));
+  EXPECT_LE(2 * seeds_holding(no_split_slower_8), kSeeds);
+}
+
+// Standard's speed-up from 4 to 8 devices is linear, not the paper's 2.21: 2.016 on these paths, 1.996 +- 0.024 on
+// 10 paths of 5000 frames. The model's per-job and per-ray overheads (gamma, beta) make Standard's ~105 jobs per frame
+// at 8 devices more work than its 27 bricks at 4; without them it is super-linear (the test after next).
+TEST(Table1Findings, StandardSpeedsUpAboutTwofoldFromFourToEightDevicesNotTheSuperLinearTwoPointTwo) {
+  const Cells& c = shipped().mean;
+  const double speedup = c.at({PolicyVariant::standard, 4}) / c.at({PolicyVariant::standard, 8});
+  EXPECT_GT(speedup, 1.9);
+  EXPECT_LT(speedup, 2.1);
+}
+
+// The overheads' share, pinned: with beta = gamma = 0 (samples only) on the same paths all five findings hold on the
+// mean (No Redundancy 1.33 on 6 of 6 paths, speed-up 2.13 on 6 of 6), No Job Split only on the mean (1.195, 2 of 6).
+TEST(Table1Findings, WithoutPerJobAndPerRayOverheadsAllFiveFindingsHoldOnTheSeedMean) {
+  const SeedCells s = run_table1({kFramesSet, kSeedsSet, "costs.beta=0", "costs.gamma=0"});
+  EXPECT_TRUE(standard_best_8(s.mean));
+  EXPECT_TRUE(no_redundancy_slower_8(s.mean));
+  EXPECT_TRUE(no_split_slower_8(s.mean));
+  EXPECT_TRUE(superlinear_4_to_8(s.mean));
+  EXPECT_TRUE(alike_at_4(s.mean));
+  EXPECT_EQ(std::count_if(s.per_seed.begin(), s.per_seed.end(), superlinear_4_to_8), kSeeds);
+  EXPECT_EQ(std::count_if(s.per_seed.begin(), s.per_seed.end(), no_redundancy_slower_8), kSeeds);
+}
+
+// Where the 8-device findings live: with the eye at most 1 diagonal from the centre (the volume fills the view), No
+// Redundancy and No Job Split are slower than Standard by more than 15% on every path, but at 4 devices No Redundancy
+// is no longer within 5% of Standard on most paths: the regime trades the 8-device findings for the 4-device one.
+TEST(Table1RegimeFindings, CloseCamerasBringTheEightDeviceFindingsAndLoseTheFourDeviceOne) {
+  const SeedCells s = run_table1({kFramesSet, kSeedsSet, "camera.max_distance=1.0"});
+  EXPECT_EQ(std::count_if(s.per_seed.begin(), s.per_seed.end(), no_redundancy_slower_8), kSeeds);
+  EXPECT_EQ(std::count_if(s.per_seed.begin(), s.per_seed.end(), no_split_slower_8), kSeeds);
+  EXPECT_FALSE(alike_at_4(s.mean));
+  EXPECT_LE(2 * std::count_if(s.per_seed.begin(), s.per_seed.end(), alike_at_4), kSeeds);
+}
+
+// The same findings with job costs measured by the CUDA raycaster (data/trace-352.bytrace, NVIDIA H100, the whole
+// 5000-frame path): experiments/table1-trace.json as shipped, on the trace's one camera path.
+const Cells& measured() {
+  static const Cells cells = run_table1({}, "table1-trace.json").mean;
+  return cells;
+}
+
+TEST(Table1TraceFindings, AtEightDevicesStandardIsTheBestVariantWithinTwoPercent) {
+  EXPECT_TRUE(standard_best_8(measured()));
+}
+
+TEST(Table1TraceFindings, AtEightDevicesBrickClusterAndNoRedundancyIsTheSlowest) {
+  const Cells& c = measured();
+  for (PolicyVariant v : kAll) {
+    if (v != PolicyVariant::cluster_no_redundancy) {
+      EXPECT_GT(c.at({PolicyVariant::cluster_no_redundancy, 8}), c.at({v, 8})) << to_string(v);
+    }
+  }
+}
+
+TEST(Table1TraceFindings, AtFourDevicesNoRedundancyAndNoJobSplitAreWithinFivePercentOfStandard) {
+  EXPECT_TRUE(alike_at_4(measured()));
+}
+
+// Fig. 8: the previous frame's measured render time predicts the next frame's "within a few percent".
+TEST(Table1TraceFindings, ThePreviousFramePredictsTheNextFramesTotalWithinAFewPercent) {
+  const Trace t = read_trace(std::string(BRICKYARD_SOURCE_DIR) + "/data/trace-352.bytrace");
+  std::vector<double> change;
+  double previous = 0;
+  for (std::int32_t f = 0; f < t.frames; ++f) {
+    double total = 0;  // whole bricks: the first box of every brick is the brick itself
+    for (std::size_t b = 0; b + 1 < t.brick_offset.size(); ++b)
+      total += t.cost(f, static_cast<std::size_t>(t.brick_offset[b]));
+    if (f > 0) change.push_back(std::abs(total / previous - 1));
+    previous = total;
+  }
+  std::sort(change.begin(), change.end());
+  EXPECT_LT(change[change.size() / 2], 0.02);
+  EXPECT_LT(change[change.size() * 95 / 100], 0.05);
+}
 
 }  // namespace
 }  // namespace brickyard

@@ -17,7 +17,7 @@ struct Cell {
 // Points and finished results with the given mean_max_render_ms.
 void make(const std::vector<Cell>& cells, std::vector<Point>& points, std::vector<PointResult>& results) {
   for (const Cell& c : cells) {
-    Point p{Json::object(), SimConfig{}, {}};
+    Point p{Json::object(), SimConfig{}, {}, {}};
     p.config.policy.variant = c.variant;
     p.config.cluster.devices = c.devices;
     points.push_back(std::move(p));
