@@ -145,8 +145,10 @@ brickyard_smoke_run(bricksize bricksize.json 10 10)
 brickyard_smoke_run(hetero hetero.json 4 20)
 brickyard_smoke_run(network network.json 6 20)
 brickyard_smoke_run(scale scale.json 2 2)
-# The regime map (24 regimes x 12 Table 1 points) and one curve, on two camera seeds each, for plot/regime.py.
-brickyard_smoke_run(regime regime.json 288 3 ARGS "--seeds|2")
+# A 2 x 2 corner of the regime map and one curve, on two camera seeds each, for plot/regime.py (the checker parses
+# the summary once per value it reads, so the whole map's 288 points would take minutes).
+brickyard_smoke_run(regime regime.json 48 3
+                    ARGS "--seeds|2|--set|camera.max_distance=1.2,2.0|--set|scene.fov_deg=30,45")
 brickyard_smoke_run(regime_gamma regime.json 36 3
                     ARGS "--seeds|2|--set|camera.max_distance=2|--set|scene.fov_deg=30|--set|costs.gamma=0,0.2,0.4")
 

@@ -371,5 +371,35 @@ TEST(Run, AnOutDirectoryThatCannotBeMadeFailsBeforeAnyPointRuns) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+TEST(Run, SeedsRepeatEveryPointOnSeveralCameraPathsAndReportTheMeanAndItsInterval) {
+  TempDir dir;
+  const std::string out = (dir.path() / "seeds").string();
+  const json s = run_json(dir, tiny_experiment(), {"--seeds", "3", "--set", "camera.seed=5", "--out", out});
+  ASSERT_EQ(s["points"].size(), 2u);
+  for (const json& p : s["points"]) {
+    EXPECT_EQ(p["camera_seeds"], json({5, 6, 7}));
+    ASSERT_EQ(p["per_seed"].size(), 3u);
+    std::vector<double> v;
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(p["per_seed"][k]["camera_seed"], 5 + k);
+      v.push_back(p["per_seed"][k]["metrics"]["mean_max_render_ms"].get<double>());
+    }
+    // By hand: the mean, and t(0.975, 2 dof) = 4.302653 (published table) times s / sqrt(3).
+    const double mean = (v[0] + v[1] + v[2]) / 3;
+    const double sd =
+        std::sqrt(((v[0] - mean) * (v[0] - mean) + (v[1] - mean) * (v[1] - mean) + (v[2] - mean) * (v[2] - mean)) / 2);
+    EXPECT_NEAR(p["metrics"]["mean_max_render_ms"].get<double>(), mean, 1e-12 * mean);
+    EXPECT_NEAR(p["metrics_ci95"]["mean_max_render_ms"].get<double>(), 4.302653 * sd / std::sqrt(3.0), 1e-6 * mean);
+    EXPECT_GT(sd, 0) << "three camera paths of one scene give three different means";
+  }
+  const auto rows = lines_of(read_file(out + "/frames.csv"));
+  ASSERT_EQ(rows.size(), 1u + 2 * 3 * 4);                // header + 2 points × 3 seeds × 4 frames
+  EXPECT_EQ(rows[5].rfind("0,6,0,", 0), 0u) << rows[5];  // point 0, its second seed, frame 0
+  // One seed: no interval, and per_seed is the point's own metrics.
+  const json one = run_json(dir, tiny_experiment());
+  EXPECT_FALSE(one["points"][0].contains("metrics_ci95"));
+  EXPECT_EQ(one["points"][0]["per_seed"][0]["metrics"], one["points"][0]["metrics"]);
+}
+
 }  // namespace
 }  // namespace brickyard
