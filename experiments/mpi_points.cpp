@@ -36,7 +36,7 @@ constexpr int kTagData = 2;
 std::vector<std::uint8_t> encode(const std::vector<PointResult>& results, const std::vector<std::size_t>& mine) {
   Json list = Json::array();
   for (const std::size_t i : mine) {
-    if (results[i].finished) list.push_back(point_record_json(i, results[i].result));
+    if (results[i].finished) list.push_back(point_record_json(i, results[i]));
   }
   return Json::to_cbor(list);
 }

@@ -3,6 +3,7 @@
 #include "sim/frame_engine.hpp"
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -71,12 +72,9 @@ std::vector<FrameRecord> frames_from(const Json& list) {
   return frames;
 }
 
-}  // namespace
-
-Json point_record_json(std::size_t index, const RunResult& r) {
+Json run_json(const RunResult& r) {
   const RunMetrics& m = r.metrics;
-  return {{"index", index},
-          {"metrics",
+  return {{"metrics",
            {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame, m.frames,
             m.events, m.sim_wall_s, m.setup_wall_s, m.bytes_moved_per_frame, m.mean_scheduler_ms,
             m.bricks_moved_per_frame}},
@@ -91,8 +89,9 @@ Json point_record_json(std::size_t index, const RunResult& r) {
           {"trace", trace_json(r.trace)}};
 }
 
-std::size_t point_record_from(const Json& item, PointResult& p) {
-  RunMetrics& m = p.result.metrics;
+RunResult run_from(const Json& item) {
+  RunResult r;
+  RunMetrics& m = r.metrics;
   const Json& v = item.at("metrics");
   m.mean_max_render_ms = v.at(0).get<double>();
   m.mean_min_render_ms = v.at(1).get<double>();
@@ -108,25 +107,45 @@ std::size_t point_record_from(const Json& item, PointResult& p) {
   m.bricks_moved_per_frame = v.at(11).get<double>();
   m.frame_parts = parts_from(item.at("frame_parts"));
   const Json& l = item.at("listing2");
-  OptimizeStats& stats = p.result.listing2;
+  OptimizeStats& stats = r.listing2;
   stats.rounds = l.at(0).get<int>();
   stats.swaps = l.at(1).get<std::int64_t>();
   stats.pairs_searched = l.at(2).get<std::int64_t>();
   stats.work = l.at(3).get<std::int64_t>();
   stats.converged = l.at(4).get<bool>();
   stats.table_too_large = l.at(5).get<bool>();
-  p.result.effects = item.at("effects").get<std::vector<std::string>>();
-  p.result.reproducible = item.at("reproducible").get<bool>();
-  p.result.frames = frames_from(item.at("frames"));
+  r.effects = item.at("effects").get<std::vector<std::string>>();
+  r.reproducible = item.at("reproducible").get<bool>();
+  r.frames = frames_from(item.at("frames"));
   for (const Json& bricks : item.at("distribution")) {
-    auto& held = p.result.distribution.bricks_of.emplace_back();
+    auto& held = r.distribution.bricks_of.emplace_back();
     for (const Json& b : bricks) held.push_back(BrickId(b.get<std::int32_t>()));
   }
   for (const Json& e : item.at("trace")) {
-    p.result.trace.push_back({static_cast<EngineTraceEvent::Kind>(e.at(0).get<int>()), e.at(1).get<std::int32_t>(),
+    r.trace.push_back({static_cast<EngineTraceEvent::Kind>(e.at(0).get<int>()), e.at(1).get<std::int32_t>(),
                               e.at(2).get<std::int32_t>(), SimTime::from_ns(e.at(3).get<std::int64_t>()),
                               SimTime::from_ns(e.at(4).get<std::int64_t>()), e.at(5).get<std::int64_t>()});
   }
+  return r;
+}
+
+}  // namespace
+
+Json point_record_json(std::size_t index, const PointResult& point) {
+  Json seeds = Json::array();
+  for (const RunResult* run : seed_runs(point)) seeds.push_back(run_json(*run));
+  return {{"index", index}, {"seeds", std::move(seeds)}};
+}
+
+Json point_record_json(std::size_t index, const RunResult& run) {
+  return {{"index", index}, {"seeds", Json::array({run_json(run)})}};
+}
+
+std::size_t point_record_from(const Json& item, PointResult& p) {
+  p.per_seed.clear();
+  for (const Json& seed : item.at("seeds")) p.per_seed.push_back(run_from(seed));
+  if (p.per_seed.empty()) throw std::invalid_argument("a point record without runs");
+  p.result = aggregate_seeds(p.per_seed);
   p.finished = true;
   return item.at("index").get<std::size_t>();
 }

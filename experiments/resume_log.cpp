@@ -301,7 +301,7 @@ void ResumeLogWriter::open() {
   }
 }
 
-void ResumeLogWriter::append(std::size_t index, const RunResult& result) {
+void ResumeLogWriter::append(std::size_t index, const PointResult& result) {
   write_record(log_record_bytes(point_record_json(index, result)));
   ++appended_;
 }

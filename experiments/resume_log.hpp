@@ -71,7 +71,7 @@ class ResumeLogWriter {
   ResumeLogWriter(const ResumeLogWriter&) = delete;
   ResumeLogWriter& operator=(const ResumeLogWriter&) = delete;
   void open();
-  void append(std::size_t index, const RunResult& result);
+  void append(std::size_t index, const PointResult& result);
   // After an error: a log that this writer made and that holds no point goes, with the folders open() made for it,
   // so that a run that failed on bad input leaves nothing behind. A log with points stays (for --resume).
   void abandon();

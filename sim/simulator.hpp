@@ -30,6 +30,10 @@ class CostCache {
   // std::invalid_argument when `name` is registered already or the trace's boxes are not indexable.
   void add_trace(const std::string& name, Trace trace);
 
+  // Drops the analytic model's costs computed so far, to bound memory between the camera paths of a run (a later
+  // point that needs them computes them again); distributions and traces stay. Not while a point runs.
+  void release_models();
+
   struct Impl;
   Impl& impl() { return *impl_; }
 

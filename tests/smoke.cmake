@@ -158,6 +158,12 @@ add_test(NAME smoke.sizing
          COMMAND ${CMAKE_COMMAND} -DMODE=run -DBRICKYARD=$<TARGET_FILE:brickyard> "-DARGS=${_sizing_args}" -DPOINTS=8
                  -DFRAMES=3 -DOUT=${_smoke_out}/sizing -P ${CMAKE_CURRENT_LIST_FILE})
 set_tests_properties(smoke.sizing PROPERTIES LABELS smoke FIXTURES_SETUP smoke_sizing TIMEOUT 300)
+# A 2 x 2 corner of the regime map and one curve, on two camera seeds each, for plot/regime.py (the checker parses
+# the summary once per value it reads, so the whole map's 288 points would take minutes).
+brickyard_smoke_run(regime regime.json 48 3
+                    ARGS "--seeds|2|--set|camera.max_distance=1.2,2.0|--set|scene.fov_deg=30,45")
+brickyard_smoke_run(regime_gamma regime.json 36 3
+                    ARGS "--seeds|2|--set|camera.max_distance=2|--set|scene.fov_deg=30|--set|costs.gamma=0,0.2,0.4")
 
 # Any other experiment file (e.g. the trace replays of the GPU issue) runs too, its points not counted; one whose
 # trace is not committed yet is skipped, saying so.
@@ -264,6 +270,16 @@ else()
   add_test(NAME plot.errors COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
 endif()
 set_tests_properties(plot.errors PROPERTIES LABELS plot SKIP_RETURN_CODE 77 TIMEOUT 120)
+# The regime plots: a map from the regime smoke run, curves from the one-key run, into a folder.
+if(BRICKYARD_PYTHON3)
+  add_test(NAME plot.regime
+           COMMAND ${BRICKYARD_PYTHON3} ${PROJECT_SOURCE_DIR}/plot/regime.py ${_smoke_out}/regime/summary.json
+                   ${_smoke_out}/regime_gamma/summary.json -o ${_smoke_out}/plot-regime)
+else()
+  add_test(NAME plot.regime COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
+endif()
+set_tests_properties(plot.regime PROPERTIES LABELS plot FIXTURES_REQUIRED "smoke_regime;smoke_regime_gamma"
+                                            SKIP_RETURN_CODE 77 TIMEOUT 120)
 
 # Fig. 8 from the committed trace, its statistics checked against `brickyard calibrate`'s.
 if(BRICKYARD_PYTHON3)
