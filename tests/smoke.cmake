@@ -316,3 +316,12 @@ if(BRICKYARD_CUDA AND BRICKYARD_PYTHON3)
 endif()
 add_test(NAME smoke.line_model COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/line_model_smoke.sh $<TARGET_FILE:brickyard_line_model>)
 set_tests_properties(smoke.line_model PROPERTIES LABELS smoke TIMEOUT 120)
+
+# The Markdown files: every relative link resolves, every documented `brickyard run experiments/...` command runs.
+if(BRICKYARD_PYTHON3)
+  add_test(NAME docs.check COMMAND ${BRICKYARD_PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/docs_check.py ${PROJECT_SOURCE_DIR}
+                                   $<TARGET_FILE:brickyard>)
+else()
+  add_test(NAME docs.check COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
+endif()
+set_tests_properties(docs.check PROPERTIES LABELS smoke SKIP_RETURN_CODE 77 TIMEOUT 600)
