@@ -49,6 +49,9 @@ bool intersect_ray_box(Vec3 origin, Vec3 dir, const Box3& box, double& t_enter, 
 struct RayStats {
   double rays{0};     // pixels whose ray hits the box (each traced ray counts for the pixels it stands for)
   double samples{0};  // lattice samples inside the box, weighted likewise
+  // Samples of the job's longest ray: its critical path on a GPU, where a small job cannot fill the chip and waits
+  // for its longest ray. 0 where not counted (trace_box, estimate_box and the ray-counted model leave it 0).
+  double longest{0};
   friend constexpr bool operator==(const RayStats&, const RayStats&) = default;
 };
 
@@ -95,14 +98,15 @@ ScreenRect screen_footprint(const Camera& cam, const Box3& box);
 // costs a tan()): bit for bit the result above when scale is that value.
 ScreenRect screen_footprint(const Camera& cam, const Box3& box, double scale);
 
-// job cost = alpha · samples + beta · rays + gamma (milliseconds when alpha, beta, gamma are in ms).
+// job cost = alpha · samples + beta · rays + gamma + delta · longest (milliseconds when the coefficients are in ms).
 struct CostCoefficients {
   double alpha{1e-6};  // ms per sample
   double beta{0};      // ms per ray
   double gamma{0};     // ms per job
+  double delta{0};     // ms per sample of the job's longest ray
 };
 inline double job_cost(const CostCoefficients& c, const RayStats& s) {
-  return c.alpha * s.samples + c.beta * s.rays + c.gamma;
+  return c.alpha * s.samples + c.beta * s.rays + c.gamma + c.delta * s.longest;
 }
 
 }  // namespace brickyard

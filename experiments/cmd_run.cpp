@@ -3,6 +3,7 @@
 
 #include <csignal>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -123,7 +124,8 @@ int cmd_run(int argc, char** argv) {
   // The experiment file and the traces it replays are inputs: no result file may replace them, even with --force.
   std::vector<std::string> inputs{vm["file"].as<std::string>()};
   for (const Point& p : points) {
-    if (p.config.costs.source == CostSourceKind::trace) inputs.push_back(p.config.costs.trace_path);
+    if (!p.config.costs.trace_path.empty()) inputs.push_back(p.config.costs.trace_path);
+    if (!p.config.costs.reference_path.empty()) inputs.push_back(p.config.costs.reference_path);
   }
   if (vm.count("out") != 0) check_out_dir(out_dir, vm.count("force") != 0, inputs);  // "" too: it is refused
   std::vector<std::string> command_line{"brickyard"};
@@ -193,6 +195,20 @@ int cmd_run(int argc, char** argv) {
     if (summary.contains("comparison")) {
       std::cerr << '\n';
       print_table1(summary["comparison"], std::cerr);
+    }
+    if (summary.contains("fidelity")) {
+      std::cerr
+          << "\nrung                         points  |err| mean  |err| max  job median  job p95  ratio err  sim s\n";
+      for (const Json& r : summary["fidelity"]["rungs"]) {
+        const auto pct = [&](const char* key) {
+          return r.contains(key) ? fixed(100 * r[key].get<double>(), 1) + "%" : std::string("-");
+        };
+        std::cerr << std::left << std::setw(29) << r["rung"].get<std::string>() << std::right << std::setw(6)
+                  << r["points"].get<std::int64_t>() << std::setw(12) << pct("mean_abs_error_vs_reference")
+                  << std::setw(11) << pct("max_abs_error_vs_reference") << std::setw(12) << pct("job_error_median")
+                  << std::setw(9) << pct("job_error_p95") << std::setw(11) << pct("table1_ratio_error") << std::setw(7)
+                  << fixed(r["sim_wall_s"].get<double>(), 2) << "\n";
+      }
     }
     if (!out_dir.empty()) std::cerr << "results in " << out_dir << "/ (summary.json, frames.csv, config.json)\n";
   }

@@ -4,14 +4,18 @@
 #include <array>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <stdexcept>
 
 #include "core/brick_grid.hpp"
 #include "core/cost_model.hpp"
+#include "core/number_text.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
+#include "experiments/content_volume.hpp"
+#include "sim/rung_costs.hpp"
 #include "sim/simulator.hpp"
 
 namespace brickyard {
@@ -56,7 +60,25 @@ constexpr std::array kPolicyVariants{PolicyVariant::standard,      PolicyVariant
                                      PolicyVariant::no_split,      PolicyVariant::cluster_no_split};
 constexpr std::array kSchedulers{SchedulerKind::greedy, SchedulerKind::improved, SchedulerKind::exact};
 
-std::string_view cost_source_name(CostSourceKind k) { return k == CostSourceKind::model ? "model" : "trace"; }
+constexpr std::array<std::pair<CostSourceKind, std::string_view>, 4> kCostSources{
+    {{CostSourceKind::closed_form, "closed_form"},
+     {CostSourceKind::model, "model"},
+     {CostSourceKind::content, "content"},
+     {CostSourceKind::trace, "trace"}}};
+std::string_view cost_source_name(CostSourceKind k) {
+  for (const auto& [kind, name] : kCostSources) {
+    if (kind == k) return name;
+  }
+  return "model";
+}
+
+// A path as written, relative to the experiment file's folder (to the working directory in a --set).
+std::string resolve_path(const Json& v, const JsonWhere& w, const std::string& base_dir) {
+  const std::filesystem::path p = read_string(v, w);
+  return p.empty() || p.is_absolute() || base_dir.empty()
+             ? p.string()
+             : (std::filesystem::path(base_dir) / p).lexically_normal().string();
+}
 
 // ---- effects: a list of names or {"name": …, parameters}
 
@@ -322,17 +344,14 @@ const std::vector<Field>& fields() {
 
       {"costs.source",
        [](SimConfig& c, const Json& v, W w, S) {
-         c.costs.source =
-             read_choice(v, w, {"model", "trace"}) == "model" ? CostSourceKind::model : CostSourceKind::trace;
+         const std::string name = read_choice(v, w, {"closed_form", "model", "content", "trace"});
+         for (const auto& [kind, n] : kCostSources) {
+           if (n == name) c.costs.source = kind;
+         }
        },
        [](const SimConfig& c) { return Json(std::string(cost_source_name(c.costs.source))); }},
       {"costs.trace",
-       [](SimConfig& c, const Json& v, W w, S base_dir) {
-         const std::filesystem::path p = read_string(v, w);
-         c.costs.trace_path = p.empty() || p.is_absolute() || base_dir.empty()
-                                  ? p.string()
-                                  : (std::filesystem::path(base_dir) / p).lexically_normal().string();
-       },
+       [](SimConfig& c, const Json& v, W w, S base_dir) { c.costs.trace_path = resolve_path(v, w, base_dir); },
        [](const SimConfig& c) { return Json(c.costs.trace_path); }},
       {"costs.model", [](SimConfig& c, const Json& v, W w, S) { c.costs.model = read_enum(v, w, kCostModelPresets); },
        [](const SimConfig& c) { return Json(std::string(to_string(c.costs.model))); }},
@@ -342,9 +361,20 @@ const std::vector<Field>& fields() {
        [](const SimConfig& c) { return Json(c.costs.coefficients.beta); }},
       {"costs.gamma", [](SimConfig& c, const Json& v, W w, S) { c.costs.coefficients.gamma = read_number(v, w, 0.0); },
        [](const SimConfig& c) { return Json(c.costs.coefficients.gamma); }},
+      {"costs.delta", [](SimConfig& c, const Json& v, W w, S) { c.costs.coefficients.delta = read_number(v, w, 0.0); },
+       [](const SimConfig& c) { return Json(c.costs.coefficients.delta); }},
       {"costs.subsample",
        [](SimConfig& c, const Json& v, W w, S) { c.costs.subsample = static_cast<int>(read_int(v, w, 1, 4096)); },
        [](const SimConfig& c) { return Json(c.costs.subsample); }},
+      {"costs.cell",
+       [](SimConfig& c, const Json& v, W w, S) { c.costs.cell = static_cast<int>(read_int(v, w, 1, 4096)); },
+       [](const SimConfig& c) { return Json(c.costs.cell); }},
+      {"costs.cell_samples",
+       [](SimConfig& c, const Json& v, W w, S) { c.costs.cell_samples = static_cast<int>(read_int(v, w, 1, 4096)); },
+       [](const SimConfig& c) { return Json(c.costs.cell_samples); }},
+      {"costs.reference",
+       [](SimConfig& c, const Json& v, W w, S base_dir) { c.costs.reference_path = resolve_path(v, w, base_dir); },
+       [](const SimConfig& c) { return Json(c.costs.reference_path); }},
 
       {"effects", [](SimConfig& c, const Json& v, W w, S) { c.effects = read_effects(v, w); },
        [](const SimConfig& c) { return effects_to_json(c.effects); }},
@@ -475,8 +505,22 @@ const TraceSummary& trace_summary(const std::string& path) {
   }
 }
 
+// The content rung's volume described by a trace header, resolved once per header and step (a volume file is read
+// once). Experiments are read on one thread.
+std::shared_ptr<const ContentVolume> content_of(const TraceHeader& h, double step, const JsonWhere& where) {
+  static std::map<std::string, std::shared_ptr<const ContentVolume>, std::less<>> volumes;
+  const std::string key = h.volume_source + "\n" + h.transfer_function + "\n" + h.renderer + "\n" +
+                          std::to_string(h.voxel_bytes) + "\n" + number_text(step);
+  if (const auto it = volumes.find(key); it != volumes.end()) return it->second;
+  try {
+    return volumes.emplace(key, content_volume(h, step)).first->second;
+  } catch (const std::invalid_argument& e) {
+    where.fail_text("a trace whose header describes a volume the content rung can build", e.what());
+  }
+}
+
 // What only a whole point can tell: list lengths against the device count, memory for bricks, the trace file.
-void validate_point(const SimConfig& c, const Origins& origins, const std::string& source) {
+void validate_point(SimConfig& c, const Origins& origins, const std::string& source) {
   const auto at = [&](std::string_view key) { return where_of(origins, key, source); };
   std::optional<BrickGrid> grid;
   try {
@@ -523,21 +567,26 @@ void validate_point(const SimConfig& c, const Origins& origins, const std::strin
     at("effects").fail_text("a compositor device id below " + std::to_string(devices),
                             std::to_string(c.effects.image_transfer->compositor));
   }
-  if (c.costs.source == CostSourceKind::trace) {
+  // A trace the point reads (its costs, its volume, or the reference its jobs are compared with) must exist and have
+  // been captured for this scene and camera path; checked before any point runs.
+  const auto check_trace = [&](std::string_view key, const std::string& path, const std::string& why) {
     std::error_code ec;
-    if (c.costs.trace_path.empty()) at("costs.trace").fail_text("a trace file for costs.source \"trace\"", "none");
-    if (!std::filesystem::is_regular_file(c.costs.trace_path, ec)) {
-      const bool dir = std::filesystem::is_directory(c.costs.trace_path, ec);
-      at("costs.trace")
-          .fail_text("an existing trace file",
-                     "\"" + c.costs.trace_path + "\" (" + (dir ? "a directory" : "no such file") + ")");
+    if (path.empty()) at(key).fail_text("a trace file for " + why, "none");
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      const bool dir = std::filesystem::is_directory(path, ec);
+      at(key).fail_text("an existing trace file", "\"" + path + "\" (" + (dir ? "a directory" : "no such file") + ")");
     }
-    // Before any point runs: a trace of another scene is named at the key that differs.
-    const TraceSummary& t = trace_summary(c.costs.trace_path);
+    const TraceSummary& t = trace_summary(path);
     if (const auto m = trace_mismatch(t.header, t.frames, c)) {
-      at(m->key).fail_text(m->trace_value + " as in the trace " + c.costs.trace_path, m->value);
+      at(m->key).fail_text(m->trace_value + " as in the trace " + path, m->value);
     }
+  };
+  if (c.costs.source == CostSourceKind::trace) check_trace("costs.trace", c.costs.trace_path, "costs.source \"trace\"");
+  if (c.costs.source == CostSourceKind::content) {
+    check_trace("costs.trace", c.costs.trace_path, "costs.source \"content\" (its header describes the volume)");
+    c.costs.content = content_of(trace_summary(c.costs.trace_path).header, c.scene.step, at("costs.trace"));
   }
+  if (!c.costs.reference_path.empty()) check_trace("costs.reference", c.costs.reference_path, "costs.reference");
   // The simulator's own checks, in case it knows a rule this schema does not (its message names the field).
   try {
     validate_config(c);
@@ -592,7 +641,7 @@ Experiment parse_experiment(const Json& doc, const std::string& source, const st
     } else if (key == "description") {
       e.description = read_string(value, at);
     } else if (key == "compare") {
-      e.compare = read_choice(value, at, {"table1"});
+      e.compare = read_choice(value, at, {"table1", "fidelity"});
     } else if (key == "sweep") {
       read_object(value, at);
       for (const auto& [axis_key, values] : value.items()) {

@@ -37,8 +37,10 @@ struct Experiment {
   std::string base_dir;  // relative paths inside the file (costs.trace) are relative to this
   std::string name;      // "name", or the file's stem
   std::string description;
-  std::string compare;  // "" or "table1": print the comparison with the paper's Table 1
-  SimConfig base;       // the file without its sweep
+  // "" or "table1": print the comparison with the paper's Table 1; "fidelity": compare every point with the point
+  // of the same parameters whose costs.source is trace (experiments/fidelity.hpp)
+  std::string compare;
+  SimConfig base;  // the file without its sweep
   Origins base_origins;
   std::vector<SweepAxis> sweep;     // crossed in this order, the first axis varying slowest
   std::vector<Override> overrides;  // --set with one value on a key that is not swept, applied last

@@ -12,6 +12,7 @@
 
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
+#include "experiments/fidelity.hpp"
 #include "experiments/table1.hpp"
 #include "experiments/version.hpp"
 
@@ -29,6 +30,11 @@ Json metrics_json(const RunMetrics& m) {
   j["frames"] = m.frames;
   j["events"] = m.events;
   j["sim_wall_s"] = m.sim_wall_s;
+  if (m.job_errors > 0) {
+    j["job_error_median"] = m.job_error_median;
+    j["job_error_p95"] = m.job_error_p95;
+    j["job_errors"] = m.job_errors;
+  }
   return j;
 }
 
@@ -51,12 +57,29 @@ void write_file(const std::filesystem::path& path, const std::string& text, bool
 // Where the point's job costs came from: the trace, or the model's preset and the coefficients it ran with (explicit
 // keys may have changed the preset's).
 Json costs_json(const CostParams& costs) {
-  if (costs.source == CostSourceKind::trace) return Json{{"source", "trace"}, {"trace", costs.trace_path}};
-  return Json{{"source", "model"},
-              {"model", std::string(to_string(costs.model))},
-              {"alpha", costs.coefficients.alpha},
-              {"beta", costs.coefficients.beta},
-              {"gamma", costs.coefficients.gamma}};
+  Json j;
+  if (costs.source == CostSourceKind::trace) {
+    j = Json{{"source", "trace"}, {"trace", costs.trace_path}};
+  } else {
+    const char* source = costs.source == CostSourceKind::closed_form ? "closed_form"
+                         : costs.source == CostSourceKind::content   ? "content"
+                                                                     : "model";
+    j = Json{{"source", source},
+             {"model", std::string(to_string(costs.model))},
+             {"alpha", costs.coefficients.alpha},
+             {"beta", costs.coefficients.beta},
+             {"gamma", costs.coefficients.gamma}};
+    if (costs.source != CostSourceKind::model) j["delta"] = costs.coefficients.delta;
+    if (costs.source != CostSourceKind::closed_form) j["subsample"] = costs.subsample;
+    if (costs.source == CostSourceKind::content) {
+      j["trace"] = costs.trace_path;
+      j["cell"] = costs.cell;
+      j["cell_samples"] = costs.cell_samples;
+    }
+  }
+  j["rung"] = rung_label(costs);
+  if (!costs.reference_path.empty()) j["reference"] = costs.reference_path;
+  return j;
 }
 
 constexpr const char* kResultFiles[] = {"summary.json", "frames.csv", "config.json"};
@@ -67,6 +90,9 @@ Json summary_json(const RunRecord& record) {
   Json summary;
   summary["experiment"] = record.experiment.name;
   Json points = Json::array();
+  const bool fidelity = record.experiment.compare == "fidelity";
+  const FidelityComparison comparison =
+      fidelity ? compare_fidelity(record.points, record.results) : FidelityComparison{};
   for (std::size_t i = 0; i < record.points.size(); ++i) {
     if (!record.results[i].finished) continue;
     const Point& p = record.points[i];
@@ -75,6 +101,7 @@ Json summary_json(const RunRecord& record) {
     point["index"] = i;
     point["params"] = p.params;
     point["metrics"] = metrics_json(r.metrics);
+    if (fidelity && !comparison.point_metrics[i].is_null()) point["metrics"].update(comparison.point_metrics[i]);
     point["effects"] = r.effects;
     point["seed"] = p.config.seed;
     point["camera_seed"] = p.config.camera.seed;
@@ -89,6 +116,7 @@ Json summary_json(const RunRecord& record) {
   }
   summary["points"] = std::move(points);
   if (record.experiment.compare == "table1") summary["comparison"] = compare_table1(record.points, record.results);
+  if (fidelity) summary["fidelity"] = comparison.summary;
   if (record.interrupted) summary["interrupted"] = true;
   return summary;
 }
@@ -112,6 +140,9 @@ Json config_record_json(const RunRecord& record, const std::string& date) {
   doc["ranks"] = record.ranks;
   doc["interrupted"] = record.interrupted;
   Json points = Json::array();
+  const bool fidelity = record.experiment.compare == "fidelity";
+  const FidelityComparison comparison =
+      fidelity ? compare_fidelity(record.points, record.results) : FidelityComparison{};
   for (std::size_t i = 0; i < record.points.size(); ++i) {
     const Point& p = record.points[i];
     Json point;

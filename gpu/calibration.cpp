@@ -32,33 +32,34 @@ ErrorStats stats(std::vector<double> e) {
   return s;
 }
 
+constexpr int kFeatures = 4;
 struct Sample {
-  std::array<double, 3> x;  // samples, rays, 1
-  double y;                 // measured ms
+  std::array<double, kFeatures> x;  // samples, rays, 1, longest
+  double y;                         // measured ms
 };
 
 // Least squares over the features in `mask` (bit f: feature f used), weights w_i: minimises Σ w (a·x − y)². Columns
 // are scaled to unit mean magnitude first, since samples, rays and 1 differ by eight orders of magnitude.
-bool solve_subset(const std::vector<Sample>& data, bool relative, unsigned mask, std::array<double, 3>& coef) {
-  std::array<int, 3> cols{};
+bool solve_subset(const std::vector<Sample>& data, bool relative, unsigned mask, std::array<double, kFeatures>& coef) {
+  std::array<int, kFeatures> cols{};
   int n = 0;
-  for (int f = 0; f < 3; ++f) {
+  for (int f = 0; f < kFeatures; ++f) {
     if (mask & (1u << f)) cols[static_cast<std::size_t>(n++)] = f;
   }
-  std::array<double, 3> scale{1, 1, 1};
+  std::array<double, kFeatures> scale{1, 1, 1, 1};
   for (int c = 0; c < n; ++c) {
     double m = 0;
     for (const Sample& s : data) m += std::abs(s.x[static_cast<std::size_t>(cols[c])]);
     scale[static_cast<std::size_t>(c)] = m > 0 ? static_cast<double>(data.size()) / m : 1.0;
   }
-  long double a[3][4] = {};
+  long double a[kFeatures][kFeatures + 1] = {};
   for (const Sample& s : data) {
     const long double w = relative ? 1.0L / (static_cast<long double>(s.y) * s.y) : 1.0L;
     for (int r = 0; r < n; ++r) {
       const long double xr = s.x[static_cast<std::size_t>(cols[r])] * scale[static_cast<std::size_t>(r)];
       for (int c = 0; c < n; ++c)
         a[r][c] += w * xr * s.x[static_cast<std::size_t>(cols[c])] * scale[static_cast<std::size_t>(c)];
-      a[r][3] += w * xr * s.y;
+      a[r][kFeatures] += w * xr * s.y;
     }
   }
   for (int p = 0; p < n; ++p) {  // Gaussian elimination with partial pivoting
@@ -67,36 +68,36 @@ bool solve_subset(const std::vector<Sample>& data, bool relative, unsigned mask,
       if (std::abs(a[r][p]) > std::abs(a[best][p])) best = r;
     }
     if (std::abs(a[best][p]) < 1e-300L) return false;
-    for (int c = 0; c < 4; ++c) std::swap(a[p][c], a[best][c]);
+    for (int c = 0; c <= kFeatures; ++c) std::swap(a[p][c], a[best][c]);
     for (int r = 0; r < n; ++r) {
       if (r == p) continue;
       const long double f = a[r][p] / a[p][p];
-      for (int c = p; c < 4; ++c) a[r][c] -= f * a[p][c];
+      for (int c = p; c <= kFeatures; ++c) a[r][c] -= f * a[p][c];
     }
   }
-  coef = {0, 0, 0};
+  coef = {0, 0, 0, 0};
   for (int r = 0; r < n; ++r) {
-    const double v = static_cast<double>(a[r][3] / a[r][r]) * scale[static_cast<std::size_t>(r)];
+    const double v = static_cast<double>(a[r][kFeatures] / a[r][r]) * scale[static_cast<std::size_t>(r)];
     if (!(v >= 0) || !std::isfinite(v)) return false;
     coef[static_cast<std::size_t>(cols[r])] = v;
   }
   return true;
 }
 
-double loss(const std::vector<Sample>& data, bool relative, const std::array<double, 3>& c) {
+double loss(const std::vector<Sample>& data, bool relative, const std::array<double, kFeatures>& c) {
   long double l = 0;
   for (const Sample& s : data) {
-    const double r = c[0] * s.x[0] + c[1] * s.x[1] + c[2] - s.y;
+    const double r = c[0] * s.x[0] + c[1] * s.x[1] + c[2] + c[3] * s.x[3] - s.y;
     l += relative ? (r / s.y) * (r / s.y) : r * r;
   }
   return static_cast<double>(l);
 }
 
 CostCoefficients fit(const std::vector<Sample>& data, bool relative) {
-  std::array<double, 3> best{0, 0, 0};
+  std::array<double, kFeatures> best{0, 0, 0, 0};
   double best_loss = std::numeric_limits<double>::infinity();
-  for (unsigned mask = 1; mask < 8; ++mask) {
-    std::array<double, 3> c{};
+  for (unsigned mask = 1; mask < (1u << kFeatures); ++mask) {
+    std::array<double, kFeatures> c{};
     if (!solve_subset(data, relative, mask, c)) continue;
     const double l = loss(data, relative, c);
     if (l < best_loss) {
@@ -104,14 +105,14 @@ CostCoefficients fit(const std::vector<Sample>& data, bool relative) {
       best = c;
     }
   }
-  return {best[0], best[1], best[2]};
+  return {best[0], best[1], best[2], best[3]};
 }
 
 std::vector<double> relative_errors(const std::vector<Sample>& data, const CostCoefficients& c) {
   std::vector<double> e;
   e.reserve(data.size());
   for (const Sample& s : data) {
-    e.push_back(std::abs(c.alpha * s.x[0] + c.beta * s.x[1] + c.gamma - s.y) / s.y);
+    e.push_back(std::abs(c.alpha * s.x[0] + c.beta * s.x[1] + c.gamma + c.delta * s.x[3] - s.y) / s.y);
   }
   return e;
 }
@@ -119,6 +120,14 @@ std::vector<double> relative_errors(const std::vector<Sample>& data, const CostC
 }  // namespace
 
 Calibration calibrate(const Trace& trace, int fit_frames, int heldout_frames, int subsample) {
+  return calibrate(trace, fit_frames, heldout_frames, subsample,
+                   [&](const Camera& cam, std::span<const Box3> boxes, std::span<RayStats> out) {
+                     trace_boxes(cam, boxes, trace.header.step, subsample, out);
+                   });
+}
+
+Calibration calibrate(const Trace& trace, int fit_frames, int heldout_frames, int subsample,
+                      const BoxFeatures& features) {
   if (fit_frames < 1 || heldout_frames < 0 || fit_frames + heldout_frames > trace.frames) {
     throw std::invalid_argument("calibrate: " + std::to_string(fit_frames) + " + " + std::to_string(heldout_frames) +
                                 " frames requested, the trace has " + std::to_string(trace.frames));
@@ -137,11 +146,12 @@ Calibration calibrate(const Trace& trace, int fit_frames, int heldout_frames, in
   std::vector<Sample> fit_data, held_data;
   for (int f = 0; f < fit_frames + heldout_frames; ++f) {
     const Camera cam = make_camera(poses[static_cast<std::size_t>(f)], h.fov_y_deg, h.image_width, h.image_height);
-    trace_boxes(cam, boxes, h.step, subsample, stats_out);
+    features(cam, boxes, stats_out);
     for (std::size_t b = 0; b < boxes.size(); ++b) {
       const double y = trace.cost(f, b);
       if (!(y > 0)) continue;
-      (f < fit_frames ? fit_data : held_data).push_back({{stats_out[b].samples, stats_out[b].rays, 1.0}, y});
+      (f < fit_frames ? fit_data : held_data)
+          .push_back({{stats_out[b].samples, stats_out[b].rays, 1.0, stats_out[b].longest}, y});
     }
   }
   if (fit_data.size() < 3) {

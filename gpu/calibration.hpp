@@ -2,6 +2,8 @@
 // Fitting the analytic cost model (core/cost_model.hpp: cost = α·samples + β·rays + γ) to a measured trace, and how
 // well the previous frame predicts the next (the paper's Fig. 8).
 #include <cstdint>
+#include <functional>
+#include <span>
 
 #include "core/cost_model.hpp"
 #include "core/trace.hpp"
@@ -43,6 +45,11 @@ struct Calibration {
 // recorded poses (or the camera path its header describes, when it recorded none). Throws std::invalid_argument for
 // fit_frames < 1, more frames than the trace has, or fewer than 3 jobs with a measured cost > 0 to fit to.
 Calibration calibrate(const Trace& trace, int fit_frames, int heldout_frames, int subsample);
+// The same with the rays and samples of a frame's boxes from `features(camera, boxes, out)`: any cost rung that
+// counts rays and samples (sim/rung_costs.hpp). `subsample` is only recorded.
+using BoxFeatures = std::function<void(const Camera&, std::span<const Box3>, std::span<RayStats>)>;
+Calibration calibrate(const Trace& trace, int fit_frames, int heldout_frames, int subsample,
+                      const BoxFeatures& features);
 
 // The previous frame's measured cost of the same box as the estimate of this frame's, over all frames ≥ 1: per job,
 // and for the frame's total over the whole bricks.

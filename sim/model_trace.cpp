@@ -418,38 +418,6 @@ FrameTables::FrameTables(std::size_t frames, std::size_t size, bool contiguous)
       owned_(contiguous ? 0 : frames),
       state_(frames, 0) {}
 
-template <class Compute>
-const float* FrameTables::get(std::size_t frame, Compute&& compute) {
-  if (const float* done = find(frame)) return done;
-  std::unique_lock lock(mutex_);
-  done_.wait(lock, [&] { return state_[frame] != 1; });
-  if (state_[frame] == 2) return published_[frame].load(std::memory_order_relaxed);
-  state_[frame] = 1;
-  lock.unlock();
-  std::unique_ptr<float[]> own;
-  float* table = nullptr;
-  try {
-    if (block_) {
-      table = block_.get() + frame * size_;
-    } else {
-      own = std::make_unique_for_overwrite<float[]>(size_);
-      table = own.get();
-    }
-    compute(table);
-  } catch (...) {
-    lock.lock();
-    state_[frame] = 0;
-    done_.notify_all();
-    throw;
-  }
-  lock.lock();
-  if (own) owned_[frame] = std::move(own);
-  published_[frame].store(table, std::memory_order_release);
-  state_[frame] = 2;
-  done_.notify_all();
-  return table;
-}
-
 std::int32_t FrameTables::computed() const {
   const std::lock_guard lock(mutex_);
   return static_cast<std::int32_t>(std::count(state_.begin(), state_.end(), 2));

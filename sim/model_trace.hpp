@@ -151,6 +151,38 @@ class FrameTables {
   std::vector<std::uint8_t> state_;              // under mutex_: per frame 0 not computed, 1 computing, 2 computed
 };
 
+template <class Compute>
+const float* FrameTables::get(std::size_t frame, Compute&& compute) {
+  if (const float* done = find(frame)) return done;
+  std::unique_lock lock(mutex_);
+  done_.wait(lock, [&] { return state_[frame] != 1; });
+  if (state_[frame] == 2) return published_[frame].load(std::memory_order_relaxed);
+  state_[frame] = 1;
+  lock.unlock();
+  std::unique_ptr<float[]> own;
+  float* table = nullptr;
+  try {
+    if (block_) {
+      table = block_.get() + frame * size_;
+    } else {
+      own = std::make_unique_for_overwrite<float[]>(size_);
+      table = own.get();
+    }
+    compute(table);
+  } catch (...) {
+    lock.lock();
+    state_[frame] = 0;
+    done_.notify_all();
+    throw;
+  }
+  lock.lock();
+  if (own) owned_[frame] = std::move(own);
+  published_[frame].store(table, std::memory_order_release);
+  state_[frame] = 2;
+  done_.notify_all();
+  return table;
+}
+
 // The model's costs as the simulator needs them, each frame computed only when a point first needs it and only as
 // deep as it needs. Whole bricks are all most frames ask for (every frame of a no-split point, and every frame
 // where all estimates stay below the split threshold, e.g. every frame of the 128³-brick experiments): those

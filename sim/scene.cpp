@@ -156,7 +156,16 @@ void validate_config(const SimConfig& c) {
   require_at_least(k.coefficients.alpha, 0, "costs.alpha");
   require_at_least(k.coefficients.beta, 0, "costs.beta");
   require_at_least(k.coefficients.gamma, 0, "costs.gamma");
+  require_at_least(k.coefficients.delta, 0, "costs.delta");
+  require(k.coefficients.delta == 0 || k.source == CostSourceKind::closed_form || k.source == CostSourceKind::content,
+          "costs.delta", "0 unless costs.source is closed_form or content (the others count no longest ray)",
+          number_text(k.coefficients.delta));
   require(k.subsample >= 1, "costs.subsample", ">= 1", std::to_string(k.subsample));
+  require(k.cell >= 1, "costs.cell", ">= 1", std::to_string(k.cell));
+  require(k.cell_samples >= 1 && k.cell_samples <= k.cell, "costs.cell_samples",
+          "a value in [1, costs.cell = " + std::to_string(k.cell) + "]", std::to_string(k.cell_samples));
+  require(k.source != CostSourceKind::content || k.content != nullptr, "costs.trace",
+          "a trace whose header describes the volume for costs.source = content", "none");
 
   const EffectsParams& e = c.effects;
   if (e.image_transfer) {

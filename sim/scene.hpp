@@ -3,6 +3,7 @@
 // the command line; sim/ never sees JSON.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -55,14 +56,26 @@ struct PolicyParams {
   SchedulerKind scheduler{SchedulerKind::greedy};
 };
 
-enum class CostSourceKind { model, trace };
+// The ladder of cost sources, cheapest to richest (sim/rung_costs.hpp, sim/model_trace.hpp): no rays; rays counted;
+// rays through the volume's opacity with early ray termination; the measured trace.
+enum class CostSourceKind { closed_form, model, content, trace };
+
+struct ContentVolume;  // sim/rung_costs.hpp
 
 struct CostParams {
   CostSourceKind source{CostSourceKind::model};
-  std::string trace_path;                          // for source == trace
+  // source == trace: the costs; source == content: the trace whose header describes the volume, transfer function
+  // and early ray termination to integrate.
+  std::string trace_path;
   CostModelPreset model{CostModelPreset::fitted};  // the preset selected; coefficients and policy.r_ms start from it
   CostCoefficients coefficients{cost_model_spec(CostModelPreset::fitted).coefficients};
-  int subsample{32};  // model: trace every subsample-th pixel per axis
+  int subsample{32};    // model and content: trace every subsample-th pixel per axis
+  int cell{16};         // content: the opacity grid's cell edge in voxels
+  int cell_samples{2};  // content: voxels evaluated per cell edge (cell_samples³ per cell)
+  // content: the volume itself, resolved from trace_path's header by the caller (experiments/); null otherwise.
+  std::shared_ptr<const ContentVolume> content;
+  // A trace to compare every job's cost with (RunMetrics::job_error_*); empty: none, nothing is looked up.
+  std::string reference_path;
 };
 
 // Effects a scene may list; `render` is always on. Each carries its own parameters.
@@ -160,6 +173,11 @@ struct RunMetrics {
   std::int64_t events{0};
   double sim_wall_s{0};    // wall time of the whole point
   double setup_wall_s{0};  // of which before the first frame: distribution, costs (model or trace), path
+  // With costs.reference_path: |cost − reference| / reference over every job of every frame whose reference cost is
+  // > 0 (median, 95th percentile, count); count 0 without a reference.
+  double job_error_median{0};
+  double job_error_p95{0};
+  std::int64_t job_errors{0};
 };
 
 struct RunResult {

@@ -4,11 +4,14 @@
 #include <atomic>
 #include <bit>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <tuple>
 #include <utility>
 
 #include "core/number_text.hpp"
@@ -16,6 +19,7 @@
 #include "core/trace.hpp"
 #include "sim/frame_engine.hpp"
 #include "sim/model_trace.hpp"
+#include "sim/rung_costs.hpp"
 #include "sim/trace_cost_source.hpp"
 
 namespace brickyard {
@@ -52,9 +56,75 @@ struct CostCache::Impl {
     std::vector<CameraPose> poses;
   };
 
+  struct Grid {
+    std::string key;
+    Extent3 extent;
+    int cell, samples;
+    double step;
+    std::shared_ptr<const OpacityGrid> grid;
+  };
+  struct Rung {
+    CostParams costs;  // as the key: kind, coefficients, subsample, cell, content
+    SimConfig scene;   // scene, camera and limits compared
+    std::unique_ptr<RungCosts> costs_of;
+  };
+
   std::mutex mutex;
   std::vector<std::unique_ptr<Model>> models;
   std::vector<std::unique_ptr<Recorded>> traces;
+  std::vector<Grid> grids;
+  std::vector<std::unique_ptr<Rung>> rungs;
+
+  // The opacity grid of a content volume, built on first use (while the cache is locked: the points that need it
+  // wait for it, the others for the lock only briefly before and after).
+  std::shared_ptr<const OpacityGrid> grid(const ContentVolume& v, int cell, int samples, double step) {
+    for (const Grid& g : grids) {
+      if (g.key == v.key && g.extent == v.extent && g.cell == cell && g.samples == samples && g.step == step) {
+        return g.grid;
+      }
+    }
+    const int threads = static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
+    grids.push_back(
+        {v.key, v.extent, cell, samples, step, std::make_shared<const OpacityGrid>(v, cell, samples, step, threads)});
+    return grids.back().grid;
+  }
+
+  RungCosts& rung(const RungParams& params, const SimConfig& c) {
+    const std::lock_guard lock(mutex);
+    const auto path = [](const CameraPathParams& p) {
+      return std::tuple(p.volume.x, p.volume.y, p.volume.z, p.frames, p.seed, p.candidates, p.max_distance, p.max_step);
+    };
+    const auto same = [&](const Rung& r) {
+      const CostParams& a = r.costs;
+      const CostParams& b = c.costs;
+      const SimConfig& s = r.scene;
+      return a.source == b.source && a.coefficients.alpha == b.coefficients.alpha &&
+             a.coefficients.beta == b.coefficients.beta && a.coefficients.gamma == b.coefficients.gamma &&
+             a.coefficients.delta == b.coefficients.delta &&
+             (a.source == CostSourceKind::closed_form ||
+              (a.subsample == b.subsample && a.cell == b.cell && a.cell_samples == b.cell_samples &&
+               a.content->key == b.content->key)) &&
+             s.scene.volume == c.scene.volume && s.scene.brick_size == c.scene.brick_size &&
+             s.scene.image_width == c.scene.image_width && s.scene.image_height == c.scene.image_height &&
+             s.scene.fov_y_deg == c.scene.fov_y_deg && s.scene.step == c.scene.step &&
+             path(s.camera) == path(c.camera) && s.policy.limits.max_depth == c.policy.limits.max_depth &&
+             s.policy.limits.min_edge == c.policy.limits.min_edge;
+    };
+    for (const auto& r : rungs) {
+      if (same(*r)) return *r->costs_of;
+    }
+    RungParams p = params;
+    if (p.kind == RungKind::content) {
+      p.grid = grid(*c.costs.content, c.costs.cell, c.costs.cell_samples, c.scene.step);
+      p.stop_depth = termination_depth(c.costs.content->ert_opacity);
+    }
+    auto r = std::make_unique<Rung>();
+    r->costs = c.costs;
+    r->scene = c;
+    r->costs_of = std::make_unique<RungCosts>(p);
+    rungs.push_back(std::move(r));
+    return *rungs.back()->costs_of;
+  }
 
   // The model for `params`: found, or made. An eager model comes back with every box frame computed (by the threads
   // that ask for it meanwhile, chunk by chunk); any other computes its frames as the points ask for them.
@@ -223,12 +293,36 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     model = model_source.get();
     source = std::move(model_source);
     poses = &m.poses();
+  } else if (config.costs.source == CostSourceKind::closed_form || config.costs.source == CostSourceKind::content) {
+    RungParams rp;
+    rp.kind = config.costs.source == CostSourceKind::closed_form ? RungKind::closed_form : RungKind::content;
+    rp.volume = scene.volume;
+    rp.brick_size = scene.brick_size;
+    rp.image_width = scene.image_width;
+    rp.image_height = scene.image_height;
+    rp.fov_y_deg = scene.fov_y_deg;
+    rp.step = scene.step;
+    rp.camera = config.camera;
+    rp.coefficients = config.costs.coefficients;
+    rp.limits = limits;
+    rp.subsample = config.costs.subsample;
+    RungCosts& r = costs.rung(rp, config);
+    source = std::make_unique<RungCostSource>(r);
+    poses = &r.poses();
   } else {
     CostCache::Impl::Recorded& r = costs.recorded(config.costs.trace_path);
     check_trace_matches(r.trace, config, config.costs.trace_path);
     source = std::make_unique<TraceCostSource>(cost_table(r.trace), *r.index, "trace " + config.costs.trace_path);
     poses = &r.poses;
     limits.max_depth = std::min(limits.max_depth, r.trace.header.max_depth);
+  }
+
+  // The reference each job's cost is compared with, when the scene names one.
+  const CostCache::Impl::Recorded* reference = nullptr;
+  std::vector<double> job_errors;
+  if (!config.costs.reference_path.empty()) {
+    reference = &costs.recorded(config.costs.reference_path);
+    check_trace_matches(reference->trace, config, config.costs.reference_path);
   }
 
   // Effects.
@@ -300,6 +394,18 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     cost.resize(n);
     if (model != nullptr && n > static_cast<std::size_t>(bricks)) model->expect_deeper_boxes();  // a split brick
     for (std::size_t j = 0; j < n; ++j) cost[j] = source->job_cost_ms(jobs[j].box);
+    if (reference != nullptr) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::int32_t i = reference->index->find(jobs[j].box);
+        if (i < 0) {
+          throw std::invalid_argument("costs.reference: " + config.costs.reference_path + " has no cost for job box " +
+                                      describe(jobs[j].box) + " (set policy.max_depth to at most the trace's " +
+                                      std::to_string(reference->trace.header.max_depth) + ")");
+        }
+        const double ref = reference->trace.cost(f, static_cast<std::size_t>(i));
+        if (ref > 0) job_errors.push_back(std::abs(cost[j] - ref) / ref);
+      }
+    }
     std::fill(plan.device_offset.begin(), plan.device_offset.end(), 0);
     for (std::size_t k = 0; k < n; ++k) ++plan.device_offset[sched.device_of_job[k].index() + 1];
     for (std::size_t d = 0; d < device_count; ++d) plan.device_offset[d + 1] += plan.device_offset[d];
@@ -380,6 +486,18 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     m.mean_min_render_ms = static_cast<double>(sum_min_ns) * 1e-6 / frames_done;
     m.mean_frame_ms = static_cast<double>(sum_frame_ns) * 1e-6 / frames_done;
     m.jobs_per_frame = static_cast<double>(sum_jobs) / frames_done;
+  }
+  if (!job_errors.empty()) {
+    // The k-th smallest for k = floor(q·n) (clamped), as brickyard calibrate reports its percentiles.
+    const auto nth = [&](double q) {
+      const auto k =
+          std::min(job_errors.size() - 1, static_cast<std::size_t>(q * static_cast<double>(job_errors.size())));
+      std::nth_element(job_errors.begin(), job_errors.begin() + static_cast<std::ptrdiff_t>(k), job_errors.end());
+      return job_errors[k];
+    };
+    m.job_errors = static_cast<std::int64_t>(job_errors.size());
+    m.job_error_median = nth(0.5);
+    m.job_error_p95 = nth(0.95);
   }
   m.sim_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
