@@ -19,5 +19,6 @@ int cmd_run(int argc, char** argv);
 int cmd_trace(int argc, char** argv);         // gpu: measure per-job costs along the camera path
 int cmd_render_frame(int argc, char** argv);  // gpu (or CPU reference): one composited PNG
 int cmd_calibrate(int argc, char** argv);     // fit the cost model to a trace
+int cmd_step_error(int argc, char** argv);    // the ray step against image error and render time (CPU reference)
 
 }  // namespace brickyard

@@ -24,7 +24,8 @@ constexpr std::array kSubcommands{
     Subcommand{"camera-path", brickyard::cmd_camera_path, "the camera path of Sec. 6"},
     Subcommand{"trace", brickyard::cmd_trace, "GPU: measure per-job render costs along the camera path"},
     Subcommand{"render-frame", brickyard::cmd_render_frame, "render one composited frame to a PNG (GPU or CPU)"},
-    Subcommand{"calibrate", brickyard::cmd_calibrate, "fit the analytic cost model to a trace"},
+    Subcommand{"calibrate", brickyard::cmd_calibrate, "fit a cost rung to a trace"},
+    Subcommand{"step-error", brickyard::cmd_step_error, "the ray step against image error and render time (CPU)"},
 };
 
 std::string names() {

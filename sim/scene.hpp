@@ -171,7 +171,7 @@ struct RunMetrics {
   double jobs_per_frame{0};
   std::int64_t frames{0};
   std::int64_t events{0};
-  double sim_wall_s{0};    // wall time of the whole point
+  double sim_wall_s{0};    // wall time of the whole point (less reading costs.reference_path, which only compares)
   double setup_wall_s{0};  // of which before the first frame: distribution, costs (model or trace), path
   // With costs.reference_path: |cost − reference| / reference over every job of every frame whose reference cost is
   // > 0 (median, 95th percentile, count); count 0 without a reference.

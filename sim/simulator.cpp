@@ -59,7 +59,7 @@ struct CostCache::Impl {
   struct Grid {
     std::string key;
     Extent3 extent;
-    int cell, samples;
+    int cell, samples, subsample;
     double step;
     std::shared_ptr<const OpacityGrid> grid;
   };
@@ -76,16 +76,18 @@ struct CostCache::Impl {
   std::vector<std::unique_ptr<Rung>> rungs;
 
   // The opacity grid of a content volume, built on first use (while the cache is locked: the points that need it
-  // wait for it, the others for the lock only briefly before and after).
-  std::shared_ptr<const OpacityGrid> grid(const ContentVolume& v, int cell, int samples, double step) {
+  // wait for it, the others for the lock only briefly before and after). Each ray grid (subsample) builds its own, so
+  // that the wall time of a rung's points holds all it costs, as a run of that rung alone would.
+  std::shared_ptr<const OpacityGrid> grid(const ContentVolume& v, int cell, int samples, int subsample, double step) {
     for (const Grid& g : grids) {
-      if (g.key == v.key && g.extent == v.extent && g.cell == cell && g.samples == samples && g.step == step) {
+      if (g.key == v.key && g.extent == v.extent && g.cell == cell && g.samples == samples &&
+          g.subsample == subsample && g.step == step) {
         return g.grid;
       }
     }
     const int threads = static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
-    grids.push_back(
-        {v.key, v.extent, cell, samples, step, std::make_shared<const OpacityGrid>(v, cell, samples, step, threads)});
+    grids.push_back({v.key, v.extent, cell, samples, subsample, step,
+                     std::make_shared<const OpacityGrid>(v, cell, samples, step, threads)});
     return grids.back().grid;
   }
 
@@ -115,7 +117,7 @@ struct CostCache::Impl {
     }
     RungParams p = params;
     if (p.kind == RungKind::content) {
-      p.grid = grid(*c.costs.content, c.costs.cell, c.costs.cell_samples, c.scene.step);
+      p.grid = grid(*c.costs.content, c.costs.cell, c.costs.cell_samples, c.costs.subsample, c.scene.step);
       p.stop_depth = termination_depth(c.costs.content->ert_opacity);
     }
     auto r = std::make_unique<Rung>();
@@ -320,9 +322,12 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   // The reference each job's cost is compared with, when the scene names one.
   const CostCache::Impl::Recorded* reference = nullptr;
   std::vector<double> job_errors;
+  std::chrono::steady_clock::duration reference_wall{};  // reading it: not the cost source's time
   if (!config.costs.reference_path.empty()) {
+    const auto start = std::chrono::steady_clock::now();
     reference = &costs.recorded(config.costs.reference_path);
     check_trace_matches(reference->trace, config, config.costs.reference_path);
+    reference_wall = std::chrono::steady_clock::now() - start;
   }
 
   // Effects.
@@ -499,7 +504,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     m.job_error_median = nth(0.5);
     m.job_error_p95 = nth(0.95);
   }
-  m.sim_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  m.sim_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start - reference_wall).count();
   return result;
 }
 

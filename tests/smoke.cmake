@@ -172,6 +172,8 @@ brickyard_smoke_command(schedule
   "schedule|--input|${PROJECT_SOURCE_DIR}/experiments/examples/jobs.json|--scheduler|improved|--json"
   "assignment|loads|makespan|lower_bound")
 brickyard_smoke_command(camera-path "camera-path|--frames|100|--seed|3|--volume|1024|--json" "frames")
+brickyard_smoke_command(step-error
+  "step-error|--volume|32|--brick-size|16|--image|24|--max-distance|1.5|--steps|1,2|--json" "steps|volume_source")
 
 # MPI: the sweep shared by 2 ranks gives the one-process summary.
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
@@ -194,13 +196,18 @@ find_program(BRICKYARD_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT BRICKYARD_PYTHON3)
   find_program(BRICKYARD_PYTHON3 NAMES python3)
 endif()
-foreach(plot fig9:scaling fig10:variants table1:table1)
+foreach(plot fig9:scaling fig10:variants table1:table1 pareto:fidelity)
   string(REPLACE ":" ";" pair ${plot})
   list(GET pair 0 script)
   list(GET pair 1 source)
   if(BRICKYARD_PYTHON3)
+    # pareto.py reads the results directory, the others its summary.json.
+    set(input ${_smoke_out}/${source}/summary.json)
+    if(script STREQUAL "pareto")
+      set(input ${_smoke_out}/${source})
+    endif()
     add_test(NAME plot.${script}
-             COMMAND ${BRICKYARD_PYTHON3} ${PROJECT_SOURCE_DIR}/plot/${script}.py ${_smoke_out}/${source}/summary.json
+             COMMAND ${BRICKYARD_PYTHON3} ${PROJECT_SOURCE_DIR}/plot/${script}.py ${input}
                      -o ${_smoke_out}/plot-${script}.png)
   else()
     add_test(NAME plot.${script} COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
@@ -208,6 +215,16 @@ foreach(plot fig9:scaling fig10:variants table1:table1)
   set_tests_properties(plot.${script} PROPERTIES LABELS plot FIXTURES_REQUIRED smoke_${source} SKIP_RETURN_CODE 77
                                                  TIMEOUT 120)
 endforeach()
+
+# The ray step's price: step-error's result file drawn by plot/step_error.py.
+if(BRICKYARD_PYTHON3)
+  add_test(NAME plot.step_error
+           COMMAND sh -c "mkdir -p $1 && $0 step-error --volume 32 --brick-size 16 --image 24 --max-distance 1.5 --steps 1,2 --out $1/step-error.json --force && $2 $3/plot/step_error.py $1/step-error.json -o $1/plot-step_error.png"
+                   $<TARGET_FILE:brickyard> ${_smoke_out} ${BRICKYARD_PYTHON3} ${PROJECT_SOURCE_DIR})
+else()
+  add_test(NAME plot.step_error COMMAND sh -c "echo 'skipped: python3 not found'; exit 77")
+endif()
+set_tests_properties(plot.step_error PROPERTIES LABELS plot SKIP_RETURN_CODE 77 TIMEOUT 120)
 
 # Fig. 8 from the committed trace, its statistics checked against `brickyard calibrate`'s.
 if(BRICKYARD_PYTHON3)
