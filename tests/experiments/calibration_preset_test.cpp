@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include "../sim/uneven_model_scene.hpp"
 #include "core/brick_grid.hpp"
 #include "core/camera.hpp"
@@ -16,6 +18,7 @@
 #include "core/trace.hpp"
 #include "gpu/calibration.hpp"
 #include "sim/model_trace.hpp"
+#include "sim/rung_costs.hpp"
 #include "sim/scene.hpp"
 
 namespace brickyard {
@@ -127,6 +130,41 @@ TEST(Calibrate, FitsBackTheCoefficientsOfATraceMadeByTheModel) {
     EXPECT_GT(e.count, 0);
     EXPECT_LT(e.p95, 1e-6);
   }
+}
+
+}  // namespace
+}  // namespace brickyard
+
+namespace brickyard {
+namespace {
+
+// experiments/fidelity.json's closed-form rung holds what `brickyard calibrate --source closed_form` recommends for
+// the committed trace (the other rungs take seconds to minutes to fit: experiments/README.md lists their commands).
+TEST(FidelityExperiment, ItsClosedFormRungHoldsTheFitCalibrateRecommends) {
+  RungParams rung;
+  rung.kind = RungKind::closed_form;
+  rung.step = committed_trace().header.step;
+  const gpu::Calibration c =
+      gpu::calibrate(committed_trace(), gpu::kDefaultFitFrames, gpu::kDefaultHeldoutFrames, kSubsample,
+                     [&](const Camera& cam, std::span<const Box3> boxes, std::span<RayStats> out) {
+                       rung_features(rung, cam, boxes, out);
+                     });
+  const CostCoefficients& fit = c.recommended_coefficients();
+  std::ifstream file(std::string(BRICKYARD_SOURCE_DIR) + "/experiments/fidelity.json");
+  const nlohmann::json doc = nlohmann::json::parse(file);
+  const nlohmann::json* closed = nullptr;
+  for (const auto& r : doc["sweep"]["costs"]) {
+    if (r["source"] == "closed_form") closed = &r;
+  }
+  ASSERT_NE(closed, nullptr);
+  char hint[240];
+  std::snprintf(hint, sizeof hint, "update experiments/fidelity.json to alpha %.4e, beta %.4e, gamma %.4e, delta %.4e",
+                fit.alpha, fit.beta, fit.gamma, fit.delta);
+  // The file rounds to five significant digits.
+  EXPECT_TRUE(within_relative((*closed)["alpha"].get<double>(), fit.alpha, 1e-4)) << hint;
+  EXPECT_TRUE(within_relative((*closed)["beta"].get<double>(), fit.beta, 1e-4)) << hint;
+  EXPECT_TRUE(within_relative((*closed)["gamma"].get<double>(), fit.gamma, 1e-4)) << hint;
+  EXPECT_TRUE(within_relative((*closed)["delta"].get<double>(), fit.delta, 1e-4)) << hint;
 }
 
 }  // namespace

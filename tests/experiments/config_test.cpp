@@ -11,6 +11,7 @@
 #include "core/brick_grid.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/config.hpp"
+#include "sim/rung_costs.hpp"
 
 namespace brickyard {
 namespace {
@@ -237,6 +238,28 @@ std::string slurp(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+TEST(ExperimentSchema, TheContentRungReadsItsVolumeTransferFunctionAndTerminationFromTheTracesHeader) {
+  const std::string data = std::string(BRICKYARD_SOURCE_DIR) + "/data";
+  const Experiment e = parse(R"({"policy": {"max_depth": 3}, "camera": {"frames": 2},
+                                 "costs": {"source": "content", "trace": "trace-352.bytrace"}})",
+                             data);
+  const std::vector<Point> points = expand_points(e);
+  ASSERT_EQ(points.size(), 1u);
+  const auto& content = points[0].config.costs.content;
+  ASSERT_NE(content, nullptr);
+  EXPECT_NE(content->key.find("synthetic:shells seed=1"), std::string::npos) << content->key;
+  EXPECT_EQ(content->ert_opacity, 0.99);          // the header's renderer line: "ert 0.99"
+  EXPECT_EQ(content->opacity.size(), 256u);       // the ct table
+  EXPECT_EQ(content->opacity[0], 0.0);            // ct is transparent at 0
+  EXPECT_EQ(content->value(0, 0, 0), 0.0);        // the shells volume's corner is empty space
+  EXPECT_GT(content->value(512, 512, 512), 0.3);  // its core is dense
+  EXPECT_NE(error_of([] { expand_points(parse(R"({"costs": {"source": "content"}})")); }).find("/costs/trace"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of([] { expand_points(parse(R"({"costs": {"source": "model", "delta": 0.001}})")); }).find("costs.delta"),
+      std::string::npos);
 }
 
 TEST(ExperimentSchema, EveryKeyIsDocumentedInTheReadme) {

@@ -129,8 +129,14 @@ TEST(CostModelPreset, TheSummaryAndConfigJsonRecordThePresetAndTheValuesThePoint
   const std::string out = (dir.path() / "result").string();
   const json s = run_summary(dir, tiny(), {"--set", "costs.model=gtx285", "--set", "costs.gamma=0", "--out", out});
   const json& point = s["points"][0];
-  EXPECT_EQ(point["costs"],
-            json({{"source", "model"}, {"model", "gtx285"}, {"alpha", 1e-6}, {"beta", 1e-5}, {"gamma", 0.0}}));
+  // Also the ray grid the model traced (the default, 32) and the rung label built from it.
+  EXPECT_EQ(point["costs"], json({{"source", "model"},
+                                  {"model", "gtx285"},
+                                  {"alpha", 1e-6},
+                                  {"beta", 1e-5},
+                                  {"gamma", 0.0},
+                                  {"subsample", 32},
+                                  {"rung", "model 32"}}));
   EXPECT_EQ(point["r_ms"], 5.0);
   const json config = json::parse(read_file(out + "/config.json"))["points"][0]["config"];
   EXPECT_EQ(config["costs"]["model"], "gtx285");
