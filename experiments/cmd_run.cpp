@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <csignal>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -213,7 +214,8 @@ int cmd_run(int argc, char** argv) {
   std::vector<std::string> inputs;
   if (has_file) inputs.push_back(vm["file"].as<std::string>());
   for (const Point& p : points) {
-    if (p.config.costs.source == CostSourceKind::trace) inputs.push_back(p.config.costs.trace_path);
+    if (!p.config.costs.trace_path.empty()) inputs.push_back(p.config.costs.trace_path);
+    if (!p.config.costs.reference_path.empty()) inputs.push_back(p.config.costs.reference_path);
   }
   if (vm.count("out") != 0 || resume) check_out_dir(out_dir, vm.count("force") != 0 || resume, inputs);  // "" too
   const bool plot = vm.count("plot") != 0;
@@ -336,6 +338,20 @@ int cmd_run(int argc, char** argv) {
         print_network_comparison(summary["comparison"], std::cerr);
       } else {
         print_table1(summary["comparison"], std::cerr);
+      }
+    }
+    if (summary.contains("fidelity")) {
+      std::cerr
+          << "\nrung                         points  |err| mean  |err| max  job median  job p95  ratio err  sim s\n";
+      for (const Json& r : summary["fidelity"]["rungs"]) {
+        const auto pct = [&](const char* key) {
+          return r.contains(key) ? fixed(100 * r[key].get<double>(), 1) + "%" : std::string("-");
+        };
+        std::cerr << std::left << std::setw(29) << r["rung"].get<std::string>() << std::right << std::setw(6)
+                  << r["points"].get<std::int64_t>() << std::setw(12) << pct("mean_abs_error_vs_reference")
+                  << std::setw(11) << pct("max_abs_error_vs_reference") << std::setw(12) << pct("job_error_median")
+                  << std::setw(9) << pct("job_error_p95") << std::setw(11) << pct("table1_ratio_error") << std::setw(7)
+                  << fixed(r["sim_wall_s"].get<double>(), 2) << "\n";
       }
     }
     if (!out_dir.empty()) std::cerr << "results in " << out_dir << "/ (summary.json, frames.csv, config.json)\n";

@@ -28,8 +28,9 @@ constexpr std::array kSubcommands{
     Subcommand{"trace", brickyard::cmd_trace, "GPU: measure per-job render costs along the camera path"},
     Subcommand{"render-frame", brickyard::cmd_render_frame, "render one composited frame to a PNG (GPU or CPU)"},
     Subcommand{"render", brickyard::cmd_render, "render an experiment for real under mpirun and check the prediction"},
-    Subcommand{"calibrate", brickyard::cmd_calibrate, "fit the analytic cost model to a trace"},
+    Subcommand{"calibrate", brickyard::cmd_calibrate, "fit a cost rung to a trace"},
     Subcommand{"trace-stats", brickyard::cmd_trace_stats, "the regime of a trace: brick spread, split cost, overhead"},
+    Subcommand{"step-error", brickyard::cmd_step_error, "the ray step against image error and render time (CPU)"},
 };
 
 std::string names() {
