@@ -470,9 +470,9 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     engine_setup.upload_constant = SimTime::zero();
   }
   std::optional<FrameEngine> engine;
-  std::unique_ptr<FrameReplayer> reference;
+  std::unique_ptr<FrameReplayer> replayer;
   if (engine_setup.network_model == NetworkModel::simgrid) {
-    reference = make_frame_replayer(engine_setup, cluster.network);
+    replayer = make_frame_replayer(engine_setup, cluster.network);
   } else {
     engine.emplace(engine_setup);
   }
@@ -548,7 +548,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
       planner->plan(camera, pixel_scale, *source, footprints, plan);
       const auto plan_wall = std::chrono::steady_clock::now() - plan_start;
       plan.start = scheduler_delay(effects, plan_wall, planner->decisions());
-      const FrameOutcome& out = reference ? reference->run(plan) : engine->run(plan);
+      const FrameOutcome& out = replayer ? replayer->run(plan) : engine->run(plan);
       record(f, out, static_cast<std::int64_t>(plan.jobs.size()), {}, 0.0, plan.start, planner->bricks_moved());
       planner->observe(out);
       ++done;
@@ -632,7 +632,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
       }
     }
     plan.start = scheduler_delay(effects, sched_wall, static_cast<std::int64_t>(n));
-    const FrameOutcome& out = reference ? reference->run(plan) : engine->run(plan);
+    const FrameOutcome& out = replayer ? replayer->run(plan) : engine->run(plan);
     record(f, out, static_cast<std::int64_t>(n), stats, sched.lower_bound, plan.start, 0);
 
     // This frame's costs are the next frame's estimates, as measured (with noise when the scene asks for it).

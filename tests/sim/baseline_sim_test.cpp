@@ -80,7 +80,9 @@ TEST(Baselines, LptMovesBricksAndEveryMoveSendsTheBrickOverTheNetwork) {
   std::int64_t moved = 0;
   for (const FrameRecord& f : r.frames) {
     EXPECT_EQ(f.bytes_moved, f.bricks_moved * brick_bytes) << "frame " << f.frame;  // render only: no other traffic
-    if (f.bricks_moved > 0) EXPECT_GT(f.frame_ms, f.max_render_ms) << "frame " << f.frame;  // it waits for them
+    if (f.bricks_moved > 0) {
+      EXPECT_GT(f.frame_ms, f.max_render_ms) << "frame " << f.frame;  // it waits for them
+    }
     moved += f.bricks_moved;
   }
   EXPECT_GT(moved, 0);
