@@ -560,13 +560,15 @@ OptimizeStats optimize_distribution(const BrickGrid& grid, Distribution& dist, O
   const auto brick_count = static_cast<std::int64_t>(grid.brick_count());
   OptimizeStats stats;
   // A swap trades a brick only one device of the pair holds; where every device holds every brick there is none.
+  // Where no device holds two bricks, every device's Eq. 1 is 0 and stays 0 after any swap: none can gain.
   std::int64_t held = 0;
-  bool full = true;
+  bool full = true, single = true;
   for (const auto& list : dist.bricks_of) {
     held += static_cast<std::int64_t>(list.size());
     full = full && static_cast<std::int64_t>(list.size()) == brick_count;
+    single = single && list.size() <= 1;
   }
-  if (full) {
+  if (full || single) {
     stats.converged = true;
     return stats;
   }

@@ -73,7 +73,7 @@ struct OptimizeStats {
   std::int64_t swaps{0};           // swaps applied
   std::int64_t pairs_searched{0};  // device pairs whose best swap was searched (unchanged pairs are skipped)
   std::int64_t work{0};            // elementary steps spent, see OptimizeOptions::max_work
-  bool converged{false};           // a full pass made no swap, or no swap exists (every device holds every brick)
+  bool converged{false};           // a full pass made no swap, or none can gain (all hold all, or none holds two)
   bool table_too_large{false};     // Listing 2 did not run: its table passes a bound of OptimizeOptions
 };
 
