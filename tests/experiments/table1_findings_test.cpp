@@ -47,9 +47,21 @@ constexpr PolicyVariant kAll[] = {PolicyVariant::standard,      PolicyVariant::c
                                   PolicyVariant::no_redundancy, PolicyVariant::cluster_no_redundancy,
                                   PolicyVariant::no_split,      PolicyVariant::cluster_no_split};
 
-TEST(Table1Findings, AtEightDevicesStandardIsTheBestVariantWithinTwoPercent) {
+// The paper's "Standard is the best variant at 8 devices" holds here only in part, and the tests say which part.
+// Redundancy is what pays: Standard is faster than both variants without it. Job splitting barely pays with the
+// model's uniform brick costs: Standard's ~106 jobs a frame against No Job Split's 27 add per-job and per-ray
+// overheads that eat what the finer balancing wins (on 2026-12-20, 1000 frames: Standard 61.89 ms, No Job Split
+// 61.50 ms, Brick Cluster 62.19 ms). So which of them is fastest is not asserted, only that Standard is within 2% of
+// the fastest variant.
+TEST(Table1Findings, AtEightDevicesStandardIsWithinTwoPercentOfTheFastestVariant) {
   const Cells& c = shipped();
   for (PolicyVariant v : kAll) EXPECT_LE(ratio(c, PolicyVariant::standard, 8), 1.02 * ratio(c, v, 8)) << to_string(v);
+}
+
+TEST(Table1Findings, AtEightDevicesStandardIsFasterThanBothVariantsWithoutRedundancy) {
+  const Cells& c = shipped();
+  EXPECT_GT(ratio(c, PolicyVariant::no_redundancy, 8), 1.0);
+  EXPECT_GT(ratio(c, PolicyVariant::cluster_no_redundancy, 8), 1.0);
 }
 
 TEST(Table1Findings, AtEightDevicesBrickClusterAndNoRedundancyIsTheSlowest) {
@@ -100,7 +112,7 @@ const Cells& measured() {
   return cells;
 }
 
-TEST(Table1TraceFindings, AtEightDevicesStandardIsTheBestVariantWithinTwoPercent) {
+TEST(Table1TraceFindings, AtEightDevicesStandardIsWithinTwoPercentOfTheFastestVariant) {
   const Cells& c = measured();
   for (PolicyVariant v : kAll) EXPECT_LE(ratio(c, PolicyVariant::standard, 8), 1.02 * ratio(c, v, 8)) << to_string(v);
 }
