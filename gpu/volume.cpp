@@ -225,6 +225,20 @@ void refuse_directory(const std::string& path) {
     throw std::invalid_argument(path + ": is a directory, not a volume file");
 }
 
+// The bytes of voxels a file's extent and type call for. Refuses (naming the file) a product past 2^62 bytes,
+// which would overflow before any file size could be compared with it.
+std::int64_t voxel_byte_count(const std::string& path, Extent3 extent, VoxelType type) {
+  std::int64_t n = voxel_bytes(type);
+  for (const std::int64_t edge : {extent.x, extent.y, extent.z}) {
+    if (__builtin_mul_overflow(n, edge, &n) || n > (std::int64_t{1} << 62)) {
+      throw std::invalid_argument(path + ": a volume of " + std::to_string(extent.x) + "x" + std::to_string(extent.y) +
+                                  "x" + std::to_string(extent.z) + " " + std::string(to_string(type)) +
+                                  " voxels is too large (more than 2^62 bytes)");
+    }
+  }
+  return n;
+}
+
 std::vector<std::uint8_t> read_bytes(const std::string& path, std::int64_t offset, std::int64_t count) {
   refuse_directory(path);
   std::ifstream in(path, std::ios::binary);
@@ -315,7 +329,7 @@ NrrdHeader read_nrrd_header(const std::string& path) {
 
 HostVolume read_nrrd(const std::string& path) {
   NrrdHeader h = read_nrrd_header(path);
-  const std::int64_t count = h.volume.extent.volume() * voxel_bytes(h.volume.type);
+  const std::int64_t count = voxel_byte_count(path, h.volume.extent, h.volume.type);
   h.volume.bytes = read_bytes(h.data_file.empty() ? path : h.data_file, h.data_offset, count);
   return std::move(h.volume);
 }
@@ -331,7 +345,7 @@ HostVolume read_volume(const std::string& path) {
   if (is_nrrd(path)) return read_nrrd(path);
   const RawName n = parse_raw_file_name(path);
   HostVolume vol{n.extent, n.type, {}};
-  vol.bytes = read_bytes(path, 0, n.extent.volume() * voxel_bytes(n.type));
+  vol.bytes = read_bytes(path, 0, voxel_byte_count(path, n.extent, n.type));
   return vol;
 }
 
