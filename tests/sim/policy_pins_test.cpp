@@ -97,6 +97,9 @@ TEST(PolicyPins, AJobWaitingForAnUploadIsRenderedLastSoTheUploadOverlapsTheDevic
     for (const FrameRecord& f : r.frames) {
       EXPECT_DOUBLE_EQ(f.frame_ms, 9.649936 + costs[unheld]) << "frame " << f.frame;
       EXPECT_EQ(f.device_render_ms[0], 4.0);
+      // The scheduler charges the upload C plus its transfer and latency (9.649936 ms): on one device its lower bound
+      // is the estimates' sum plus that (frame 0: two initial estimates of 1 ms; then the costs, 4 ms).
+      EXPECT_DOUBLE_EQ(f.lower_bound_ms, (f.frame == 0 ? 2.0 : 4.0) + 9.649936) << "frame " << f.frame;
     }
   }
 }
