@@ -255,7 +255,9 @@ TEST(RunSweep, ASectionSweepThatLeavesAKeyAloneLetsASetWriteIt) {
   const CommandResult r = run_brickyard({"run", std::string(BRICKYARD_SOURCE_DIR) + "/experiments/hetero.json",
                                          "--frames", "2", "--set", "cluster.reserve_mib=256", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const auto& p : nlohmann::json::parse(r.out)["points"]) EXPECT_TRUE(p.contains("metrics"));
+  // The document is kept: a range-for over parse(...)["points"] reads the parsed temporary after it is destroyed.
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  for (const auto& p : doc["points"]) EXPECT_TRUE(p.contains("metrics"));
 }
 
 TEST(RunOut, ASimulatedClockOverflowNamesTheFileAndTheKeysAndLeavesNoOut) {
