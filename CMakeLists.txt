@@ -17,6 +17,8 @@ option(BRICKYARD_SIMGRID "Build the SimGrid replay, the reference network model 
 option(BRICKYARD_TF_PAIRS "Job kernels read the transfer function as (entry, difference) pairs (an experiment; README Speed)" OFF)
 option(BRICKYARD_FMA "Raycaster fuses a sample's multiply-adds, in the kernels and the CPU reference alike (an experiment; README Speed)" OFF)
 option(BRICKYARD_SYNC_LANE_EXIT "Synchronised ray orders: after the warp's lag each lane marches on and leaves on its own, no vote per step (about 2% faster on an H200, same pixels; README Speed)" ON)
+option(BRICKYARD_SANITIZE "Build the host code with AddressSanitizer and UndefinedBehaviorSanitizer; any finding aborts (CI's second build, CPU only)" OFF)
+option(BRICKYARD_FUZZ "Build the libFuzzer targets of tests/fuzz/ (needs clang; tests/fuzz/run.sh sets this up)" OFF)
 option(BRICKYARD_FORCE_OCCUPANCY "Job kernels limited to 32 registers, so that an SM holds 2048 threads (an experiment; README Speed)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -64,12 +66,35 @@ endif()
 add_library(brickyard_warnings INTERFACE)
 target_compile_options(brickyard_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
+# Sanitizers the same way: every target that links brickyard_warnings is instrumented, and links the runtimes.
+# -fno-sanitize-recover=all makes undefined behaviour abort the test instead of printing and going on.
+if(BRICKYARD_SANITIZE)
+  if(BRICKYARD_CUDA)
+    message(FATAL_ERROR "BRICKYARD_SANITIZE needs -DBRICKYARD_CUDA=OFF (the sanitizers instrument host code only)")
+  endif()
+  set(_by_sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(brickyard_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:${_by_sanitize}>)
+  target_link_options(brickyard_warnings INTERFACE ${_by_sanitize})
+endif()
+# Fuzzing: all code gets libFuzzer's coverage instrumentation and the two sanitizers; only the fuzz targets link the
+# fuzzer's main (tests/fuzz/CMakeLists.txt).
+if(BRICKYARD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR BRICKYARD_CUDA)
+    message(FATAL_ERROR "BRICKYARD_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++) and -DBRICKYARD_CUDA=OFF")
+  endif()
+  set(_by_fuzz -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(brickyard_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:${_by_fuzz}>)
+  target_link_options(brickyard_warnings INTERFACE -fsanitize=address,undefined)
+endif()
 
 add_subdirectory(core)
 add_subdirectory(gpu)
 add_subdirectory(sim)
 add_subdirectory(experiments)
 
+if(BRICKYARD_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(BRICKYARD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()

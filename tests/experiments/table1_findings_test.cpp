@@ -125,7 +125,13 @@ TEST(Table1Findings, TheRunCoversEveryCameraSeed) {
   }
 }
 
-TEST(Table1Findings, AtEightDevicesStandardIsTheFastestOnTheSeedMeanAndOnMostSeeds) {
+// The paper's "Standard is the best variant at 8 devices" holds here only in part, and the tests say which part.
+// Redundancy is what pays: Standard is faster than both variants without it. Job splitting barely pays with the
+// model's uniform brick costs: Standard's ~106 jobs a frame against No Job Split's 27 add per-job and per-ray
+// overheads that eat what the finer balancing wins (on 2026-12-20, 1000 frames: Standard 61.89 ms, No Job Split
+// 61.50 ms, Brick Cluster 62.19 ms). So which of them is fastest is not asserted, only that Standard is within 2% of
+// the fastest variant.
+TEST(Table1Findings, AtEightDevicesStandardIsWithinTwoPercentOfTheFastestOnTheSeedMeanAndOnMostSeeds) {
   EXPECT_TRUE(standard_best_8(shipped().mean));
   EXPECT_GT(2 * seeds_holding(standard_best_8), kSeeds);
 }
@@ -133,6 +139,15 @@ TEST(Table1Findings, AtEightDevicesStandardIsTheFastestOnTheSeedMeanAndOnMostSee
 TEST(Table1Findings, AtFourDevicesRedundancyAndSplittingChangeLittleOnTheSeedMeanAndOnMostSeeds) {
   EXPECT_TRUE(alike_at_4(shipped().mean));
   EXPECT_GT(2 * seeds_holding(alike_at_4), kSeeds);
+}
+
+TEST(Table1Findings, AtEightDevicesStandardIsFasterThanBothVariantsWithoutRedundancyOnTheMeanAndOnMostSeeds) {
+  const auto faster = [](const Cells& c) {
+    return ratio(c, PolicyVariant::no_redundancy, 8) > 1.0 && ratio(c, PolicyVariant::cluster_no_redundancy, 8) > 1.0;
+  };
+  EXPECT_TRUE(faster(shipped().mean));
+  const auto& seeds = shipped().per_seed;
+  EXPECT_GT(2 * std::count_if(seeds.begin(), seeds.end(), faster), static_cast<std::ptrdiff_t>(seeds.size()));
 }
 
 TEST(Table1Findings, AtEightDevicesBrickClusterAndNoRedundancyIsTheSlowest) {
@@ -219,7 +234,7 @@ const Cells& measured() {
   return cells;
 }
 
-TEST(Table1TraceFindings, AtEightDevicesStandardIsTheBestVariantWithinTwoPercent) {
+TEST(Table1TraceFindings, AtEightDevicesStandardIsWithinTwoPercentOfTheFastestVariant) {
   EXPECT_TRUE(standard_best_8(measured()));
 }
 
