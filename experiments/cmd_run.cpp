@@ -324,7 +324,6 @@ int cmd_run(int argc, char** argv) {
   RunRecord record{experiment, points, results, command_line, threads, ranks, sigint.interrupted()};
   const Json summary = summary_json(record);
   if (trace_frame >= 0) write_trace_events(out_dir, record, trace_frame, vm.count("force") != 0);
-  if (!out_dir.empty()) write_results(out_dir, record, summary, vm.count("force") != 0);
   if (!out_dir.empty()) write_results(out_dir, record, summary, vm.count("force") != 0 || resume);
   if (json) {
     print_json(summary);

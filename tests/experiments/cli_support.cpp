@@ -98,7 +98,13 @@ CommandResult run_brickyard(const std::vector<std::string>& args, const std::str
 
 std::string result_files_without_wall_times(const std::filesystem::path& dir) {
   auto summary = nlohmann::ordered_json::parse(read_file(dir / "summary.json"));
-  for (auto& p : summary["points"]) p["metrics"].erase("sim_wall_s");
+  for (auto& p : summary["points"]) {
+    p["metrics"].erase("sim_wall_s");
+    if (p.contains("metrics_ci95")) p["metrics_ci95"].erase("sim_wall_s");
+    if (p.contains("per_seed")) {
+      for (auto& s : p["per_seed"]) s["metrics"].erase("sim_wall_s");
+    }
+  }
   return summary.dump(2) + "\n" + read_file(dir / "frames.csv");
 }
 

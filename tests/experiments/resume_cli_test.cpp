@@ -172,7 +172,9 @@ TEST(ResumeLog, ATornOrCorruptLastRecordIsNeverTrustedAtAnyByteOffset) {
   PointResult p;
   EXPECT_EQ(point_record_from(whole.records[2], p), 1u);
   EXPECT_EQ(p.result.metrics.mean_max_render_ms, 2.5);
-  EXPECT_EQ(p.result.frames[1].device_render_ms, (std::vector<double>{0.5, 0.75}));
+  ASSERT_EQ(p.per_seed.size(), 1u);  // a point's frames stay with its camera seed's run
+  ASSERT_EQ(p.per_seed[0].frames.size(), 2u);
+  EXPECT_EQ(p.per_seed[0].frames[1].device_render_ms, (std::vector<double>{0.5, 0.75}));
 }
 
 // The same, end to end: a log cut inside each part of its last record (the record's head, its payload) or with a

@@ -155,7 +155,7 @@ TEST(Sizing, TheSummaryBreaksTheFrameTimeIntoPartsAndCountsBytesPerFrame) {
   for (std::size_t i = 1; i < rows.size(); ++i) {
     std::stringstream row(rows[i]);
     std::string cell;
-    for (int column = 0; column <= 8; ++column) std::getline(row, cell, ',');  // bytes_moved is column 8
+    for (int column = 0; column <= 9; ++column) std::getline(row, cell, ',');  // bytes_moved is column 9
     bytes += std::stod(cell);
   }
   EXPECT_DOUBLE_EQ(m["bytes_moved_per_frame"].get<double>(), bytes / 4);
