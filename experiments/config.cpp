@@ -15,8 +15,8 @@
 #include "core/number_text.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
-#include "experiments/render_options.hpp"
 #include "experiments/content_volume.hpp"
+#include "experiments/render_options.hpp"
 #include "sim/rung_costs.hpp"
 #include "sim/simulator.hpp"
 

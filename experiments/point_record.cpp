@@ -74,19 +74,19 @@ std::vector<FrameRecord> frames_from(const Json& list) {
 
 Json run_json(const RunResult& r) {
   const RunMetrics& m = r.metrics;
-  return {{"metrics",
-           {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame, m.frames,
-            m.events, m.sim_wall_s, m.setup_wall_s, m.bytes_moved_per_frame, m.mean_scheduler_ms,
-            m.bricks_moved_per_frame}},
-          {"frame_parts", parts_json(m.frame_parts)},
-          {"listing2",
-           {r.listing2.rounds, r.listing2.swaps, r.listing2.pairs_searched, r.listing2.work, r.listing2.converged,
-            r.listing2.table_too_large}},
-          {"effects", r.effects},
-          {"reproducible", r.reproducible},
-          {"frames", frames_json(r.frames)},
-          {"distribution", distribution_ids(r.distribution)},
-          {"trace", trace_json(r.trace)}};
+  return {
+      {"metrics",
+       {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame, m.frames, m.events,
+        m.sim_wall_s, m.setup_wall_s, m.bytes_moved_per_frame, m.mean_scheduler_ms, m.bricks_moved_per_frame}},
+      {"frame_parts", parts_json(m.frame_parts)},
+      {"listing2",
+       {r.listing2.rounds, r.listing2.swaps, r.listing2.pairs_searched, r.listing2.work, r.listing2.converged,
+        r.listing2.table_too_large}},
+      {"effects", r.effects},
+      {"reproducible", r.reproducible},
+      {"frames", frames_json(r.frames)},
+      {"distribution", distribution_ids(r.distribution)},
+      {"trace", trace_json(r.trace)}};
 }
 
 RunResult run_from(const Json& item) {
@@ -123,8 +123,8 @@ RunResult run_from(const Json& item) {
   }
   for (const Json& e : item.at("trace")) {
     r.trace.push_back({static_cast<EngineTraceEvent::Kind>(e.at(0).get<int>()), e.at(1).get<std::int32_t>(),
-                              e.at(2).get<std::int32_t>(), SimTime::from_ns(e.at(3).get<std::int64_t>()),
-                              SimTime::from_ns(e.at(4).get<std::int64_t>()), e.at(5).get<std::int64_t>()});
+                       e.at(2).get<std::int32_t>(), SimTime::from_ns(e.at(3).get<std::int64_t>()),
+                       SimTime::from_ns(e.at(4).get<std::int64_t>()), e.at(5).get<std::int64_t>()});
   }
   return r;
 }

@@ -14,8 +14,8 @@ Json point_record_json(std::size_t index, const PointResult& point);
 // A point of one run.
 Json point_record_json(std::size_t index, const RunResult& run);
 
-// The point's index, and its results (finished: its runs and their aggregate over the seeds) in `out`. Throws nlohmann's exceptions for a value that
-// point_record_json did not write.
+// The point's index, and its results (finished: its runs and their aggregate over the seeds) in `out`. Throws
+// nlohmann's exceptions for a value that point_record_json did not write.
 std::size_t point_record_from(const Json& record, PointResult& out);
 
 }  // namespace brickyard

@@ -13,9 +13,9 @@
 #include "core/stats.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/commands.hpp"
-#include "experiments/resume_log.hpp"
-#include "experiments/network_compare.hpp"
 #include "experiments/fidelity.hpp"
+#include "experiments/network_compare.hpp"
+#include "experiments/resume_log.hpp"
 #include "experiments/table1.hpp"
 #include "experiments/version.hpp"
 

@@ -203,7 +203,7 @@ struct RunMetrics {
   double mean_frame_ms{0};
   double redundancy{0};
   double jobs_per_frame{0};
-  double bytes_moved_per_frame{0};        // network bytes per frame: sub-images, timing broadcasts, uploads, migrations
+  double bytes_moved_per_frame{0};   // network bytes per frame: sub-images, timing broadcasts, uploads, migrations
   double mean_scheduler_ms{0};       // the scheduler_time effect's delay per frame
   double bricks_moved_per_frame{0};  // lpt's migrations
   FrameTimeParts frame_parts;        // means over frames; they add up to mean_frame_ms
