@@ -8,7 +8,14 @@
 #   BRICKS="352 256"   the brick sizes to capture (e.g. BRICKS=256 for a second call; BRICKS= for none)
 #   SPEED=0            skip the GPU tests and the speed benchmark
 #   IMAGE=1024         the image size of the captures (N: N x N); a trace of another size is named trace-B-N.bytrace
-#   RAY_ORDER=tiles    the ray order that captures (brickyard trace --ray-order)
+#   RAY_ORDER=tiles    the ray order that captures (brickyard trace --ray-order). Default: with SPEED=1 the order
+#                      that renders the bricked frame with early ray termination fastest in the benchmark
+#                      (speed.json's bricked_ert_orders, at that order's fastest unroll unless UNROLL is given); with
+#                      SPEED=0 an earlier call's choice on the same warm machine, else tiles
+#   BUDGET=S           end the whole script within about S seconds of its start: each capture stops early enough
+#                      (its LIMIT at most), whatever the tests and the benchmark took
+#   RESUME=DIR         continue the captures whose first frames DIR holds (DIR/trace-B[-N].bytrace, as an earlier
+#                      call brought back; parts .part00, .part01, ... are joined first) with brickyard trace --resume
 #   SHAPE=8x16 UNROLL=4  the kernel that captures. Default: with SPEED=1 the benchmark's fastest on the bricked frame
 #                      with early ray termination; with SPEED=0 the one an earlier call's benchmark on the same (warm)
 #                      machine chose, else 8x16 and 4
@@ -16,7 +23,8 @@ set -uo pipefail
 bricks="${BRICKS-352 256}"
 run_speed="${SPEED:-1}"
 image="${IMAGE:-1024}"
-ray_order="${RAY_ORDER:-tiles}"
+ray_order="${RAY_ORDER:-}"
+resume="${RESUME:-}"
 
 frames="${1:-5000}"
 limit352="${2:-150}"
@@ -31,6 +39,8 @@ nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=c
 nvcc --version | tail -1
 t0=$(date +%s)
 tests=./build-gpu/tests/brickyard_gpu_tests speed=./build-gpu/brickyard_gpu_speed by=./build-gpu/brickyard
+# Carried binaries may come gzipped (the copy to the GPU machine is limited to 64 MiB with the checkout).
+for f in .prebuilt/*.gz; do [ -e "$f" ] && gunzip -f "$f" && chmod +x "${f%.gz}"; done
 if [ -x .prebuilt/brickyard ]; then
   # Binaries built on a development machine with nvcc for sm_90 and linked statically (CUDA runtime, libstdc++,
   # Boost.Program_options): no build here.
@@ -83,11 +93,22 @@ if [ "$run_speed" = 1 ]; then
     unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_unroll'])" 2>/dev/null || echo 4)
     shape=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_shape'])" 2>/dev/null || echo 8x16)
   fi
+  # The ray order (and, unless UNROLL is given, its unroll) that renders that frame fastest.
+  if [ -z "$ray_order" ]; then
+    read -r ray_order best_unroll < <(python3 -c "
+import json; o = min(json.load(open('$top/speed.json'))['bricked_ert_orders'], key=lambda e: e['ms'])
+print(o['order'], o['unroll'])" 2>/dev/null || echo "tiles $unroll")
+    [ -z "${UNROLL:-}" ] && unroll=$best_unroll
+  fi
   # Kept on the machine for a second call (SPEED=0) while it stays warm: both traces then use the same kernel.
-  echo "$shape $unroll" > /tmp/brickyard-kernel
-elif [ -z "${SHAPE:-}" ] && [ -s /tmp/brickyard-kernel ]; then
-  read -r shape unroll < /tmp/brickyard-kernel
+  echo "$shape $unroll $ray_order" > /tmp/brickyard-kernel
+elif [ -s /tmp/brickyard-kernel ]; then
+  read -r s u o < /tmp/brickyard-kernel
+  [ -z "${SHAPE:-}" ] && shape=$s
+  [ -z "${UNROLL:-}" ] && unroll=$u
+  [ -z "$ray_order" ] && ray_order=$o
 fi
+ray_order="${ray_order:-tiles}"
 echo "capturing with kernel shape $shape, unroll $unroll, ray order $ray_order, image $image"
 
 if [ ! -x "$by" ]; then
@@ -116,10 +137,25 @@ fi
 for bs in $bricks; do
   t1=$(date +%s)
   limit=$limit352; [ "$bs" = 256 ] && limit=$limit256
+  if [ -n "${BUDGET:-}" ]; then
+    left=$(( BUDGET - ($(date +%s) - t0) - 30 ))  # 30 s for the PNG and packing
+    [ "$left" -lt 10 ] && left=10
+    { [ "$limit" = 0 ] || [ "$left" -lt "$limit" ]; } && limit=$left
+  fi
   name="trace-$bs"; [ "$image" = 1024 ] || name="trace-$bs-$image"
+  from=()
+  if [ -n "$resume" ]; then
+    [ -e "$resume/$name.bytrace.part00" ] && cat "$resume/$name.bytrace".part* > "/tmp/$name.resume.bytrace"
+    [ -e "$resume/$name.bytrace" ] && cp "$resume/$name.bytrace" "/tmp/$name.resume.bytrace"
+    if [ -e "/tmp/$name.resume.bytrace" ]; then
+      from=(--resume "/tmp/$name.resume.bytrace")
+      echo "resuming $name from $(stat -c %s "/tmp/$name.resume.bytrace") bytes"
+    fi
+  fi
   "$by" trace --volume 1024 --voxel-type uint16 --source shells --brick-size "$bs" --image "$image" \
     --frames "$frames" --max-depth 3 --unroll "$unroll" --kernel-shape "$shape" --ray-order "$ray_order" \
-    --time-limit "$limit" --out "$top/$name.bytrace" --force --backend gpu 2> "$out/$name.txt"
+    --time-limit "$limit" "${from[@]}" --out "$top/$name.bytrace" --force --backend gpu 2> "$out/$name.txt"
+  rm -f "/tmp/$name.resume.bytrace"
   tail -2 "$out/$name.txt"
   echo "trace $bs: $(( $(date +%s) - t1 )) s"
 done
