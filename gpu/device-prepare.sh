@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Prepares a folder to carry to the GPU machine (see data/README.md): this tree's sources plus static binaries
 # built here for sm_90 (CUDA runtime, libstdc++, GoogleTest and Boost.Program_options linked in), because the GPU
-# image lacks the compiled Boost.Program_options and a build there costs device time. Then, on the device:
+# image lacks the compiled Boost.Program_options and a build there costs device time. The binaries are gzipped
+# (device-run.sh unpacks them there). Then, on the device:
 #   cd DEST && bash gpu/device-run.sh [FRAMES] [LIMIT352] [LIMIT256]
 # usage: bash gpu/device-prepare.sh DEST [BUILD_DIR]
 set -euo pipefail
@@ -45,4 +46,6 @@ c++ -std=c++20 -O2 -I. -c "$b/gpu_commands_main.cpp" -o "$b/gpu_commands_main.o"
 c++ -O2 "$b/gpu_commands_main.o" "$b/experiments/libbrickyard_experiments.a" "$b/sim/libbrickyard_sim.a" \
   "$b/gpu/libbrickyard_gpu.a" "$b/core/libbrickyard_core.a" /usr/lib/x86_64-linux-gnu/libboost_program_options.a \
   "${static[@]}" -o "$dest/.prebuilt/brickyard"
+# gzipped: with the checkout, what travels to the GPU machine must stay under 64 MiB (device-run.sh unpacks them).
+gzip -f "$dest"/.prebuilt/brickyard "$dest"/.prebuilt/brickyard_gpu_tests "$dest"/.prebuilt/brickyard_gpu_speed
 du -sh "$dest"

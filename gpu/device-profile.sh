@@ -8,6 +8,8 @@ set -uo pipefail
 top="${OUT:-/tmp/brickyard-out}"
 mkdir -p "$top/prof"
 bins=("$@")
+# device-prepare.sh gzips the binaries; device-run.sh unpacks them, and so does this when run alone.
+[ -e .prebuilt/brickyard_gpu_speed.gz ] && gunzip -f .prebuilt/brickyard_gpu_speed.gz && chmod +x .prebuilt/brickyard_gpu_speed
 [ ${#bins[@]} = 0 ] && bins=(.prebuilt/brickyard_gpu_speed)
 ncu=$(command -v ncu || ls /usr/local/cuda/bin/ncu /opt/nvidia/nsight-compute/*/ncu 2>/dev/null | head -1)
 [ -n "$ncu" ] || { echo "no ncu on this machine"; exit 0; }

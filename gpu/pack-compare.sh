@@ -22,7 +22,7 @@ for spec in "$@"; do
   tmp=".gpuwt-pack-$name"
   bash gpu/device-prepare.sh "$PWD/$tmp" "$build" > /dev/null
   mkdir -p ".gpucall/$name"
-  for b in brickyard_gpu_speed brickyard_gpu_tests; do gzip -9 -c "$tmp/.prebuilt/$b" > ".gpucall/$name/$b.gz"; done
+  for b in brickyard_gpu_speed brickyard_gpu_tests; do cp "$tmp/.prebuilt/$b.gz" ".gpucall/$name/$b.gz"; done
   rm -rf "$tmp"
   echo "$name: $build ($(git rev-parse --short HEAD)$(git diff --quiet HEAD -- . ':!*.md' || echo ", with changes")) $(du -sh ".gpucall/$name" | cut -f1)"
 done

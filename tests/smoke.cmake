@@ -323,6 +323,10 @@ if(BRICKYARD_PYTHON3)
   add_test(NAME smoke.device_compare
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/device_compare_smoke.sh ${PROJECT_SOURCE_DIR} ${BRICKYARD_PYTHON3})
   set_tests_properties(smoke.device_compare PROPERTIES LABELS smoke TIMEOUT 60)
+  # gpu/device-run.sh (the GPU machine's tests, benchmark and captures) with stand-in binaries.
+  add_test(NAME smoke.device_run COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/device_run_smoke.sh ${PROJECT_SOURCE_DIR}
+                                         ${BRICKYARD_PYTHON3})
+  set_tests_properties(smoke.device_run PROPERTIES LABELS smoke TIMEOUT 60)
 endif()
 # gpu/ptx-loop.sh (PTX instructions per sample of the march loops, registers; compiles raycaster.cu for two builds).
 if(BRICKYARD_CUDA AND BRICKYARD_PYTHON3)
