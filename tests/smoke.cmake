@@ -215,6 +215,12 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
                    ${PROJECT_SOURCE_DIR}/experiments/render-small.json ${_render_python3})
   set_tests_properties(smoke.render_mpi PROPERTIES LABELS "smoke;mpi" TIMEOUT 600
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  # experiments/render-validation.sh, which makes experiments/README.md's table of prediction against measurement.
+  add_test(NAME smoke.render_validation
+           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/render_validation_smoke.sh ${PROJECT_SOURCE_DIR} ${MPIEXEC_EXECUTABLE}
+                   $<TARGET_FILE:brickyard>)
+  set_tests_properties(smoke.render_validation PROPERTIES LABELS "smoke;mpi" TIMEOUT 200
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endif()
 
 # Plots: each script draws from the summary a smoke test wrote. Skipped (exit 77) without python3 + matplotlib.
