@@ -8,10 +8,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <tuple>
 
 #include "core/cost_model.hpp"
+#include "core/number_text.hpp"
 
 namespace brickyard {
 
@@ -24,7 +26,9 @@ constexpr std::uint32_t kVersion = 1;
 constexpr std::size_t kFixedBytes = 40;
 constexpr std::size_t kBoxBytes = 16;
 constexpr std::size_t kPoseBytes = 48;
-constexpr int kMaxLevel = 16;  // indices are stored as u16
+constexpr int kMaxLevel = 16;                // indices are stored as u16
+constexpr std::size_t kLog8RangeBytes = 16;  // f64 lo_ms, f64 step before log8 codes
+constexpr int kLog8Top = 255;                // the largest code: hi
 
 constexpr std::array<std::uint32_t, 256> make_crc_table() {
   std::array<std::uint32_t, 256> t{};
@@ -89,6 +93,7 @@ std::string header_text(const TraceHeader& h) {
   put("volume_source", h.volume_source);
   put("transfer_function", h.transfer_function);
   put("renderer", h.renderer);
+  if (!h.encoded_from.empty()) put("encoded_from", h.encoded_from);
   put("volume", std::to_string(h.volume.x) + "," + std::to_string(h.volume.y) + "," + std::to_string(h.volume.z));
   put("voxel_bytes", std::to_string(h.voxel_bytes));
   put("brick_size", std::to_string(h.brick_size));
@@ -172,6 +177,7 @@ TraceHeader parse_header(const std::string& path, const std::string& text) {
   h.volume_source = get("volume_source");
   h.transfer_function = get("transfer_function");
   if (kv.contains("renderer")) h.renderer = kv["renderer"];
+  if (kv.contains("encoded_from")) h.encoded_from = kv["encoded_from"];
   const auto vol = parse_ints<3>(path, "volume", get("volume"));
   h.volume = {vol[0], vol[1], vol[2]};
   h.voxel_bytes = static_cast<int>(get_int("voxel_bytes"));
@@ -358,6 +364,46 @@ float half_to_float(std::uint16_t h) {
   return std::bit_cast<float>(sign | ((e + 112) << 23) | (m << 13));
 }
 
+const char* to_string(CostEncoding encoding) {
+  switch (encoding) {
+    case CostEncoding::float32:
+      return "float32";
+    case CostEncoding::float16:
+      return "float16";
+    case CostEncoding::log8:
+      return "log8";
+  }
+  return "unknown";
+}
+
+std::optional<CostEncoding> parse_cost_encoding(std::string_view text) {
+  for (const CostEncoding e : {CostEncoding::float32, CostEncoding::float16, CostEncoding::log8}) {
+    if (text == to_string(e)) return e;
+  }
+  return std::nullopt;
+}
+
+Log8Range log8_range(std::span<const float> costs_ms) {
+  float lo = std::numeric_limits<float>::infinity(), hi = 0;
+  for (const float c : costs_ms) {
+    if (c > 0) lo = std::min(lo, c), hi = std::max(hi, c);
+  }
+  if (hi == 0) return {};
+  return {lo, std::log(static_cast<double>(hi) / lo) / (kLog8Top - 1)};
+}
+
+std::uint8_t log8_encode(float cost_ms, const Log8Range& range) {
+  if (!(cost_ms > 0)) return 0;
+  if (range.step == 0) return 1;
+  const double steps = std::round((std::log(static_cast<double>(cost_ms)) - std::log(range.lo_ms)) / range.step);
+  return static_cast<std::uint8_t>(1 + std::clamp(steps, 0.0, static_cast<double>(kLog8Top - 1)));
+}
+
+float log8_decode(std::uint8_t code, const Log8Range& range) {
+  if (code == 0) return 0.0f;
+  return static_cast<float>(std::exp(std::log(range.lo_ms) + (code - 1) * range.step));
+}
+
 std::optional<std::size_t> Trace::find(const JobBox& box) const {
   if (box.brick.value() < 0 || box.brick.index() + 1 >= brick_offset.size()) return std::nullopt;
   const auto first = boxes.begin() + brick_offset[box.brick.index()];
@@ -401,7 +447,7 @@ void write_trace(const std::string& path, const Trace& trace) { write_trace(path
 
 void write_trace(const std::string& path, const Trace& t, CostEncoding encoding) {
   check_structure(path, t);
-  if (encoding != CostEncoding::float32 && encoding != CostEncoding::float16) fail(path, "unknown cost encoding");
+  if (!parse_cost_encoding(to_string(encoding))) fail(path, "unknown cost encoding");
   const std::string text = header_text(t.header);
   std::vector<std::uint8_t> out(kFixedBytes, 0);
   std::memcpy(out.data(), kMagic, 8);
@@ -429,6 +475,11 @@ void write_trace(const std::string& path, const Trace& t, CostEncoding encoding)
   }
   if (encoding == CostEncoding::float32) {
     for (const float c : t.cost_ms) append(out, c);
+  } else if (encoding == CostEncoding::log8) {
+    const Log8Range range = log8_range(t.cost_ms);
+    append(out, range.lo_ms);
+    append(out, range.step);
+    for (const float c : t.cost_ms) append(out, log8_encode(c, range));
   } else {
     for (std::size_t i = 0; i < t.cost_ms.size(); ++i) {
       const std::uint16_t h = float_to_half(t.cost_ms[i]);
@@ -454,8 +505,24 @@ namespace {
 struct Layout {
   std::uint32_t encoding{0};
   std::uint64_t frames{0}, boxes{0}, bricks{0}, poses{0}, header_bytes{0};
-  std::uint64_t boxes_at{0}, offsets_at{0}, poses_at{0}, costs_at{0};
+  std::uint64_t boxes_at{0}, offsets_at{0}, poses_at{0}, range_at{0}, costs_at{0};
 };
+
+// A log8 file's range, checked so that every code decodes to a finite float32 cost and code 1 to a positive one.
+void check_log8_range(const std::string& path, const Log8Range& r) {
+  if (!(std::isfinite(r.lo_ms) && r.lo_ms >= std::numeric_limits<float>::denorm_min() &&
+        r.lo_ms <= std::numeric_limits<float>::max())) {
+    fail(path, "log8 cost range: expected lo_ms a positive number float32 holds, got " + number_text(r.lo_ms));
+  }
+  if (!(std::isfinite(r.step) && r.step >= 0)) {
+    fail(path, "log8 cost range: expected step a finite number >= 0, got " + number_text(r.step));
+  }
+  const double top = std::exp(std::log(r.lo_ms) + (kLog8Top - 1) * r.step);
+  if (!(top <= std::numeric_limits<float>::max())) {
+    fail(path, "log8 cost range: expected code 255 within float32, got lo_ms " + number_text(r.lo_ms) + " and step " +
+                   number_text(r.step) + " (" + number_text(top) + " ms)");
+  }
+}
 
 Layout check_layout(const std::string& path, const std::uint8_t* fixed, std::uint64_t file_size) {
   if (file_size < kFixedBytes) {
@@ -470,17 +537,19 @@ Layout check_layout(const std::string& path, const std::uint8_t* fixed, std::uin
   }
   Layout l;
   l.encoding = u32(12);
-  if (l.encoding != 1 && l.encoding != 2) {
-    fail(path, "unknown cost encoding " + std::to_string(l.encoding) + " (expected 1 or 2)");
+  if (l.encoding < 1 || l.encoding > 3) {
+    fail(path,
+         "unknown cost encoding " + std::to_string(l.encoding) + " (expected 1 = float32, 2 = float16 or 3 = log8)");
   }
   l.frames = u32(16), l.boxes = u32(20), l.bricks = u32(24), l.poses = u32(28), l.header_bytes = u32(32);
   if (l.poses != 0 && l.poses != l.frames)
     fail(path, "pose count " + std::to_string(l.poses) + " is neither 0 nor the frame count");
-  const std::uint64_t cost_size = l.encoding == 1 ? 4 : 2;
+  const std::uint64_t cost_size = l.encoding == 1 ? 4 : l.encoding == 2 ? 2 : 1;
   l.boxes_at = pad8(kFixedBytes + l.header_bytes);
   l.offsets_at = l.boxes_at + kBoxBytes * l.boxes;
   l.poses_at = pad8(l.offsets_at + 4 * (l.bricks + 1));
-  l.costs_at = l.poses_at + kPoseBytes * l.poses;
+  l.range_at = l.poses_at + kPoseBytes * l.poses;
+  l.costs_at = l.range_at + (l.encoding == 3 ? kLog8RangeBytes : 0);
   const std::uint64_t expected = l.costs_at + cost_size * l.frames * l.boxes;
   if (file_size != expected) {
     fail(path, std::string(file_size < expected ? "truncated" : "too long") + ": the header's sizes (" +
@@ -511,7 +580,7 @@ TraceSummary read_trace_summary(const std::string& path) {
   std::string text(l.header_bytes, '\0');
   f.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (!f) fail(path, "read failed");
-  TraceSummary s{parse_header(path, text), static_cast<std::int32_t>(l.frames)};
+  TraceSummary s{parse_header(path, text), static_cast<std::int32_t>(l.frames), CostEncoding{l.encoding}};
   check_header(path, s.header);
   check_frames(path, s.header, s.frames);
   return s;
@@ -553,8 +622,16 @@ Trace read_trace(const std::string& path) {
   }
   t.cost_ms.resize(frames * boxes);
   const std::uint8_t* c = in.data() + costs_at;
-  for (std::uint64_t i = 0; i < frames * boxes; ++i) {
-    t.cost_ms[i] = enc == 1 ? load<float>(c + 4 * i) : half_to_float(load<std::uint16_t>(c + 2 * i));
+  if (enc == static_cast<std::uint32_t>(CostEncoding::log8)) {
+    const Log8Range range{load<double>(in.data() + l.range_at), load<double>(in.data() + l.range_at + 8)};
+    check_log8_range(path, range);
+    std::array<float, kLog8Top + 1> decoded{};
+    for (int code = 0; code <= kLog8Top; ++code) decoded[code] = log8_decode(static_cast<std::uint8_t>(code), range);
+    for (std::uint64_t i = 0; i < frames * boxes; ++i) t.cost_ms[i] = decoded[c[i]];
+  } else {
+    for (std::uint64_t i = 0; i < frames * boxes; ++i) {
+      t.cost_ms[i] = enc == 1 ? load<float>(c + 4 * i) : half_to_float(load<std::uint16_t>(c + 2 * i));
+    }
   }
   check_structure(path, t);
   return t;

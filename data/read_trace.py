@@ -3,7 +3,7 @@
 
     from read_trace import read_trace
     t = read_trace("data/trace-352.bytrace")
-    t["costs"]          # frames x boxes, milliseconds
+    t["costs"]          # frames x boxes, milliseconds (float32, float16 or log8 in the file)
     t["boxes"]          # structured: brick, level[3], index[3]
     t["brick_offset"]   # boxes of brick b: brick_offset[b] .. brick_offset[b+1]
     t["poses"]          # frames x 2 x 3: eye, focus
@@ -47,9 +47,25 @@ def read_trace(path):
     off = (off + 4 * (int(bricks) + 1) + 7) // 8 * 8
     pose = np.frombuffer(raw, "<f8", 6 * int(poses), off).reshape(int(poses), 2, 3)
     off += 48 * int(poses)
-    costs = np.frombuffer(raw, "<f2" if enc == 2 else "<f4", int(frames) * int(boxes), off)
+    n = int(frames) * int(boxes)
+    if enc == 3:
+        costs = _log8_costs(path, raw, off, n)
+    elif enc in (1, 2):
+        costs = np.frombuffer(raw, "<f2" if enc == 2 else "<f4", n, off).astype(np.float64)
+    else:
+        raise ValueError(f"{path}: unknown cost encoding {enc}")
     return {"header": header, "boxes": box, "brick_offset": brick_offset, "poses": pose,
-            "costs": costs.reshape(int(frames), int(boxes)).astype(np.float64)}
+            "costs": costs.reshape(int(frames), int(boxes))}
+
+
+def _log8_costs(path, raw, off, n):
+    """Code 0 is 0 ms, code c >= 1 is exp(ln lo + (c - 1) step) ms rounded to float32, as the C++ reader does."""
+    lo, step = np.frombuffer(raw, "<f8", 2, off)
+    if not (np.isfinite(lo) and lo > 0 and np.isfinite(step) and step >= 0):
+        raise ValueError(f"{path}: log8 cost range: expected lo_ms > 0 and step >= 0, got {lo!r}, {step!r}")
+    table = np.zeros(256)
+    table[1:] = np.exp(np.log(lo) + np.arange(255) * step).astype(np.float32)
+    return table[np.frombuffer(raw, "u1", n, off + 16)]
 
 
 if __name__ == "__main__":

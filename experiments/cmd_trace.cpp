@@ -38,7 +38,10 @@ int cmd_trace(int argc, char** argv) {
       ("checkpoint", po::value<double>()->default_value(60.0),
        "every this many seconds of capture, write the frames measured so far to --out (0: after every frame), for "
        "--resume after a lost machine")
-      ("encoding", po::value<std::string>()->default_value("float16"), "cost encoding: float16 or float32")
+      ("encoding", po::value<std::string>()->default_value("float16"),
+       "cost encoding: float16 or float32. Not log8: its range is the whole capture's smallest and largest cost, "
+       "not known while checkpoints are written, and a resumed capture would round its kept frames twice; convert "
+       "the finished trace with brickyard trace-encode")
       ("json", "print a summary as one JSON document on stdout");
   // clang-format on
   const CommandSpec spec{"trace",
@@ -54,6 +57,15 @@ int cmd_trace(int argc, char** argv) {
     throw InputError("brickyard trace: expected --out FILE (see brickyard trace --help)");
   }
   const std::string out = vm.count("out") != 0 ? vm["out"].as<std::string>() : resume;
+  const std::string encoding = vm["encoding"].as<std::string>();
+  if (encoding == "log8") {
+    throw InputError(
+        "--encoding: expected float16 or float32, got 'log8' (its range is the whole capture's: convert "
+        "the finished trace with brickyard trace-encode)");
+  }
+  if (encoding != "float16" && encoding != "float32") {
+    throw InputError("--encoding: expected float16 or float32, got '" + encoding + "'");
+  }
   std::error_code ec;
   const bool continues_out =
       !resume.empty() && std::filesystem::weakly_canonical(out, ec) == std::filesystem::weakly_canonical(resume, ec);
@@ -63,10 +75,6 @@ int cmd_trace(int argc, char** argv) {
   bool replace = vm.count("force") != 0 || continues_out;  // the trace continued is replaced by its continuation
   check_out_file("--out", out, replace, inputs);
   const GpuScene scene = read_gpu_scene(vm, "brickyard trace");
-  const std::string encoding = vm["encoding"].as<std::string>();
-  if (encoding != "float16" && encoding != "float32") {
-    throw InputError("--encoding: expected float16 or float32, got '" + encoding + "'");
-  }
 
   gpu::CaptureParams params;
   TraceHeader& h = params.header;
@@ -122,6 +130,11 @@ int cmd_trace(int argc, char** argv) {
   };
   Trace earlier;
   if (!resume.empty()) {
+    if (read_trace_summary(resume).encoding == CostEncoding::log8) {
+      throw InputError("--resume " + resume +
+                       ": expected a capture's float16 or float32 trace, got a log8 one (its kept frames would be "
+                       "rounded twice): resume the trace it was encoded from");
+    }
     earlier = read_trace(resume);
     TraceHeader now = h;
     now.camera.volume = now.volume;

@@ -20,6 +20,7 @@ int cmd_trace(int argc, char** argv);         // gpu: measure per-job costs alon
 int cmd_render_frame(int argc, char** argv);  // gpu (or CPU reference): one composited PNG
 int cmd_calibrate(int argc, char** argv);     // fit the cost model to a trace
 int cmd_trace_stats(int argc, char** argv);   // the regime a trace puts the paper's mechanisms in
+int cmd_trace_encode(int argc, char** argv);  // a trace rewritten with another cost encoding, and the loss
 int cmd_render(int argc, char** argv);        // the real distributed render under mpirun, with its prediction
 int cmd_step_error(int argc, char** argv);    // the ray step against image error and render time (CPU reference)
 

@@ -30,6 +30,8 @@ constexpr std::array kSubcommands{
     Subcommand{"render", brickyard::cmd_render, "render an experiment for real under mpirun and check the prediction"},
     Subcommand{"calibrate", brickyard::cmd_calibrate, "fit a cost rung to a trace"},
     Subcommand{"trace-stats", brickyard::cmd_trace_stats, "the regime of a trace: brick spread, split cost, overhead"},
+    Subcommand{"trace-encode", brickyard::cmd_trace_encode,
+               "rewrite a trace with another cost encoding (log8: 1 byte)"},
     Subcommand{"step-error", brickyard::cmd_step_error, "the ray step against image error and render time (CPU)"},
 };
 

@@ -73,6 +73,7 @@ void expect_same_header(const TraceHeader& r, const TraceHeader& t) {
   EXPECT_EQ(r.volume_source, t.volume_source);
   EXPECT_EQ(r.transfer_function, t.transfer_function);
   EXPECT_EQ(r.renderer, t.renderer);
+  EXPECT_EQ(r.encoded_from, t.encoded_from);
   EXPECT_EQ(r.volume, t.volume);
   EXPECT_EQ(r.voxel_bytes, t.voxel_bytes);
   EXPECT_EQ(r.brick_size, t.brick_size);
@@ -118,6 +119,173 @@ TEST(Trace, Float16CostsHalveTheSizeAndRoundWithinTwoToTheMinusEleven) {
   }
   std::filesystem::remove(p32);
   std::filesystem::remove(p16);
+}
+
+// Costs spread log-uniformly over [lo, hi] ms, one in ten of them 0.
+void set_log_uniform_costs(Trace& t, double lo, double hi, std::uint64_t seed) {
+  Rng rng(seed);
+  for (float& c : t.cost_ms) {
+    c = rng.uniform01() < 0.1 ? 0.0f : static_cast<float>(std::exp(rng.uniform(std::log(lo), std::log(hi))));
+  }
+}
+
+// The smallest and largest positive cost, found here without the library's log8 code.
+std::pair<float, float> positive_range(const std::vector<float>& costs) {
+  float lo = 1e30f, hi = 0;
+  for (const float c : costs) {
+    if (c > 0) lo = std::min(lo, c), hi = std::max(hi, c);
+  }
+  return {lo, hi};
+}
+
+TEST(Trace, Log8CostsTakeOneByteAndRoundWithinHalfAStepOfTheFilesOwnRangeInLogSpace) {
+  Trace t = small_trace(40);
+  set_log_uniform_costs(t, 0.002, 0.5, 11);  // more than two decades
+  t.header.encoded_from = "float32 trace x.bytrace (1 bytes)\nsecond line";
+  const std::string p32 = temp_path("brickyard_trace_l32.bytrace"), p8 = temp_path("brickyard_trace_l8.bytrace");
+  write_trace(p32, t, CostEncoding::float32);
+  write_trace(p8, t, CostEncoding::log8);
+  // 3 bytes less per cost, 16 more for the range (f64 lo_ms, f64 step).
+  EXPECT_EQ(std::filesystem::file_size(p32) - std::filesystem::file_size(p8), 3 * t.cost_ms.size() - 16);
+  const Trace r = read_trace(p8);
+  expect_same_header(r.header, t.header);
+  EXPECT_EQ(r.boxes, t.boxes);
+  EXPECT_EQ(r.poses, t.poses);
+  EXPECT_EQ(read_trace_summary(p8).encoding, CostEncoding::log8);
+  // The bound from the range alone: a cost lies within step/2 of its code in log space, so its relative error is at
+  // most exp(step/2) - 1, plus the float32 rounding of the decoded value (2^-24, doubled for slack).
+  const auto [lo, hi] = positive_range(t.cost_ms);
+  ASSERT_GT(hi / lo, 100.0f);
+  const double step = std::log(static_cast<double>(hi) / lo) / 254;
+  const double bound = std::expm1(step / 2) + std::ldexp(1.0, -23);
+  double worst = 0;
+  std::set<float> values;
+  for (std::size_t i = 0; i < t.cost_ms.size(); ++i) {
+    if (t.cost_ms[i] == 0) {
+      ASSERT_EQ(r.cost_ms[i], 0.0f) << i;
+      continue;
+    }
+    const double e = std::abs(static_cast<double>(r.cost_ms[i]) / t.cost_ms[i] - 1);
+    ASSERT_LE(e, bound) << i << ": " << t.cost_ms[i] << " read as " << r.cost_ms[i];
+    worst = std::max(worst, e);
+    values.insert(r.cost_ms[i]);
+  }
+  EXPECT_LE(values.size(), 255u);
+  EXPECT_GT(worst, 0.8 * bound);  // thousands of costs: some lie near the middle between two codes
+  std::filesystem::remove(p32);
+  std::filesystem::remove(p8);
+}
+
+TEST(Trace, Log8DecodesTheSmallestAndLargestCostAndZeroExactly) {
+  Trace t = small_trace(4);
+  set_log_uniform_costs(t, 0.004, 0.2, 12);
+  t.cost_ms[5] = 0.0033f;  // the committed 352^3 trace's range
+  t.cost_ms[t.cost_ms.size() - 2] = 0.242f;
+  t.cost_ms[0] = 0.0f;
+  const std::string p = temp_path("brickyard_trace_ends.bytrace");
+  write_trace(p, t, CostEncoding::log8);
+  Trace r = read_trace(p);
+  EXPECT_EQ(r.cost_ms[5], 0.0033f);
+  EXPECT_EQ(r.cost_ms[t.cost_ms.size() - 2], 0.242f);
+  EXPECT_EQ(r.cost_ms[0], 0.0f);
+  // One cost value (step 0), and no positive cost at all, round trip exactly.
+  for (const float c : {0.017f, 0.0f}) {
+    std::fill(t.cost_ms.begin(), t.cost_ms.end(), c);
+    t.cost_ms[1] = 0.0f;
+    write_trace(p, t, CostEncoding::log8);
+    r = read_trace(p);
+    EXPECT_EQ(r.cost_ms, t.cost_ms) << c;
+  }
+  std::filesystem::remove(p);
+}
+
+// Overwrites bytes at `at` (from the end when negative) and writes a valid checksum.
+void patch_bytes(const std::string& path, std::int64_t at, const void* data, std::size_t size) {
+  std::string bytes = [&] {
+    std::ifstream f(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  }();
+  const auto pos = static_cast<std::size_t>(at >= 0 ? at : static_cast<std::int64_t>(bytes.size()) + at);
+  std::memcpy(bytes.data() + pos, data, size);
+  const std::uint32_t crc =
+      crc32(std::span(reinterpret_cast<const std::uint8_t*>(bytes.data()) + 40, bytes.size() - 40));
+  std::memcpy(bytes.data() + 36, &crc, 4);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+TEST(Trace, AMalformedLog8RangeIsRefusedNamingWhatIsWrong) {
+  const Trace t = small_trace();
+  const std::string p = temp_path("brickyard_trace_range.bytrace");
+  const auto range_at = -static_cast<std::int64_t>(t.cost_ms.size() + 16);  // f64 lo_ms, f64 step, then the codes
+  const double nan = std::nan(""), inf = HUGE_VAL;
+  const std::vector<std::tuple<double, double, std::string>> cases{
+      {nan, 0.01, "log8 cost range: expected lo_ms a positive number float32 holds, got nan"},
+      {0.0, 0.01, "log8 cost range: expected lo_ms a positive number float32 holds, got 0"},
+      {-1.0, 0.01, "log8 cost range: expected lo_ms a positive number float32 holds, got -1"},
+      {inf, 0.01, "log8 cost range: expected lo_ms a positive number float32 holds, got inf"},
+      {1e-300, 0.01, "log8 cost range: expected lo_ms a positive number float32 holds, got 1e-300"},
+      {0.003, nan, "log8 cost range: expected step a finite number >= 0, got nan"},
+      {0.003, -0.01, "log8 cost range: expected step a finite number >= 0, got -0.01"},
+      {0.003, inf, "log8 cost range: expected step a finite number >= 0, got inf"},
+      // e^254 ms: code 255 would be infinite as a float32 cost.
+      {1.0, 1.0, "log8 cost range: expected code 255 within float32, got lo_ms 1 and step 1"}};
+  for (const auto& [lo, step, message] : cases) {
+    write_trace(p, t, CostEncoding::log8);
+    ASSERT_NO_THROW(read_trace(p));
+    const double range[2] = {lo, step};
+    patch_bytes(p, range_at, range, sizeof range);
+    try {
+      (void)read_trace(p);
+      ADD_FAILURE() << lo << ", " << step << " was accepted";
+    } catch (const TraceError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(p + ": " + message, 0), 0u) << e.what();
+    }
+  }
+  // A file cut inside its range or its codes is truncated; an encoding this reader does not know is named.
+  for (const std::uintmax_t cut : {std::uintmax_t{1}, t.cost_ms.size() + 8}) {
+    write_trace(p, t, CostEncoding::log8);
+    std::filesystem::resize_file(p, std::filesystem::file_size(p) - cut);
+    try {
+      (void)read_trace(p);
+      ADD_FAILURE() << "a log8 trace cut by " << cut << " bytes was accepted";
+    } catch (const TraceError& e) {
+      EXPECT_NE(std::string(e.what()).find(p + ": truncated"), std::string::npos) << e.what();
+    }
+  }
+  write_trace(p, t, CostEncoding::log8);
+  const std::uint32_t four = 4;
+  patch_bytes(p, 12, &four, 4);
+  try {
+    (void)read_trace(p);
+    ADD_FAILURE() << "encoding 4 was accepted";
+  } catch (const TraceError& e) {
+    EXPECT_EQ(std::string(e.what()), p + ": unknown cost encoding 4 (expected 1 = float32, 2 = float16 or 3 = log8)");
+  }
+  std::filesystem::remove(p);
+}
+
+TEST(Log8, EncodesToTheNearestCodeInLogSpace) {
+  const Log8Range r{0.01, std::log(100.0) / 254};  // codes 1..255 span 0.01 .. 1 ms
+  EXPECT_EQ(log8_encode(0.0f, r), 0);
+  EXPECT_EQ(log8_encode(0.01f, r), 1);
+  EXPECT_EQ(log8_encode(1.0f, r), 255);
+  EXPECT_EQ(log8_encode(0.1f, r), 128);  // the geometric middle: ln 10 / ln 100 * 254 = 127 steps
+  // Just below and above the midpoint in log space between codes 128 and 129 (hand: 0.1 * exp(step/2)).
+  const double mid = 0.1 * std::exp(r.step / 2);
+  EXPECT_EQ(log8_encode(static_cast<float>(mid * (1 - 1e-6)), r), 128);
+  EXPECT_EQ(log8_encode(static_cast<float>(mid * (1 + 1e-6)), r), 129);
+  EXPECT_EQ(log8_encode(0.001f, r), 1);  // below the range: its end codes
+  EXPECT_EQ(log8_encode(5.0f, r), 255);
+  EXPECT_FLOAT_EQ(log8_decode(128, r), 0.1f);
+  EXPECT_EQ(log8_decode(0, r), 0.0f);
+  const std::array<float, 4> costs{0.0f, 0.05f, 0.02f, 0.08f};
+  const Log8Range got = log8_range(costs);
+  EXPECT_EQ(got.lo_ms, 0.02f);
+  EXPECT_DOUBLE_EQ(got.step, std::log(4.0) / 254);  // hand: ln(0.08/0.02)/254
+  EXPECT_EQ(log8_range(std::array<float, 2>{0.0f, 0.0f}).step, 0.0);
+  EXPECT_EQ(parse_cost_encoding("log8"), CostEncoding::log8);
+  EXPECT_EQ(parse_cost_encoding("float8"), std::nullopt);
+  EXPECT_STREQ(to_string(CostEncoding::float16), "float16");
 }
 
 TEST(Trace, ATruncatedFileIsRefusedWithAClearError) {
@@ -351,14 +519,22 @@ TEST(Float16, ConvertsExactValuesAndRoundsToNearestEven) {
   }
 }
 
-TEST(TracePythonReader, ReadsTheSameNumbersWithNumpy) {
-  if (std::system("/usr/bin/python3 -c 'import numpy' > /dev/null 2>&1") != 0) GTEST_SKIP() << "no python3 with numpy";
-  const Trace t = small_trace(3);
+// data/read_trace.py, run as a script (its key=value summary) and as a module (every cost, printed exactly), against
+// the C++ reader on the same file.
+void expect_python_reads_as_cpp(CostEncoding encoding) {
+  Trace t = small_trace(3);
+  if (encoding == CostEncoding::log8) set_log_uniform_costs(t, 0.003, 0.25, 13);
   const std::string p = temp_path("brickyard_trace_py.bytrace"), out = temp_path("brickyard_trace_py.txt");
-  write_trace(p, t, CostEncoding::float16);
+  const std::string costs_out = temp_path("brickyard_trace_py_costs.txt");
+  write_trace(p, t, encoding);
   const std::string cmd =
       std::string("/usr/bin/python3 ") + BRICKYARD_SOURCE_DIR + "/data/read_trace.py " + p + " > " + out;
   ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string costs_cmd = std::string("/usr/bin/python3 -c 'import sys; sys.path.insert(0, \"") +
+                                BRICKYARD_SOURCE_DIR + "/data\"); from read_trace import read_trace; " +
+                                "[print(repr(float(c))) for c in read_trace(sys.argv[1])[\"costs\"].ravel()]' " + p +
+                                " > " + costs_out;
+  ASSERT_EQ(std::system(costs_cmd.c_str()), 0);
   std::ifstream f(out);
   std::map<std::string, std::string> kv;
   for (std::string line; std::getline(f, line);) {
@@ -382,8 +558,27 @@ TEST(TracePythonReader, ReadsTheSameNumbersWithNumpy) {
   EXPECT_EQ(kv["cuda"], "13.0");
   EXPECT_EQ(kv["date"], "2026-12-13T00:00:00Z");
   EXPECT_EQ(kv["command"], "brickyard trace --out 'a b'\\nsecond line \\\\ backslash");  // escaped, one line
+  // Every cost: equal, up to one float32 rounding where numpy's exp and the C library's differ in the last bit.
+  std::ifstream cf(costs_out);
+  std::size_t n = 0;
+  for (std::string line; std::getline(cf, line); ++n) {
+    ASSERT_LT(n, r.cost_ms.size());
+    EXPECT_NEAR(std::stod(line), r.cost_ms[n], std::ldexp(r.cost_ms[n], -23)) << n;
+  }
+  EXPECT_EQ(n, r.cost_ms.size());
   std::filesystem::remove(p);
   std::filesystem::remove(out);
+  std::filesystem::remove(costs_out);
+}
+
+TEST(TracePythonReader, ReadsTheSameNumbersWithNumpy) {
+  if (std::system("/usr/bin/python3 -c 'import numpy' > /dev/null 2>&1") != 0) GTEST_SKIP() << "no python3 with numpy";
+  expect_python_reads_as_cpp(CostEncoding::float16);
+}
+
+TEST(TracePythonReader, DecodesLog8CostsAsTheCppReaderDoes) {
+  if (std::system("/usr/bin/python3 -c 'import numpy' > /dev/null 2>&1") != 0) GTEST_SKIP() << "no python3 with numpy";
+  expect_python_reads_as_cpp(CostEncoding::log8);
 }
 
 }  // namespace
