@@ -1,7 +1,6 @@
 #include "experiments/render_loop.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -19,7 +18,7 @@
 #include "gpu/device_info.hpp"
 #include "gpu/raycaster.hpp"
 #include "gpu/transfer_function.hpp"
-#include "sim/simulator.hpp"
+#include "sim/frame_schedule.hpp"
 
 #if BRICKYARD_HAVE_MPI
 #include <mpi.h>
@@ -298,16 +297,8 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
 
   const std::vector<CameraPose> poses = camera_path(config.camera);
   const std::int32_t frames = config.camera.frames;
-  JobForest forest(grid, kInitialEstimateMs);
-  const bool split = splits_jobs(config.policy.variant);
-  ScheduleProblem problem;
-  problem.devices = ranks;
-  JobSet set;
-  ScheduleWorkspace workspace;
-  Schedule sched;
-  std::vector<std::pair<std::uint64_t, std::int32_t>> order;
+  FrameScheduler frame_scheduler(grid, frame_schedule_setup(config, copies), holders);
   std::vector<std::int32_t> counts(static_cast<std::size_t>(ranks)), displs(static_cast<std::size_t>(ranks));
-  std::vector<std::int32_t> plan;  // device-major, schedule order within a device: positions k into `order`
   std::vector<float> my_ms, all_ms, cost;
   std::vector<double> estimate;
   std::vector<gpu::SubImage> subs;
@@ -324,42 +315,19 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
     const auto t0 = Clock::now();
     const Camera camera =
         make_camera(poses[static_cast<std::size_t>(f)], scene.fov_y_deg, scene.image_width, scene.image_height);
-    JobForest::UpdateStats stats{};
-    if (split) {
-      const double a = split_threshold(forest.total_estimate(), ranks, copies, config.policy.r_ms);
-      stats = forest.update(a, camera.forward, config.policy.limits);
-    }
-    const std::span<const Job> jobs = forest.leaves();
+    const FrameSchedule& planned = frame_scheduler.plan(camera.forward);
+    const Schedule& sched = planned.schedule;
+    const std::span<const Job> jobs = frame_scheduler.jobs();
     const std::size_t n = jobs.size();
     if (n > 32766) throw std::invalid_argument("frame " + std::to_string(f) + ": more than 32766 jobs");
-    // simulate()'s order: estimate descending (the bits of a non-negative double order like it), ties by job.
-    order.resize(n);
-    for (std::size_t j = 0; j < n; ++j) {
-      const auto bits = std::bit_cast<std::uint64_t>(jobs[j].estimate);
-      order[j] = {std::uint64_t{0x7FFF'FFFF'FFFF'FFFF} - bits, static_cast<std::int32_t>(j)};
-    }
-    std::sort(order.begin(), order.end());
-    set.clear();
-    for (const auto& keyed : order) {
-      const Job& job = jobs[static_cast<std::size_t>(keyed.second)];
-      set.add(job.estimate, holders[job.box.brick.index()], job.box.brick);
-    }
-    schedule(config.policy.scheduler, problem, set, workspace, sched);
-    std::fill(counts.begin(), counts.end(), 0);
-    for (std::size_t k = 0; k < n; ++k) ++counts[sched.device_of_job[k].index()];
-    for (int d = 0, at = 0; d < ranks; at += counts[static_cast<std::size_t>(d)], ++d) {
-      displs[static_cast<std::size_t>(d)] = at;
-    }
-    plan.resize(n);
-    {
-      std::vector<std::int32_t> fill(displs);
-      for (std::size_t k = 0; k < n; ++k) {
-        plan[static_cast<std::size_t>(fill[sched.device_of_job[k].index()]++)] = static_cast<std::int32_t>(k);
-      }
+    for (int d = 0; d < ranks; ++d) {
+      const auto i = static_cast<std::size_t>(d);
+      displs[i] = planned.device_offset[i];
+      counts[i] = planned.device_offset[i + 1] - planned.device_offset[i];
     }
     std::uint64_t hash = mix(14695981039346656037ULL, static_cast<std::uint64_t>(f));
     for (std::size_t k = 0; k < n; ++k) {
-      const JobBox& b = jobs[static_cast<std::size_t>(order[k].second)].box;
+      const JobBox& b = jobs[static_cast<std::size_t>(planned.job_of[k])].box;
       hash = mix(hash, static_cast<std::uint64_t>(b.brick.value()) | (std::uint64_t{b.level[0]} << 32) |
                            (std::uint64_t{b.level[1]} << 40) | (std::uint64_t{b.level[2]} << 48));
       hash = mix(hash, b.index[0] | (std::uint64_t{b.index[1]} << 21) | (std::uint64_t{b.index[2]} << 42));
@@ -385,7 +353,7 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
 
     // The sub-images: the compositing rank receives every other rank's into place while it renders its own.
     const auto job_spec = [&](std::size_t k) {
-      const JobBox& b = jobs[static_cast<std::size_t>(order[k].second)].box;
+      const JobBox& b = jobs[static_cast<std::size_t>(planned.job_of[k])].box;
       return gpu::JobSpec{b.brick, job_voxels(grid, b)};
     };
     const bool composites = rank == compositor;
@@ -414,7 +382,7 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
     sent.reserve(composites ? 0 : mine_n);
     my_ms.resize(mine_n);
     for (std::size_t i = 0; i < mine_n; ++i) {
-      const auto k = static_cast<std::size_t>(plan[first + i]);
+      const auto k = static_cast<std::size_t>(planned.by_device[first + i]);
       const gpu::JobSpec spec = job_spec(k);
       const auto start = Clock::now();
       gpu::SubImage sub = renderer.render(camera, spec);
@@ -465,8 +433,8 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
     r.device_render_ms.assign(static_cast<std::size_t>(ranks), 0.0);
     for (std::size_t p = 0, d = 0; p < n; ++p) {
       while (static_cast<std::int32_t>(p) >= displs[d] + counts[d]) ++d;
-      const auto k = static_cast<std::size_t>(plan[p]);
-      cost[static_cast<std::size_t>(order[k].second)] = all_ms[p];
+      const auto k = static_cast<std::size_t>(planned.by_device[p]);
+      cost[static_cast<std::size_t>(planned.job_of[k])] = all_ms[p];
       r.device_render_ms[d] += static_cast<double>(all_ms[p]);
     }
     estimate.assign(cost.begin(), cost.end());
@@ -486,15 +454,15 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
       r.times_wait_ms = ms_between(t_composited, t_end);
       r.layer_pixels = layer_pixels;
       r.jobs = static_cast<std::int32_t>(n);
-      r.splits = stats.splits;
-      r.merges = stats.merges;
+      r.splits = planned.stats.splits;
+      r.merges = planned.stats.merges;
       r.schedule_hash = hash;
       composite_ms_total += composite_ms;
       layer_pixels_total += layer_pixels;
       result.frames.push_back(r);
       if (setup.on_frame) setup.on_frame(result.frames.back(), image);
     }
-    forest.set_estimates(estimate);
+    frame_scheduler.set_estimates(estimate);
   }
   // Every rank's spans, gathered once at the end (they decide nothing during the run).
   std::vector<float> all_spans(rank == compositor ? spans.size() * static_cast<std::size_t>(ranks) : 0);

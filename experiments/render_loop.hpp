@@ -1,11 +1,11 @@
 #pragma once
 // The real distributed renderer of the paper's scheme (brickyard render): one MPI rank per device of the cluster.
 // Every rank computes the distribution, holds (generates) only its own bricks, and every frame computes the same job
-// trees and schedule from the previous frame's measured job times (exactly as simulate() does, so that the
-// simulator's replay of those times schedules alike), checks that schedule's hash against every other rank's,
-// renders its jobs in schedule order and sends each sub-image to the compositing rank without blocking (MPI_Isend)
-// while it renders the next; the compositing rank blends them in visibility order. The times are then shared by
-// every rank (MPI_Iallgatherv, one float per job). One rank without MPI is the same loop with nothing sent.
+// trees and schedule from the previous frame's measured job times (with sim/frame_schedule.hpp, as simulate() does,
+// so that the simulator's replay of those times schedules alike), checks that schedule's hash against every other
+// rank's, renders its jobs in schedule order and sends each sub-image to the compositing rank without blocking
+// (MPI_Isend) while it renders the next; the compositing rank blends them in visibility order. The times are then
+// shared by every rank (MPI_Iallgatherv, one float per job). One rank without MPI is the same loop with nothing sent.
 #include <cstdint>
 #include <functional>
 #include <optional>

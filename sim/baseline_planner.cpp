@@ -5,13 +5,9 @@
 
 #include "core/cost_model.hpp"
 #include "core/job_tree.hpp"
+#include "sim/frame_schedule.hpp"
 
 namespace brickyard {
-
-namespace {
-// The first frame's estimate of every brick, as the paper's scheme starts ("the same, arbitrary value").
-constexpr double kInitialEstimateMs = 1.0;
-}  // namespace
 
 BaselinePlanner::BaselinePlanner(const BrickGrid& grid, int voxel_bytes, BaselineSetup setup)
     : grid_(grid),

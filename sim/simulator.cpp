@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <bit>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -23,6 +22,7 @@
 #include "sim/baseline_planner.hpp"
 #include "sim/frame_engine.hpp"
 #include "sim/frame_replay.hpp"
+#include "sim/frame_schedule.hpp"
 #include "sim/model_trace.hpp"
 #include "sim/rung_costs.hpp"
 #include "sim/trace_cost_source.hpp"
@@ -397,7 +397,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   }
   result.effects = effects.enabled();
   result.metrics.redundancy = redundancy_factor(result.distribution, bricks);
-  const std::vector<std::vector<DeviceId>> holders = holders_of(result.distribution, bricks);
+  std::vector<std::vector<DeviceId>> holders = holders_of(result.distribution, bricks);
   const int copies = max_copies(result.distribution, bricks);
   std::int64_t unheld_bytes = 0;
   for (std::int32_t b = 0; b < bricks; ++b) {
@@ -477,8 +477,9 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     engine.emplace(engine_setup);
   }
   const bool speeds_on = effects.device_speeds && !cluster.speeds.empty();
-  ScheduleProblem problem;
-  problem.devices = devices;
+  FrameScheduleSetup schedule_setup = frame_schedule_setup(config, copies);
+  schedule_setup.limits = limits;
+  ScheduleProblem& problem = schedule_setup.problem;
   if (speeds_on) problem.speeds = cluster.speeds;
   if (effects.brick_upload) {
     // One constant for every missing brick: C plus the transfer of the largest of them (edge bricks are smaller).
@@ -488,14 +489,9 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   const bool footprints = effects.image_transfer || effects.compositing;
   result.reproducible = !(effects.scheduler_time && effects.scheduler_time->measured);
 
-  JobForest forest(grid, kInitialEstimateMs);
-  const bool split = splits_jobs(config.policy.variant);
-  JobSet set;
-  ScheduleWorkspace workspace;
-  Schedule sched;
+  FrameScheduler frame_scheduler(grid, std::move(schedule_setup), std::move(holders));
   std::vector<double> cost, estimate;
-  std::vector<std::pair<std::uint64_t, std::int32_t>> order;  // (render order key, job)
-  std::vector<std::int32_t> device_fill, upload_brick;        // upload_brick[u]: the brick of plan.uploads[u]
+  std::vector<std::int32_t> upload_brick;  // upload_brick[u]: the brick of plan.uploads[u]
   FramePlan plan;
   plan.device_offset.resize(device_count + 1);
   if (options.keep_frames) result.frames.reserve(static_cast<std::size_t>(config.camera.frames));
@@ -555,37 +551,12 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
       if (options.progress && !options.progress(done, frames)) break;
       continue;
     }
-    JobForest::UpdateStats stats{};
-    if (split) {
-      const double a = split_threshold(forest.total_estimate(), devices, copies, config.policy.r_ms);
-      stats = forest.update(a, camera.forward, limits);
-    }
-    const std::span<const Job> jobs = forest.leaves();
+    const FrameSchedule& planned = frame_scheduler.plan(camera.forward);
+    const Schedule& sched = planned.schedule;
+    const std::span<const Job> jobs = frame_scheduler.jobs();
     const std::size_t n = jobs.size();
 
-    // The order the scheduler gets the jobs in and each device renders its own in: by estimate descending (one
-    // integer key per job: the bits of a non-negative double order like the double, so 2^63 - 1 - bits orders it
-    // descending), ties by job; jobs that wait for an upload last (the top bit), so that the upload overlaps the
-    // device's other work. The greedy scheduler sorts by estimate itself; given them sorted, it sorts fast.
-    const auto unheld = [&](std::size_t j) { return holders[jobs[j].box.brick.index()].empty(); };
-    order.resize(n);
-    for (std::size_t j = 0; j < n; ++j) {
-      const auto bits = std::bit_cast<std::uint64_t>(jobs[j].estimate);
-      const std::uint64_t upload_last = unheld(j) ? std::uint64_t{1} << 63 : 0;
-      order[j] = {upload_last | (std::uint64_t{0x7FFF'FFFF'FFFF'FFFF} - bits), static_cast<std::int32_t>(j)};
-    }
-    std::sort(order.begin(), order.end());
-
-    set.clear();
-    for (const auto& keyed : order) {
-      const Job& job = jobs[static_cast<std::size_t>(keyed.second)];
-      set.add(job.estimate, holders[job.box.brick.index()], job.box.brick);
-    }
-    const auto sched_start = std::chrono::steady_clock::now();
-    schedule(config.policy.scheduler, problem, set, workspace, sched);
-    const auto sched_wall = std::chrono::steady_clock::now() - sched_start;
-
-    // True costs; device d renders plan.jobs[device_offset[d] ..) in the order above.
+    // True costs; device d renders plan.jobs[device_offset[d] ..) in the schedule's order.
     cost.resize(n);
     if (model != nullptr && n > static_cast<std::size_t>(bricks)) model->expect_deeper_boxes();  // a split brick
     for (std::size_t j = 0; j < n; ++j) cost[j] = source->job_cost_ms(jobs[j].box);
@@ -601,22 +572,19 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
         if (ref > 0) job_errors.push_back(std::abs(cost[j] - ref) / ref);
       }
     }
-    std::fill(plan.device_offset.begin(), plan.device_offset.end(), 0);
-    for (std::size_t k = 0; k < n; ++k) ++plan.device_offset[sched.device_of_job[k].index() + 1];
-    for (std::size_t d = 0; d < device_count; ++d) plan.device_offset[d + 1] += plan.device_offset[d];
-    device_fill.assign(plan.device_offset.begin(), plan.device_offset.end() - 1);
+    plan.device_offset.assign(planned.device_offset.begin(), planned.device_offset.end());
     plan.jobs.resize(n);
     plan.uploads.clear();
     for (std::size_t k = 0; k < n; ++k) {
-      const auto j = static_cast<std::size_t>(order[k].second);
+      const auto j = static_cast<std::size_t>(planned.job_of[k]);
       const DeviceId d = sched.device_of_job[k];
       const double speed = speeds_on ? cluster.speeds[d.index()] : 1.0;
-      FrameJob& fj = plan.jobs[static_cast<std::size_t>(device_fill[d.index()]++)];
+      FrameJob& fj = plan.jobs[static_cast<std::size_t>(planned.slot_of[k])];
       fj.render = SimTime::from_ms(cost[j] / speed);
       fj.pixels =
           footprints ? screen_footprint(camera, to_world(job_voxels(grid, jobs[j].box)), pixel_scale).pixels() : 0;
       fj.upload = -1;
-      if (unheld(j)) {
+      if (!frame_scheduler.held(jobs[j].box.brick)) {
         const BrickId b = jobs[j].box.brick;
         for (std::size_t u = 0; u < plan.uploads.size() && fj.upload < 0; ++u) {
           if (plan.uploads[u].device == d.value() && upload_brick[u] == b.value()) {
@@ -631,9 +599,9 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
         }
       }
     }
-    plan.start = scheduler_delay(effects, sched_wall, static_cast<std::int64_t>(n));
+    plan.start = scheduler_delay(effects, planned.schedule_wall, static_cast<std::int64_t>(n));
     const FrameOutcome& out = replayer ? replayer->run(plan) : engine->run(plan);
-    record(f, out, static_cast<std::int64_t>(n), stats, sched.lower_bound, plan.start, 0);
+    record(f, out, static_cast<std::int64_t>(n), planned.stats, sched.lower_bound, plan.start, 0);
 
     // This frame's costs are the next frame's estimates, as measured (with noise when the scene asks for it).
     estimate.assign(cost.begin(), cost.end());
@@ -641,7 +609,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
       const double sigma = effects.estimate_noise->relative_sigma;
       for (double& e : estimate) e *= std::max(0.0, 1.0 + sigma * noise.normal());
     }
-    forest.set_estimates(estimate);
+    frame_scheduler.set_estimates(estimate);
     ++done;
     if (options.progress && !options.progress(done, frames)) break;
   }

@@ -11,10 +11,6 @@
 
 namespace brickyard {
 
-// The first frame's estimate of every brick ("the same, arbitrary value", Sec. 5.1), in ms. A real renderer that
-// is to schedule as simulate() does starts from it too.
-inline constexpr double kInitialEstimateMs = 1.0;
-
 // Job costs that several points of one experiment can share (same volume, bricks, image, camera path and cost
 // parameters): built on first use, then only read. One CostCache per experiment, owned by the caller and passed to
 // every point; safe to use from several threads at once. Passing none gives the same results, only slower.
