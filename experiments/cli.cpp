@@ -248,7 +248,8 @@ void print_error_line(std::string message) {
   for (char& c : message) {
     if (c == '\n' || c == '\r') c = ' ';
   }
-  std::cerr << message << std::endl;
+  // One write with its newline: the lines of ranks that fail together (under mpirun) stay whole.
+  std::cerr << (message + '\n') << std::flush;
 }
 
 int report_error(std::string_view command, const std::exception& e) {

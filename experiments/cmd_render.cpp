@@ -3,7 +3,6 @@
 // experiments/render_prediction.hpp).
 #include <algorithm>
 #include <charconv>
-#include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -45,12 +44,6 @@ std::string number(double v) {
   return std::string(buffer, ec == std::errc() ? end : buffer);
 }
 
-std::string hex(std::uint64_t v) {
-  char buf[24];
-  std::snprintf(buf, sizeof buf, "%016" PRIx64, v);
-  return buf;
-}
-
 constexpr const char* kCsvHeader =
     "frame,frame_ms,predicted_frame_ms,frame_error,max_render_ms,predicted_max_render_ms,min_render_ms,schedule_ms,"
     "composite_ms,receive_wait_ms,times_wait_ms,jobs,splits,merges,schedule_hash";
@@ -66,7 +59,7 @@ std::string csv_row(const RenderFrameResult& r, const FrameRecord* predicted) {
     cells.push_back(number(v));
   }
   for (const std::int32_t v : {r.jobs, r.splits, r.merges}) cells.push_back(std::to_string(v));
-  cells.push_back(hex(r.schedule_hash));
+  cells.push_back(hash_text(r.schedule_hash));
   for (const double ms : r.device_render_ms) cells.push_back(number(ms));
   for (const double ms : r.device_span_ms) cells.push_back(number(ms));
   if (r.device_span_ms.empty()) cells.resize(cells.size() + r.device_render_ms.size());  // known at the run's end
@@ -147,7 +140,9 @@ int cmd_render(int argc, char** argv) {
       ("force", "let --out overwrite an earlier result")
       ("json", "print the summary as one JSON document on stdout")
       ("inject-fault", po::value<std::string>(),
-       "RANK:FRAME:error|kill: for tests, make RANK fail (an exception) or die (SIGKILL) at the start of FRAME");
+       "RANK:FRAME:error|kill|hash: for tests, make RANK fail (an exception), die (SIGKILL) or plan another "
+       "schedule (from other estimates: the schedule hash check then ends the run; two ranks or more) at the start of "
+       "FRAME");
   // clang-format on
   po::positional_options_description positional;
   positional.add("file", 1);
@@ -224,12 +219,21 @@ int cmd_render(int argc, char** argv) {
     if (vm.count("inject-fault") != 0) {
       const std::string text = vm["inject-fault"].as<std::string>();
       RenderFault fault;
-      char kind[16] = {};
-      if (std::sscanf(text.c_str(), "%d:%d:%15s", &fault.rank, &fault.frame, kind) != 3 ||
-          (std::string(kind) != "error" && std::string(kind) != "kill") || fault.rank < 0 || fault.frame < 0) {
-        throw InputError("--inject-fault: expected RANK:FRAME:error or RANK:FRAME:kill, got '" + text + "'");
+      char kind_text[16] = {};
+      const int fields = std::sscanf(text.c_str(), "%d:%d:%15s", &fault.rank, &fault.frame, kind_text);
+      const std::string kind = kind_text;
+      if (fields != 3 || (kind != "error" && kind != "kill" && kind != "hash") || fault.rank < 0 || fault.frame < 0) {
+        throw InputError("--inject-fault: expected RANK:FRAME:error, RANK:FRAME:kill or RANK:FRAME:hash, got '" + text +
+                         "'");
       }
-      fault.kill = std::string(kind) == "kill";
+      fault.kind = kind == "kill" ? RenderFault::Kind::kill
+                                  : (kind == "hash" ? RenderFault::Kind::hash : RenderFault::Kind::error);
+      if (fault.kind == RenderFault::Kind::hash && ranks < 2) {
+        throw InputError(
+            "--inject-fault: expected two ranks or more for a hash fault (one rank compares no "
+            "schedules), got " +
+            std::to_string(ranks));
+      }
       setup.fault = fault;
     }
     if (vm.count("out") != 0) {

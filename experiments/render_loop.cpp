@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cinttypes>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -168,6 +169,44 @@ std::string mib_text(std::int64_t bytes) {
 
 }  // namespace
 
+std::string hash_text(std::uint64_t hash) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64, hash);
+  return buf;
+}
+
+std::string schedule_mismatch(std::int32_t frame, std::span<const std::uint64_t> hashes) {
+  struct Group {
+    std::uint64_t hash;
+    std::vector<int> ranks;
+  };
+  std::vector<Group> groups;  // by first rank
+  for (std::size_t d = 0; d < hashes.size(); ++d) {
+    const auto same = std::find_if(groups.begin(), groups.end(), [&](const Group& g) { return g.hash == hashes[d]; });
+    if (same == groups.end()) {
+      groups.push_back({hashes[d], {static_cast<int>(d)}});
+    } else {
+      same->ranks.push_back(static_cast<int>(d));
+    }
+  }
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](const Group& a, const Group& b) { return a.ranks.size() > b.ranks.size(); });
+  const auto named = [](const Group& g) {
+    std::string text = g.ranks.size() == 1 ? "rank " : "ranks ";
+    for (std::size_t i = 0; i < g.ranks.size(); ++i) text += (i > 0 ? ", " : "") + std::to_string(g.ranks[i]);
+    return text + " (hash " + hash_text(g.hash) + ")";
+  };
+  std::string others;
+  std::size_t other_ranks = 0;
+  for (std::size_t g = 1; g < groups.size(); ++g) {
+    others += (g > 1 ? ", " : "") + named(groups[g]);
+    other_ranks += groups[g].ranks.size();
+  }
+  return "frame " + std::to_string(frame) + ": " + others +
+         (other_ranks == 1 ? " computed another schedule than " : " computed other schedules than ") +
+         named(groups.front());
+}
+
 int compositing_rank(const SimConfig& config) {
   return config.effects.image_transfer ? config.effects.image_transfer->compositor : 0;
 }
@@ -309,8 +348,20 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
 
   for (std::int32_t f = 0; f < frames; ++f) {
     if (setup.fault && setup.fault->rank == rank && setup.fault->frame == f) {
-      if (setup.fault->kill) std::raise(SIGKILL);
-      throw std::runtime_error("frame " + std::to_string(f) + ": injected fault (--inject-fault)");
+      if (setup.fault->kind == RenderFault::Kind::kill) std::raise(SIGKILL);
+      if (setup.fault->kind == RenderFault::Kind::error) {
+        throw std::runtime_error("frame " + std::to_string(f) + ": injected fault (--inject-fault)");
+      }
+      // Other estimates than every other rank plans from: the last job above all others together, so that it comes
+      // first and Eq. 2's threshold changes.
+      estimate.clear();
+      double total = 0;
+      for (const Job& j : frame_scheduler.jobs()) {
+        estimate.push_back(j.estimate);
+        total += j.estimate;
+      }
+      estimate.back() += total + 1.0;
+      frame_scheduler.set_estimates(estimate);
     }
     const auto t0 = Clock::now();
     const Camera camera =
@@ -340,12 +391,8 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
       Pending p;
       MPI_Iallgather(&hash, 1, MPI_UINT64_T, hashes.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD, &p.add());
       p.wait();
-      for (int d = 0; d < ranks; ++d) {
-        if (hashes[static_cast<std::size_t>(d)] != hash) {
-          throw std::runtime_error("frame " + std::to_string(f) + ": rank " + std::to_string(d) +
-                                   " computed another schedule (hash " + std::to_string(hashes[d]) + ", rank " +
-                                   std::to_string(rank) + " has " + std::to_string(hash) + ")");
-        }
+      if (std::any_of(hashes.begin(), hashes.end(), [&](std::uint64_t h) { return h != hash; })) {
+        throw std::runtime_error(schedule_mismatch(f, hashes));
       }
     }
 #endif

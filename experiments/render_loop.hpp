@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -21,11 +22,13 @@
 namespace brickyard {
 
 // A fault to inject, for the tests: on `rank` at the start of `frame`, an error (an exception, as any failure in a
-// rank) or a death (the process kills itself with SIGKILL).
+// rank), a death (the process kills itself with SIGKILL) or another schedule (the rank plans the frame from other
+// estimates than the rest: its last job's estimate raised above the sum of all, so that its schedule hash differs).
 struct RenderFault {
+  enum class Kind { error, kill, hash };
   int rank{0};
   std::int32_t frame{0};
-  bool kill{false};
+  Kind kind{Kind::error};
 };
 
 struct RenderFrameResult {
@@ -78,10 +81,18 @@ int compositing_rank(const SimConfig& config);
 // is not `ranks`.
 void check_renderable(const SimConfig& config, int ranks);
 
+// A schedule hash as frames.csv and the messages print it: 16 hex digits.
+std::string hash_text(std::uint64_t hash);
+
+// The message for ranks whose schedule hashes (hashes[rank]) differ on `frame`: the ranks grouped by hash, the
+// largest group (ties: the one with the lowest rank) named as the one the others differ from, e.g. "frame 3: rank 2
+// (hash 00000000000000ff) computed another schedule than ranks 0, 1 (hash 0000000000000a0b)".
+std::string schedule_mismatch(std::int32_t frame, std::span<const std::uint64_t> hashes);
+
 // Runs the render on this rank (`rank` of `ranks`, which must equal cluster.devices). MPI must be initialised when
 // ranks > 1. Throws std::invalid_argument for a configuration the real renderer cannot run (effects it does not
 // have: brick_upload, device_speeds, estimate_noise) and std::runtime_error for a schedule hash that differs between
-// ranks.
+// ranks, on every rank with the same message (schedule_mismatch).
 RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks);
 
 }  // namespace brickyard

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # brickyard render under mpirun on experiments/render-small.json: 2 and 3 ranks render, predict and agree with the
-# one-process render-frame image; a rank that fails or dies ends the run naming it, with the finished frames kept; a
-# rank whose bricks do not fit its memory, or a rank count other than cluster.devices, is refused with one line.
+# one-process render-frame image; a rank that fails, dies or computes another schedule ends the run naming it, with the
+# finished frames kept; a rank whose bricks do not fit its memory, or a rank count other than cluster.devices, is
+# refused with one line.
 set -uo pipefail
 mpiexec="$1" by="$2" exp="$3" python="$4"
 dir="$(mktemp -d)"
@@ -73,6 +74,15 @@ rc=$?
 grep -qi "rank 2" "$dir/err.f2" || fail "dying rank not named"
 [ "$(wc -l <"$dir/f2/frames.csv")" = 3 ] || fail "dying rank: expected the header and frames 0-1 in frames.csv"
 
+# A rank that plans another schedule (other estimates): the hash check names it and the frame, the job ends with a
+# non-zero code, frames 0-2 kept.
+run 3 "$exp" --set cluster.devices=3 --out "$dir/f3" --inject-fault 2:3:hash >"$dir/out.f3" 2>"$dir/err.f3"
+rc=$?
+[ "$rc" != 0 ] && [ "$rc" != 124 ] || fail "other schedule: exit code $rc"
+grep -Eq "brickyard render: rank [0-2] \(device [0-2]\): frame 3: rank 2 \(hash [0-9a-f]{16}\) computed another \
+schedule than ranks 0, 1 \(hash [0-9a-f]{16}\)" "$dir/err.f3" || fail "other schedule: rank 2 and frame 3 not named"
+[ "$(wc -l <"$dir/f3/frames.csv")" = 4 ] || fail "other schedule: expected the header and frames 0-2 in frames.csv"
+
 # Bricks that do not fit a rank's memory: one line from brickyard, exit 2, nothing rendered.
 sed 's/"threads": 1,/"threads": 1, "memory_mib": 1,/' "$exp" >"$dir/small-memory.json"
 run 2 "$dir/small-memory.json" --out "$dir/m" >"$dir/out.m" 2>"$dir/err.m"
@@ -87,4 +97,4 @@ run 2 "$exp" --set cluster.devices=3 >"$dir/out.d" 2>"$dir/err.d"
 rc=$?
 [ "$rc" = 2 ] || fail "devices: exit code $rc, expected 2"
 [ "$(grep -c "/cluster/devices: expected 2 (the ranks mpirun started" "$dir/err.d")" = 1 ] || fail "devices: one line"
-echo "render: 2 and 3 ranks predicted and equal to render-frame; failure, death and memory refusal handled"
+echo "render: 2 and 3 ranks predicted and equal to render-frame; failure, death, another schedule and memory refusal handled"
