@@ -20,6 +20,7 @@
 #include "gpu/raycaster.hpp"
 #include "gpu/transfer_function.hpp"
 #include "sim/frame_schedule.hpp"
+#include "sim/simulator.hpp"
 
 #if BRICKYARD_HAVE_MPI
 #include <mpi.h>
@@ -234,7 +235,6 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
   config.camera.volume = config.scene.volume;
   check_renderable(config, ranks);
   const SceneParams& scene = config.scene;
-  const ClusterParams& cluster = config.cluster;
   const BrickGrid grid(scene.volume, scene.brick_size);
   const std::int32_t bricks = grid.brick_count();
   const int compositor = compositing_rank(config);
@@ -242,15 +242,7 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
   result.compositor = rank == compositor;
 
   // The distribution, as simulate() makes it.
-  DistributionParams dp;
-  dp.variant = distribution_of(config.policy.variant);
-  dp.seed = config.seed;
-  const std::int64_t brick_bytes = grid.max_device_bytes(scene.voxel_bytes);
-  for (int d = 0; d < ranks; ++d) {
-    const std::int64_t memory = cluster.memory_mib.size() == 1 ? cluster.memory_mib[0] : cluster.memory_mib[d];
-    dp.capacity.push_back(bricks_per_device(mib(memory), mib(cluster.reserve_mib), brick_bytes));
-  }
-  result.distribution = distribute(grid, dp, &result.listing2);
+  result.distribution = distribute(grid, distribution_params(config), &result.listing2);
   const std::vector<std::vector<DeviceId>> holders = holders_of(result.distribution, bricks);
   for (std::int32_t b = 0; b < bricks; ++b) {
     if (holders[static_cast<std::size_t>(b)].empty()) {

@@ -353,6 +353,20 @@ ModelTraceParams model_trace_params(const SimConfig& config) {
   return mp;
 }
 
+DistributionParams distribution_params(const SimConfig& config) {
+  const ClusterParams& cluster = config.cluster;
+  const std::int64_t brick_bytes =
+      BrickGrid(config.scene.volume, config.scene.brick_size).max_device_bytes(config.scene.voxel_bytes);
+  DistributionParams dp;
+  dp.variant = distribution_of(config.policy.variant);
+  dp.seed = config.seed;
+  for (std::size_t d = 0; d < static_cast<std::size_t>(cluster.devices); ++d) {
+    const std::int64_t memory = cluster.memory_mib.size() == 1 ? cluster.memory_mib[0] : cluster.memory_mib[d];
+    dp.capacity.push_back(bricks_per_device(mib(memory), mib(cluster.reserve_mib), brick_bytes));
+  }
+  return dp;
+}
+
 RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCache* cache) {
   const auto wall_start = std::chrono::steady_clock::now();
   SimConfig config = config_in;
@@ -369,15 +383,7 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
   const BrickGrid grid(scene.volume, scene.brick_size);
   const std::int32_t bricks = grid.brick_count();
 
-  // Distribution: capacities from memory, reserve and the largest brick.
-  const std::int64_t brick_bytes = grid.max_device_bytes(scene.voxel_bytes);
-  DistributionParams dp;
-  dp.variant = distribution_of(config.policy.variant);
-  dp.seed = config.seed;
-  for (std::size_t d = 0; d < device_count; ++d) {
-    const std::int64_t memory = cluster.memory_mib.size() == 1 ? cluster.memory_mib[0] : cluster.memory_mib[d];
-    dp.capacity.push_back(bricks_per_device(mib(memory), mib(cluster.reserve_mib), brick_bytes));
-  }
+  const DistributionParams dp = distribution_params(config);
   RunResult result;
   const BaselineKind baseline = config.policy.baseline;
   std::optional<BaselinePlanner> planner;

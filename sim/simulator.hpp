@@ -49,6 +49,10 @@ std::optional<TraceMismatch> trace_mismatch(const TraceHeader& trace, std::int32
 // model_trace of it is the trace those costs form.
 ModelTraceParams model_trace_params(const SimConfig& config);
 
+// The distribution a point asks for (Listing 1 and 2): its policy's variant, its seed, and each device's capacity in
+// bricks from its memory, the reserve and the largest brick. brickyard render distributes with it too.
+DistributionParams distribution_params(const SimConfig& config);
+
 // Throws std::invalid_argument naming the field for an inconsistent configuration (e.g. a speed list whose length is
 // not the device count, a memory too small for one brick, a trace that does not match the scene).
 RunResult simulate(const SimConfig& config, const RunOptions& options = {}, CostCache* cache = nullptr);
