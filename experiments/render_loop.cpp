@@ -1,8 +1,8 @@
 #include "experiments/render_loop.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
+#include <cinttypes>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -19,6 +19,7 @@
 #include "gpu/device_info.hpp"
 #include "gpu/raycaster.hpp"
 #include "gpu/transfer_function.hpp"
+#include "sim/frame_schedule.hpp"
 #include "sim/simulator.hpp"
 
 #if BRICKYARD_HAVE_MPI
@@ -169,6 +170,44 @@ std::string mib_text(std::int64_t bytes) {
 
 }  // namespace
 
+std::string hash_text(std::uint64_t hash) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64, hash);
+  return buf;
+}
+
+std::string schedule_mismatch(std::int32_t frame, std::span<const std::uint64_t> hashes) {
+  struct Group {
+    std::uint64_t hash;
+    std::vector<int> ranks;
+  };
+  std::vector<Group> groups;  // by first rank
+  for (std::size_t d = 0; d < hashes.size(); ++d) {
+    const auto same = std::find_if(groups.begin(), groups.end(), [&](const Group& g) { return g.hash == hashes[d]; });
+    if (same == groups.end()) {
+      groups.push_back({hashes[d], {static_cast<int>(d)}});
+    } else {
+      same->ranks.push_back(static_cast<int>(d));
+    }
+  }
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](const Group& a, const Group& b) { return a.ranks.size() > b.ranks.size(); });
+  const auto named = [](const Group& g) {
+    std::string text = g.ranks.size() == 1 ? "rank " : "ranks ";
+    for (std::size_t i = 0; i < g.ranks.size(); ++i) text += (i > 0 ? ", " : "") + std::to_string(g.ranks[i]);
+    return text + " (hash " + hash_text(g.hash) + ")";
+  };
+  std::string others;
+  std::size_t other_ranks = 0;
+  for (std::size_t g = 1; g < groups.size(); ++g) {
+    others += (g > 1 ? ", " : "") + named(groups[g]);
+    other_ranks += groups[g].ranks.size();
+  }
+  return "frame " + std::to_string(frame) + ": " + others +
+         (other_ranks == 1 ? " computed another schedule than " : " computed other schedules than ") +
+         named(groups.front());
+}
+
 int compositing_rank(const SimConfig& config) {
   return config.effects.image_transfer ? config.effects.image_transfer->compositor : 0;
 }
@@ -196,7 +235,6 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
   config.camera.volume = config.scene.volume;
   check_renderable(config, ranks);
   const SceneParams& scene = config.scene;
-  const ClusterParams& cluster = config.cluster;
   const BrickGrid grid(scene.volume, scene.brick_size);
   const std::int32_t bricks = grid.brick_count();
   const int compositor = compositing_rank(config);
@@ -204,15 +242,7 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
   result.compositor = rank == compositor;
 
   // The distribution, as simulate() makes it.
-  DistributionParams dp;
-  dp.variant = distribution_of(config.policy.variant);
-  dp.seed = config.seed;
-  const std::int64_t brick_bytes = grid.max_device_bytes(scene.voxel_bytes);
-  for (int d = 0; d < ranks; ++d) {
-    const std::int64_t memory = cluster.memory_mib.size() == 1 ? cluster.memory_mib[0] : cluster.memory_mib[d];
-    dp.capacity.push_back(bricks_per_device(mib(memory), mib(cluster.reserve_mib), brick_bytes));
-  }
-  result.distribution = distribute(grid, dp, &result.listing2);
+  result.distribution = distribute(grid, distribution_params(config), &result.listing2);
   const std::vector<std::vector<DeviceId>> holders = holders_of(result.distribution, bricks);
   for (std::int32_t b = 0; b < bricks; ++b) {
     if (holders[static_cast<std::size_t>(b)].empty()) {
@@ -298,16 +328,8 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
 
   const std::vector<CameraPose> poses = camera_path(config.camera);
   const std::int32_t frames = config.camera.frames;
-  JobForest forest(grid, kInitialEstimateMs);
-  const bool split = splits_jobs(config.policy.variant);
-  ScheduleProblem problem;
-  problem.devices = ranks;
-  JobSet set;
-  ScheduleWorkspace workspace;
-  Schedule sched;
-  std::vector<std::pair<std::uint64_t, std::int32_t>> order;
+  FrameScheduler frame_scheduler(grid, frame_schedule_setup(config, copies), holders);
   std::vector<std::int32_t> counts(static_cast<std::size_t>(ranks)), displs(static_cast<std::size_t>(ranks));
-  std::vector<std::int32_t> plan;  // device-major, schedule order within a device: positions k into `order`
   std::vector<float> my_ms, all_ms, cost;
   std::vector<double> estimate;
   std::vector<gpu::SubImage> subs;
@@ -318,48 +340,37 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
 
   for (std::int32_t f = 0; f < frames; ++f) {
     if (setup.fault && setup.fault->rank == rank && setup.fault->frame == f) {
-      if (setup.fault->kill) std::raise(SIGKILL);
-      throw std::runtime_error("frame " + std::to_string(f) + ": injected fault (--inject-fault)");
+      if (setup.fault->kind == RenderFault::Kind::kill) std::raise(SIGKILL);
+      if (setup.fault->kind == RenderFault::Kind::error) {
+        throw std::runtime_error("frame " + std::to_string(f) + ": injected fault (--inject-fault)");
+      }
+      // Other estimates than every other rank plans from: the last job above all others together, so that it comes
+      // first and Eq. 2's threshold changes.
+      estimate.clear();
+      double total = 0;
+      for (const Job& j : frame_scheduler.jobs()) {
+        estimate.push_back(j.estimate);
+        total += j.estimate;
+      }
+      estimate.back() += total + 1.0;
+      frame_scheduler.set_estimates(estimate);
     }
     const auto t0 = Clock::now();
     const Camera camera =
         make_camera(poses[static_cast<std::size_t>(f)], scene.fov_y_deg, scene.image_width, scene.image_height);
-    JobForest::UpdateStats stats{};
-    if (split) {
-      const double a = split_threshold(forest.total_estimate(), ranks, copies, config.policy.r_ms);
-      stats = forest.update(a, camera.forward, config.policy.limits);
-    }
-    const std::span<const Job> jobs = forest.leaves();
+    const FrameSchedule& planned = frame_scheduler.plan(camera.forward);
+    const Schedule& sched = planned.schedule;
+    const std::span<const Job> jobs = frame_scheduler.jobs();
     const std::size_t n = jobs.size();
     if (n > 32766) throw std::invalid_argument("frame " + std::to_string(f) + ": more than 32766 jobs");
-    // simulate()'s order: estimate descending (the bits of a non-negative double order like it), ties by job.
-    order.resize(n);
-    for (std::size_t j = 0; j < n; ++j) {
-      const auto bits = std::bit_cast<std::uint64_t>(jobs[j].estimate);
-      order[j] = {std::uint64_t{0x7FFF'FFFF'FFFF'FFFF} - bits, static_cast<std::int32_t>(j)};
-    }
-    std::sort(order.begin(), order.end());
-    set.clear();
-    for (const auto& keyed : order) {
-      const Job& job = jobs[static_cast<std::size_t>(keyed.second)];
-      set.add(job.estimate, holders[job.box.brick.index()], job.box.brick);
-    }
-    schedule(config.policy.scheduler, problem, set, workspace, sched);
-    std::fill(counts.begin(), counts.end(), 0);
-    for (std::size_t k = 0; k < n; ++k) ++counts[sched.device_of_job[k].index()];
-    for (int d = 0, at = 0; d < ranks; at += counts[static_cast<std::size_t>(d)], ++d) {
-      displs[static_cast<std::size_t>(d)] = at;
-    }
-    plan.resize(n);
-    {
-      std::vector<std::int32_t> fill(displs);
-      for (std::size_t k = 0; k < n; ++k) {
-        plan[static_cast<std::size_t>(fill[sched.device_of_job[k].index()]++)] = static_cast<std::int32_t>(k);
-      }
+    for (int d = 0; d < ranks; ++d) {
+      const auto i = static_cast<std::size_t>(d);
+      displs[i] = planned.device_offset[i];
+      counts[i] = planned.device_offset[i + 1] - planned.device_offset[i];
     }
     std::uint64_t hash = mix(14695981039346656037ULL, static_cast<std::uint64_t>(f));
     for (std::size_t k = 0; k < n; ++k) {
-      const JobBox& b = jobs[static_cast<std::size_t>(order[k].second)].box;
+      const JobBox& b = jobs[static_cast<std::size_t>(planned.job_of[k])].box;
       hash = mix(hash, static_cast<std::uint64_t>(b.brick.value()) | (std::uint64_t{b.level[0]} << 32) |
                            (std::uint64_t{b.level[1]} << 40) | (std::uint64_t{b.level[2]} << 48));
       hash = mix(hash, b.index[0] | (std::uint64_t{b.index[1]} << 21) | (std::uint64_t{b.index[2]} << 42));
@@ -372,12 +383,8 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
       Pending p;
       MPI_Iallgather(&hash, 1, MPI_UINT64_T, hashes.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD, &p.add());
       p.wait();
-      for (int d = 0; d < ranks; ++d) {
-        if (hashes[static_cast<std::size_t>(d)] != hash) {
-          throw std::runtime_error("frame " + std::to_string(f) + ": rank " + std::to_string(d) +
-                                   " computed another schedule (hash " + std::to_string(hashes[d]) + ", rank " +
-                                   std::to_string(rank) + " has " + std::to_string(hash) + ")");
-        }
+      if (std::any_of(hashes.begin(), hashes.end(), [&](std::uint64_t h) { return h != hash; })) {
+        throw std::runtime_error(schedule_mismatch(f, hashes));
       }
     }
 #endif
@@ -385,7 +392,7 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
 
     // The sub-images: the compositing rank receives every other rank's into place while it renders its own.
     const auto job_spec = [&](std::size_t k) {
-      const JobBox& b = jobs[static_cast<std::size_t>(order[k].second)].box;
+      const JobBox& b = jobs[static_cast<std::size_t>(planned.job_of[k])].box;
       return gpu::JobSpec{b.brick, job_voxels(grid, b)};
     };
     const bool composites = rank == compositor;
@@ -414,7 +421,7 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
     sent.reserve(composites ? 0 : mine_n);
     my_ms.resize(mine_n);
     for (std::size_t i = 0; i < mine_n; ++i) {
-      const auto k = static_cast<std::size_t>(plan[first + i]);
+      const auto k = static_cast<std::size_t>(planned.by_device[first + i]);
       const gpu::JobSpec spec = job_spec(k);
       const auto start = Clock::now();
       gpu::SubImage sub = renderer.render(camera, spec);
@@ -465,8 +472,8 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
     r.device_render_ms.assign(static_cast<std::size_t>(ranks), 0.0);
     for (std::size_t p = 0, d = 0; p < n; ++p) {
       while (static_cast<std::int32_t>(p) >= displs[d] + counts[d]) ++d;
-      const auto k = static_cast<std::size_t>(plan[p]);
-      cost[static_cast<std::size_t>(order[k].second)] = all_ms[p];
+      const auto k = static_cast<std::size_t>(planned.by_device[p]);
+      cost[static_cast<std::size_t>(planned.job_of[k])] = all_ms[p];
       r.device_render_ms[d] += static_cast<double>(all_ms[p]);
     }
     estimate.assign(cost.begin(), cost.end());
@@ -486,15 +493,15 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
       r.times_wait_ms = ms_between(t_composited, t_end);
       r.layer_pixels = layer_pixels;
       r.jobs = static_cast<std::int32_t>(n);
-      r.splits = stats.splits;
-      r.merges = stats.merges;
+      r.splits = planned.stats.splits;
+      r.merges = planned.stats.merges;
       r.schedule_hash = hash;
       composite_ms_total += composite_ms;
       layer_pixels_total += layer_pixels;
       result.frames.push_back(r);
       if (setup.on_frame) setup.on_frame(result.frames.back(), image);
     }
-    forest.set_estimates(estimate);
+    frame_scheduler.set_estimates(estimate);
   }
   // Every rank's spans, gathered once at the end (they decide nothing during the run).
   std::vector<float> all_spans(rank == compositor ? spans.size() * static_cast<std::size_t>(ranks) : 0);

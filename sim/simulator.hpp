@@ -11,10 +11,6 @@
 
 namespace brickyard {
 
-// The first frame's estimate of every brick ("the same, arbitrary value", Sec. 5.1), in ms. A real renderer that
-// is to schedule as simulate() does starts from it too.
-inline constexpr double kInitialEstimateMs = 1.0;
-
 // Job costs that several points of one experiment can share (same volume, bricks, image, camera path and cost
 // parameters): built on first use, then only read. One CostCache per experiment, owned by the caller and passed to
 // every point; safe to use from several threads at once. Passing none gives the same results, only slower.
@@ -52,6 +48,10 @@ std::optional<TraceMismatch> trace_mismatch(const TraceHeader& trace, std::int32
 // What the analytic model computes a point's costs from (its scene, camera path, cost coefficients and split limits):
 // model_trace of it is the trace those costs form.
 ModelTraceParams model_trace_params(const SimConfig& config);
+
+// The distribution a point asks for (Listing 1 and 2): its policy's variant, its seed, and each device's capacity in
+// bricks from its memory, the reserve and the largest brick. brickyard render distributes with it too.
+DistributionParams distribution_params(const SimConfig& config);
 
 // Throws std::invalid_argument naming the field for an inconsistent configuration (e.g. a speed list whose length is
 // not the device count, a memory too small for one brick, a trace that does not match the scene).
