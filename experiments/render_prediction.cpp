@@ -14,13 +14,7 @@ Trace measured_trace(const SimConfig& config, std::span<const MeasuredFrame> fra
   Trace t;
   TraceHeader& h = t.header;
   h.renderer = "brickyard render: measured job times";
-  h.volume = config.scene.volume;
-  h.voxel_bytes = config.scene.voxel_bytes;
-  h.brick_size = config.scene.brick_size;
-  h.image_width = config.scene.image_width;
-  h.image_height = config.scene.image_height;
-  h.fov_y_deg = config.scene.fov_y_deg;
-  h.step = config.scene.step;
+  set_scene(h, config.scene);
   h.camera = config.camera;
   h.camera.volume = config.scene.volume;
   h.camera.frames = static_cast<int>(frames.size());

@@ -50,9 +50,8 @@ bool same_model(const ModelTraceParams& a, const ModelTraceParams& b) {
     return std::tuple(c.volume.x, c.volume.y, c.volume.z, c.frames, c.seed, c.candidates, c.max_distance, c.max_step);
   };
   const auto coeff = [](const CostCoefficients& c) { return std::tuple(c.alpha, c.beta, c.gamma); };
-  return a.volume == b.volume && a.brick_size == b.brick_size && a.voxel_bytes == b.voxel_bytes &&
-         a.image_width == b.image_width && a.image_height == b.image_height && a.fov_y_deg == b.fov_y_deg &&
-         a.step == b.step && camera(a.camera) == camera(b.camera) && coeff(a.coefficients) == coeff(b.coefficients) &&
+  return static_cast<const SceneParams&>(a) == static_cast<const SceneParams&>(b) &&
+         camera(a.camera) == camera(b.camera) && coeff(a.coefficients) == coeff(b.coefficients) &&
          a.subsample == b.subsample && a.limits.max_depth == b.limits.max_depth &&
          a.limits.min_edge == b.limits.min_edge;
 }
@@ -252,13 +251,7 @@ ModelBoxTracer::ModelBoxTracer(const ModelTraceParams& params) : params_(params)
                     std::to_string(params.coefficients.beta) + " ms/ray, gamma " +
                     std::to_string(params.coefficients.gamma) + " ms/job, subsample " +
                     std::to_string(params.subsample) + ")";
-  h.volume = params.volume;
-  h.voxel_bytes = params.voxel_bytes;
-  h.brick_size = params.brick_size;
-  h.image_width = params.image_width;
-  h.image_height = params.image_height;
-  h.fov_y_deg = params.fov_y_deg;
-  h.step = params.step;
+  set_scene(h, params);
   h.camera = params.camera;
   h.max_depth = params.limits.max_depth;
   h.limits = params.limits;

@@ -27,22 +27,17 @@
 #include "core/job_tree.hpp"
 #include "core/trace.hpp"
 #include "sim/cost_source.hpp"
+#include "sim/scene_geometry.hpp"
 #include "sim/trace_cost_source.hpp"
 
 namespace brickyard {
 
-struct ModelTraceParams {
-  Extent3 volume{1024, 1024, 1024};
-  std::int64_t brick_size{352};
-  int voxel_bytes{2};
-  int image_width{1024};
-  int image_height{1024};
-  double fov_y_deg{30};
-  double step{1.0};
-  CameraPathParams camera;  // camera.volume must equal volume
-  CostCoefficients coefficients;
+// The scene (its fields are the scene's own), and what the model adds to it.
+struct ModelTraceParams : SceneParams {
+  CameraPathParams camera{};  // camera.volume must equal volume
+  CostCoefficients coefficients{};
   int subsample{1};
-  SplitLimits limits;
+  SplitLimits limits{};
 };
 // Whether two parameter sets give the same trace (every field compared exactly).
 bool same_model(const ModelTraceParams& a, const ModelTraceParams& b);

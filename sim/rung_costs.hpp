@@ -29,6 +29,7 @@
 #include "core/trace.hpp"
 #include "sim/cost_source.hpp"
 #include "sim/model_trace.hpp"
+#include "sim/scene_geometry.hpp"
 #include "sim/trace_cost_source.hpp"
 
 namespace brickyard {
@@ -82,20 +83,15 @@ void trace_boxes_content(const Camera& cam, std::span<const Box3> boxes, double 
 
 enum class RungKind { closed_form, content };
 
-struct RungParams {
+// The scene (its fields are the scene's own; voxel_bytes is not used), and what a rung adds to it.
+struct RungParams : SceneParams {
   RungKind kind{RungKind::closed_form};
-  Extent3 volume{1024, 1024, 1024};
-  std::int64_t brick_size{352};
-  int image_width{1024};
-  int image_height{1024};
-  double fov_y_deg{30};
-  double step{1.0};
-  CameraPathParams camera;  // camera.volume must equal volume
-  CostCoefficients coefficients;
-  SplitLimits limits;
+  CameraPathParams camera{};  // camera.volume must equal volume
+  CostCoefficients coefficients{};
+  SplitLimits limits{};
   // content only:
   int subsample{32};
-  std::shared_ptr<const OpacityGrid> grid;
+  std::shared_ptr<const OpacityGrid> grid{};
   double stop_depth{0};
 };
 

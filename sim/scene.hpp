@@ -19,6 +19,7 @@
 #include "sim/cost_presets.hpp"
 #include "sim/frame_engine.hpp"
 #include "sim/network.hpp"
+#include "sim/scene_geometry.hpp"
 
 namespace brickyard {
 
@@ -28,16 +29,6 @@ PolicyVariant parse_policy_variant(std::string_view name);  // throws std::inval
 std::string_view to_string(PolicyVariant v);
 DistributionVariant distribution_of(PolicyVariant v);
 bool splits_jobs(PolicyVariant v);
-
-struct SceneParams {
-  Extent3 volume{1024, 1024, 1024};
-  int voxel_bytes{2};
-  std::int64_t brick_size{352};
-  int image_width{1024};
-  int image_height{1024};
-  double fov_y_deg{30};
-  double step{1.0};  // ray step in voxels
-};
 
 struct ClusterParams {
   int devices{8};

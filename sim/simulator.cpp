@@ -337,14 +337,7 @@ EngineParams engine_params(const SimConfig& c) {
 
 ModelTraceParams model_trace_params(const SimConfig& config) {
   const SceneParams& scene = config.scene;
-  ModelTraceParams mp;
-  mp.volume = scene.volume;
-  mp.brick_size = scene.brick_size;
-  mp.voxel_bytes = scene.voxel_bytes;
-  mp.image_width = scene.image_width;
-  mp.image_height = scene.image_height;
-  mp.fov_y_deg = scene.fov_y_deg;
-  mp.step = scene.step;
+  ModelTraceParams mp{scene};
   mp.camera = config.camera;
   mp.camera.volume = scene.volume;
   mp.coefficients = config.costs.coefficients;
@@ -428,14 +421,8 @@ RunResult simulate(const SimConfig& config_in, const RunOptions& options, CostCa
     source = std::move(model_source);
     poses = &m.poses();
   } else if (config.costs.source == CostSourceKind::closed_form || config.costs.source == CostSourceKind::content) {
-    RungParams rp;
+    RungParams rp{scene};
     rp.kind = config.costs.source == CostSourceKind::closed_form ? RungKind::closed_form : RungKind::content;
-    rp.volume = scene.volume;
-    rp.brick_size = scene.brick_size;
-    rp.image_width = scene.image_width;
-    rp.image_height = scene.image_height;
-    rp.fov_y_deg = scene.fov_y_deg;
-    rp.step = scene.step;
     rp.camera = config.camera;
     rp.coefficients = config.costs.coefficients;
     rp.limits = limits;
