@@ -163,8 +163,8 @@ int cmd_render_frame(int argc, char** argv) {
     const bool tty = isatty(STDERR_FILENO) != 0;
     const double render_start = elapsed();
     double last_line = render_start;
+    rc.cpu->set_threads(threads);
     gpu::CpuRaycaster::FrameOptions frame_options;
-    frame_options.threads = threads;
     frame_options.job_done = [&](std::size_t, std::size_t done) {
       const double now = elapsed();
       // Every brick on a terminal; else a line at most every 10 s, and the last one.

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <mutex>
 #include <stdexcept>
-#include <thread>
 
 #include "core/cost_model.hpp"
 #include "gpu/parallel.hpp"
@@ -43,56 +42,46 @@ SubImage render(const BrickVoxels& brick, const Camera& cam, const VoxelBox& box
   const R t_stop = static_cast<R>(ert_transmittance(settings));
   const double lip = bound ? lipschitz_constant(settings.tf) : 0.0;
   const auto at = [&brick](int i, int j, int k) { return brick.at(i, j, k); };
-  // Rows interleaved over the threads; every pixel is computed alike whichever thread takes it.
-  const auto rows = [&](int first, int stride) {
-    for (int y = first; y < h; y += stride) {
-      for (int x = 0; x < w; ++x) {
-        const V3<R> d = pixel_ray_dir(rc, rect.x0 + x, rect.y0 + y);
-        Rgba<R> acc{0, 0, 0, 0};
-        R trans = 1;
-        double err_sum = 0, colour_sum = 0;
-        R t_in, t_out;
-        if (ray_box(rc.eye, d, lo, hi, t_in, t_out)) {
-          int k0, k1;
-          lattice_range(t_in, t_out, inv_step, k0, k1);
-          for (int k = k0; k < k1; ++k) {
-            const R t = static_cast<R>(k) * step;
-            const V3<R> p = ray_point(origin_tex, d, t);
-            const R v = trilinear<R>(at, p.x, p.y, p.z);
-            const Rgba<R> s = tf_lookup<R>(settings.tf.table.data(), v);
-            composite_sample(acc, trans, s);
-            if (bound) {
-              const R fu = p.x - R(0.5), fv = p.y - R(0.5), fw = p.z - R(0.5);
-              const int i = static_cast<int>(std::floor(fu)), j = static_cast<int>(std::floor(fv)),
-                        kk = static_cast<int>(std::floor(fw));
-              float vmin = at(i, j, kk), vmax = vmin;
-              for (int c = 1; c < 8; ++c) {
-                const float val = at(i + (c & 1), j + ((c >> 1) & 1), kk + ((c >> 2) & 1));
-                vmin = std::min(vmin, val);
-                vmax = std::max(vmax, val);
-              }
-              err_sum += lip * (kWeightError * (vmax - vmin) + 1e-6);
-              colour_sum += std::max({double(s.r), double(s.g), double(s.b), double(s.a)});
+  // One row per index: every pixel is computed alike whichever thread takes its row.
+  parallel_for(h, threads, [&](std::int64_t row) {
+    const auto y = static_cast<int>(row);
+    for (int x = 0; x < w; ++x) {
+      const V3<R> d = pixel_ray_dir(rc, rect.x0 + x, rect.y0 + y);
+      Rgba<R> acc{0, 0, 0, 0};
+      R trans = 1;
+      double err_sum = 0, colour_sum = 0;
+      R t_in, t_out;
+      if (ray_box(rc.eye, d, lo, hi, t_in, t_out)) {
+        int k0, k1;
+        lattice_range(t_in, t_out, inv_step, k0, k1);
+        for (int k = k0; k < k1; ++k) {
+          const R t = static_cast<R>(k) * step;
+          const V3<R> p = ray_point(origin_tex, d, t);
+          const R v = trilinear<R>(at, p.x, p.y, p.z);
+          const Rgba<R> s = tf_lookup<R>(settings.tf.table.data(), v);
+          composite_sample(acc, trans, s);
+          if (bound) {
+            const R fu = p.x - R(0.5), fv = p.y - R(0.5), fw = p.z - R(0.5);
+            const int i = static_cast<int>(std::floor(fu)), j = static_cast<int>(std::floor(fv)),
+                      kk = static_cast<int>(std::floor(fw));
+            float vmin = at(i, j, kk), vmax = vmin;
+            for (int c = 1; c < 8; ++c) {
+              const float val = at(i + (c & 1), j + ((c >> 1) & 1), kk + ((c >> 2) & 1));
+              vmin = std::min(vmin, val);
+              vmax = std::max(vmax, val);
             }
-            if (trans <= t_stop) break;
+            err_sum += lip * (kWeightError * (vmax - vmin) + 1e-6);
+            colour_sum += std::max({double(s.r), double(s.g), double(s.b), double(s.a)});
           }
+          if (trans <= t_stop) break;
         }
-        const std::size_t idx = static_cast<std::size_t>(y) * w + x;
-        sub.pixels[idx] = {static_cast<float>(acc.r), static_cast<float>(acc.g), static_cast<float>(acc.b),
-                           static_cast<float>(R(1) - trans)};
-        if (bound) (*bound)[idx] = static_cast<float>(err_sum * (1.0 + colour_sum + err_sum) + 1e-6);
       }
+      const std::size_t idx = static_cast<std::size_t>(y) * w + x;
+      sub.pixels[idx] = {static_cast<float>(acc.r), static_cast<float>(acc.g), static_cast<float>(acc.b),
+                         static_cast<float>(R(1) - trans)};
+      if (bound) (*bound)[idx] = static_cast<float>(err_sum * (1.0 + colour_sum + err_sum) + 1e-6);
     }
-  };
-  const int n = std::min(threads, h);
-  if (n <= 1) {
-    rows(0, 1);
-    return sub;
-  }
-  std::vector<std::jthread> pool;
-  pool.reserve(static_cast<std::size_t>(n - 1));
-  for (int t = 1; t < n; ++t) pool.emplace_back(rows, t, n);
-  rows(0, n);
+  });
   return sub;
 }
 
@@ -149,6 +138,11 @@ const BrickVoxels& CpuRaycaster::brick(BrickId b) const {
 
 SubImage CpuRaycaster::render_job(const Camera& cam, const JobSpec& job, const RenderSettings& settings,
                                   Precision precision, std::vector<float>* error_bound) const {
+  return render_rows(cam, job, settings, precision, error_bound, threads_);
+}
+
+SubImage CpuRaycaster::render_rows(const Camera& cam, const JobSpec& job, const RenderSettings& settings,
+                                   Precision precision, std::vector<float>* error_bound, int threads) const {
   const BrickVoxels& brick = this->brick(job.brick);
   for (int a = 0; a < 3; ++a) {
     if (job.box.lo[a] < brick.box.lo[a] || job.box.hi[a] > brick.box.hi[a] || job.box.lo[a] >= job.box.hi[a]) {
@@ -156,8 +150,8 @@ SubImage CpuRaycaster::render_job(const Camera& cam, const JobSpec& job, const R
                                   std::to_string(job.brick.value()) + " on axis " + std::to_string(a));
     }
   }
-  if (precision == Precision::double_) return render<double>(brick, cam, job.box, settings, nullptr, threads_);
-  return render<float>(brick, cam, job.box, settings, error_bound, threads_);
+  if (precision == Precision::double_) return render<double>(brick, cam, job.box, settings, nullptr, threads);
+  return render<float>(brick, cam, job.box, settings, error_bound, threads);
 }
 
 Image CpuRaycaster::render_frame(const Camera& cam, std::span<const JobSpec> jobs, const RenderSettings& settings,
@@ -168,9 +162,9 @@ Image CpuRaycaster::render_frame(const Camera& cam, std::span<const JobSpec> job
   for (const JobSpec& j : jobs) boxes.push_back(j.box);
   std::mutex progress_mutex;
   std::size_t done = 0;
-  parallel_for(static_cast<std::int64_t>(jobs.size()), options.threads, [&](std::int64_t j) {
+  parallel_for(static_cast<std::int64_t>(jobs.size()), threads_, [&](std::int64_t j) {
     const auto k = static_cast<std::size_t>(j);
-    subs[k] = render_job(cam, jobs[k], settings, precision);
+    subs[k] = render_rows(cam, jobs[k], settings, precision, nullptr, 1);
     if (options.job_done) {
       const std::lock_guard lock(progress_mutex);
       options.job_done(k, ++done);

@@ -27,8 +27,8 @@ class CpuRaycaster {
   // renderer of one device that holds some bricks. A job on another brick throws std::invalid_argument.
   CpuRaycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type, std::span<const BrickId> bricks);
 
-  // Threads that render one job's footprint together, rows interleaved (default 1); the pixels do not depend on it.
-  // Throws std::invalid_argument below 1.
+  // Threads that render (default 1): render_job spreads one job's rows over them, render_frame its jobs (each job's
+  // rows on one thread). The pixels do not depend on it. Throws std::invalid_argument below 1.
   void set_threads(int threads);
   // Bytes the held bricks take here (float values with their ghost voxels).
   [[nodiscard]] std::int64_t brick_bytes() const;
@@ -40,10 +40,8 @@ class CpuRaycaster {
   // front-to-back compositing into at most E·(1 + P + E) with E = Σε and P the summed premultiplied sample colours.
   [[nodiscard]] SubImage render_job(const Camera& cam, const JobSpec& job, const RenderSettings& settings,
                                     Precision precision, std::vector<float>* error_bound = nullptr) const;
-  // How render_frame spreads its jobs: over `threads` threads (the image does not depend on it); job_done(job, done)
-  // after each job, `done` jobs finished so far, called under a lock.
+  // What render_frame reports: job_done(job, done) after each job, `done` jobs finished so far, called under a lock.
   struct FrameOptions {
-    int threads{1};
     std::function<void(std::size_t job, std::size_t done)> job_done;
   };
   // All jobs, composited in visibility order.
@@ -60,6 +58,9 @@ class CpuRaycaster {
 
  private:
   const BrickVoxels& brick(BrickId b) const;
+  // render_job with the job's rows on `threads` threads.
+  SubImage render_rows(const Camera& cam, const JobSpec& job, const RenderSettings& settings, Precision precision,
+                       std::vector<float>* error_bound, int threads) const;
 
   BrickGrid grid_;
   std::vector<BrickVoxels> bricks_;

@@ -1,5 +1,6 @@
 // A renderer that holds only some bricks (one device of brickyard render): bricks generated alone equal the bricks of
-// the generated volume, and rendering with them, or with several threads, gives the whole-volume renderer's pixels.
+// the generated volume, and rendering with them, or with several threads, gives the whole-volume renderer's pixels;
+// a whole frame is the same image on any thread count.
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -73,6 +74,37 @@ TEST(BrickSubset, ARendererOfSomeBricksRendersThemAsTheWholeVolumeRendererAndRef
   for (const BrickId b : held) want_bytes += grid.device_bytes(b, 4);
   EXPECT_EQ(some.brick_bytes(), want_bytes);
   EXPECT_THROW(some.set_threads(0), std::invalid_argument);
+}
+
+TEST(CpuFrame, IsTheSameImageOnOneAndOnThreeThreadsAndReportsEveryJobOnce) {
+  const BrickGrid grid(kVolume, 16);
+  CpuRaycaster rc(generate_volume({ProceduralKind::shells, 2}, kVolume, VoxelType::uint16), grid);
+  const Camera cam = make_camera({{-30, 70, 60}, {20, 18, 15}}, 40.0, 48, 40);
+  const std::vector<JobSpec> jobs = brick_jobs(grid);
+  const auto frame = [&](int threads) {
+    rc.set_threads(threads);
+    std::vector<int> reported(jobs.size(), 0);
+    std::size_t last_done = 0;
+    CpuRaycaster::FrameOptions options;
+    options.job_done = [&](std::size_t job, std::size_t done) {
+      ++reported[job];
+      EXPECT_EQ(done, last_done + 1);
+      last_done = done;
+    };
+    Image image = rc.render_frame(cam, jobs, settings(), Precision::single, options);
+    EXPECT_EQ(reported, std::vector<int>(jobs.size(), 1)) << threads << " threads";
+    return image;
+  };
+  const Image one = frame(1);
+  const Image three = frame(3);
+  ASSERT_EQ(one.pixels.size(), three.pixels.size());
+  double mass = 0;
+  for (std::size_t i = 0; i < one.pixels.size(); ++i) {
+    const Pixel &a = one.pixels[i], &b = three.pixels[i];
+    EXPECT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a) << "pixel " << i;
+    mass += a.a;
+  }
+  EXPECT_GT(mass, 20.0) << "the view must show the volume";
 }
 
 }  // namespace
