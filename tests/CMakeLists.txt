@@ -13,13 +13,17 @@ function(brickyard_test_suite name folder)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
 endfunction()
 
+# What several suites share (tests/support): hand-built traces.
+add_library(brickyard_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/trace_fixture.cpp)
+target_link_libraries(brickyard_test_support PUBLIC brickyard_sim GTest::gtest PRIVATE brickyard_warnings)
+
 brickyard_test_suite(brickyard_core_tests core brickyard_core)
-brickyard_test_suite(brickyard_sim_tests sim brickyard_sim)
+brickyard_test_suite(brickyard_sim_tests sim brickyard_sim brickyard_test_support)
 if(TARGET brickyard_simgrid)
   target_link_libraries(brickyard_sim_tests PRIVATE brickyard_simgrid)
 endif()
 brickyard_test_suite(brickyard_gpu_tests gpu brickyard_gpu)
-brickyard_test_suite(brickyard_experiments_tests experiments brickyard_experiments)
+brickyard_test_suite(brickyard_experiments_tests experiments brickyard_experiments brickyard_test_support)
 if(TARGET brickyard_experiments_tests AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   # The determinism test also runs the binary under mpirun with 1, 2 and 3 ranks.
   target_compile_definitions(brickyard_experiments_tests PRIVATE BRICKYARD_MPIEXEC="${MPIEXEC_EXECUTABLE}")

@@ -11,6 +11,7 @@
 #include "experiments/render_loop.hpp"
 #include "experiments/render_prediction.hpp"
 #include "gpu/cpu_raycaster.hpp"
+#include "tests/support/trace_fixture.hpp"
 
 namespace brickyard {
 namespace {
@@ -94,14 +95,17 @@ TEST(RenderPrediction, OneDeviceRendersItsJobsBackToBack) {
   SimConfig c = small_config();
   c.policy.variant = PolicyVariant::no_split;
   // Two frames of whole-brick jobs; brick b takes 0.1 + 0.01 b ms in frame 0 and twice that in frame 1.
+  const Trace t = hand_built_trace(c, 2, 0, [](std::int32_t f, const JobBox& j) {
+    return static_cast<float>((0.1 + 0.01 * j.brick.value()) * (f + 1));
+  });
+  ASSERT_EQ(t.boxes.size(), 27u);
   std::vector<MeasuredFrame> frames(2);
   double sum[2] = {0, 0};
-  for (int f = 0; f < 2; ++f) {
-    for (std::int32_t b = 0; b < 27; ++b) {
-      frames[f].boxes.push_back(JobBox{BrickId(b)});
-      frames[f].ms.push_back(static_cast<float>((0.1 + 0.01 * b) * (f + 1)));
-      sum[f] += static_cast<double>(frames[f].ms.back());
-    }
+  for (std::size_t f = 0; f < 2; ++f) {
+    frames[f].boxes = t.boxes;
+    frames[f].ms.assign(t.cost_ms.begin() + static_cast<std::ptrdiff_t>(27 * f),
+                        t.cost_ms.begin() + static_cast<std::ptrdiff_t>(27 * (f + 1)));
+    for (const float ms : frames[f].ms) sum[f] += static_cast<double>(ms);
   }
   MeasuredEffects fx;
   fx.network_effects = false;

@@ -8,6 +8,7 @@
 #include "core/distribution.hpp"
 #include "core/trace.hpp"
 #include "sim/simulator.hpp"
+#include "tests/support/trace_fixture.hpp"
 
 namespace brickyard {
 namespace {
@@ -30,34 +31,11 @@ SimConfig two_bricks(int devices, std::int64_t memory_mib) {
 // A trace of the scene up to depth `depth`: every box of brick b at depth k costs whole_ms[f][b] / 2^k in frame f.
 std::string write_trace_of(const SimConfig& c, const std::vector<std::vector<float>>& whole_ms, int depth,
                            const std::string& name) {
-  Trace t;
-  TraceHeader& h = t.header;
-  h.gpu = "hand-built";
-  h.volume = c.scene.volume;
-  h.voxel_bytes = c.scene.voxel_bytes;
-  h.brick_size = c.scene.brick_size;
-  h.image_width = c.scene.image_width;
-  h.image_height = c.scene.image_height;
-  h.fov_y_deg = c.scene.fov_y_deg;
-  h.step = c.scene.step;
-  h.camera = c.camera;
-  h.camera.volume = c.scene.volume;
-  h.camera.frames = static_cast<int>(whole_ms.size());
-  h.max_depth = depth;
-  h.limits = c.policy.limits;
-  const BrickGrid grid(c.scene.volume, c.scene.brick_size);
-  t.brick_offset = {0};
-  for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
-    for (const JobBox& j : reachable_boxes(grid, BrickId(b), depth, c.policy.limits)) t.boxes.push_back(j);
-    t.brick_offset.push_back(static_cast<std::int32_t>(t.boxes.size()));
-  }
-  t.frames = static_cast<std::int32_t>(whole_ms.size());
-  for (const auto& frame : whole_ms) {
-    for (const JobBox& j : t.boxes) t.cost_ms.push_back(frame[j.brick.index()] / static_cast<float>(1 << j.depth()));
-  }
-  const std::string path = testing::TempDir() + "brickyard_pins_" + name + ".trace";
-  write_trace(path, t);
-  return path;
+  const Trace t =
+      hand_built_trace(c, static_cast<std::int32_t>(whole_ms.size()), depth, [&](std::int32_t f, const JobBox& j) {
+        return whole_ms[static_cast<std::size_t>(f)][j.brick.index()] / static_cast<float>(1 << j.depth());
+      });
+  return write_test_trace(t, "pins_" + name);
 }
 
 TEST(PolicyPins, EqTwosBIsTheLargestCopyCountNotTheDeviceCount) {

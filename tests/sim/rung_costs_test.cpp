@@ -12,6 +12,7 @@
 #include "core/trace.hpp"
 #include "sim/rung_costs.hpp"
 #include "sim/simulator.hpp"
+#include "tests/support/trace_fixture.hpp"
 
 namespace brickyard {
 namespace {
@@ -170,23 +171,12 @@ TEST(CostRungs, AReferenceChangesNothingButReportsEachJobsErrorAgainstIt) {
   p.limits = c.policy.limits;
   RungCosts costs(p);
   Trace t = costs.shape();
-  TraceHeader& h = t.header;
-  h.volume = c.scene.volume;
-  h.voxel_bytes = c.scene.voxel_bytes;
-  h.brick_size = c.scene.brick_size;
-  h.image_width = c.scene.image_width;
-  h.image_height = c.scene.image_height;
-  h.fov_y_deg = c.scene.fov_y_deg;
-  h.step = c.scene.step;
-  h.camera = p.camera;
-  h.max_depth = 1;
-  h.limits = c.policy.limits;
+  t.header = hand_built_header(c, t.frames, 1);
   for (std::int32_t f = 0; f < t.frames; ++f) {
     const float* row = costs.frame_costs(f);
     t.cost_ms.insert(t.cost_ms.end(), row, row + t.boxes.size());
   }
-  const std::string path = testing::TempDir() + "brickyard_rung_reference.trace";
-  write_trace(path, t);
+  const std::string path = write_test_trace(t, "rung_reference");
   c.costs.reference_path = path;
   const RunResult compared = simulate(c);
   EXPECT_EQ(compared.metrics.events, plain.metrics.events);

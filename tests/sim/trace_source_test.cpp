@@ -9,6 +9,7 @@
 #include "core/trace.hpp"
 #include "sim/simulator.hpp"
 #include "sim/trace_cost_source.hpp"
+#include "tests/support/trace_fixture.hpp"
 
 namespace brickyard {
 namespace {
@@ -27,35 +28,16 @@ SimConfig two_brick_config() {
   return c;
 }
 
-// costs[f][b]: brick b's whole-brick cost in frame f.
+// costs[f][b]: brick b's whole-brick cost in frame f; the header allows boxes down to max_depth.
 Trace two_brick_trace(const SimConfig& c, const std::vector<std::vector<float>>& costs, int max_depth = 0) {
-  Trace t;
-  TraceHeader& h = t.header;
-  h.gpu = "hand-built";
-  h.volume = c.scene.volume;
-  h.voxel_bytes = c.scene.voxel_bytes;
-  h.brick_size = c.scene.brick_size;
-  h.image_width = c.scene.image_width;
-  h.image_height = c.scene.image_height;
-  h.fov_y_deg = c.scene.fov_y_deg;
-  h.step = c.scene.step;
-  h.camera = c.camera;
-  h.camera.volume = c.scene.volume;
-  h.camera.frames = static_cast<int>(costs.size());
-  h.max_depth = max_depth;
-  h.limits = c.policy.limits;
-  t.boxes = {JobBox{BrickId(0), {0, 0, 0}, {0, 0, 0}}, JobBox{BrickId(1), {0, 0, 0}, {0, 0, 0}}};
-  t.brick_offset = {0, 1, 2};
-  t.frames = static_cast<std::int32_t>(costs.size());
-  for (const auto& frame : costs) t.cost_ms.insert(t.cost_ms.end(), frame.begin(), frame.end());
+  Trace t = hand_built_trace(c, static_cast<std::int32_t>(costs.size()), 0, [&](std::int32_t f, const JobBox& j) {
+    return costs[static_cast<std::size_t>(f)][j.brick.index()];
+  });
+  t.header.max_depth = max_depth;
   return t;
 }
 
-std::string write(const Trace& t, const std::string& name) {
-  const std::string path = testing::TempDir() + "brickyard_sim_" + name + ".trace";
-  write_trace(path, t);
-  return path;
-}
+std::string write(const Trace& t, const std::string& name) { return write_test_trace(t, "sim_" + name); }
 
 TEST(TraceSource, OneDeviceRendersTheCostsWrittenIntoTheTrace) {
   SimConfig c = two_brick_config();
@@ -100,19 +82,9 @@ TEST(TraceSource, TheSchedulerWeighsJobsBySpeedAndAFastDeviceRendersThemFaster) 
 // Depth 1: every box the split rule can reach (each brick and its halves along all three axes). Every half of
 // brick b costs half_ms[b], every whole brick twice that.
 Trace depth_one_trace(const SimConfig& c, std::array<float, 2> half_ms, int frames) {
-  Trace t = two_brick_trace(c, std::vector<std::vector<float>>(static_cast<std::size_t>(frames), {0, 0}), 1);
-  const BrickGrid grid(c.scene.volume, c.scene.brick_size);
-  t.boxes.clear();
-  t.brick_offset = {0};
-  for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
-    for (const JobBox& j : reachable_boxes(grid, BrickId(b), 1, c.policy.limits)) t.boxes.push_back(j);
-    t.brick_offset.push_back(static_cast<std::int32_t>(t.boxes.size()));
-  }
-  t.cost_ms.clear();
-  for (int f = 0; f < frames; ++f) {
-    for (const JobBox& j : t.boxes) t.cost_ms.push_back(half_ms[j.brick.index()] * (j.depth() == 0 ? 2.0f : 1.0f));
-  }
-  return t;
+  return hand_built_trace(c, frames, 1, [&](std::int32_t, const JobBox& j) {
+    return half_ms[j.brick.index()] * (j.depth() == 0 ? 2.0f : 1.0f);
+  });
 }
 
 TEST(TraceSource, EveryFrameSplitsAndMergesByEq2WithBTheLargestCopyCount) {
