@@ -550,22 +550,41 @@ JsonWhere where_of(const Origins& origins, std::string_view key, const std::stri
 
 std::string mib_text(std::int64_t bytes) { return fixed(static_cast<double>(bytes) / static_cast<double>(mib(1)), 2); }
 
-// What validate_point needs of a trace, its header and frame count, read once per file (the points of a sweep
-// replay few traces). Experiments are read on one thread.
-const TraceSummary& trace_summary(const std::string& path) {
-  // Keyed by the file's size and time too, so that a file written anew is read anew.
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  const auto time = std::filesystem::last_write_time(path, ec).time_since_epoch().count();
-  const std::string key = path + "\n" + std::to_string(size) + "\n" + std::to_string(time);
-  static std::map<std::string, TraceSummary, std::less<>> summaries;
-  if (const auto it = summaries.find(key); it != summaries.end()) return it->second;
-  try {
-    return summaries.emplace(key, read_trace_summary(path)).first->second;
-  } catch (const TraceError& e) {
-    throw InputError(e.what());
+// What the points of one expansion read once and share (experiments/config.hpp expand_points): a trace's header and
+// frame count, read once per file (the points of a sweep replay few traces), and the content rung's volume a trace
+// header describes, resolved once per header and step (a volume file is read once). Owned by one expansion, on one
+// thread.
+class PointInputs {
+ public:
+  const TraceSummary& trace_summary(const std::string& path) {
+    // Keyed by the file's size and time too, so that a file written anew is read anew.
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    const auto time = std::filesystem::last_write_time(path, ec).time_since_epoch().count();
+    const std::string key = path + "\n" + std::to_string(size) + "\n" + std::to_string(time);
+    if (const auto it = summaries_.find(key); it != summaries_.end()) return it->second;
+    try {
+      return summaries_.emplace(key, read_trace_summary(path)).first->second;
+    } catch (const TraceError& e) {
+      throw InputError(e.what());
+    }
   }
-}
+
+  std::shared_ptr<const ContentVolume> content(const TraceHeader& h, double step, const JsonWhere& where) {
+    const std::string key = h.volume_source + "\n" + h.transfer_function + "\n" + h.renderer + "\n" +
+                            std::to_string(h.voxel_bytes) + "\n" + number_text(step);
+    if (const auto it = volumes_.find(key); it != volumes_.end()) return it->second;
+    try {
+      return volumes_.emplace(key, content_volume(h, step)).first->second;
+    } catch (const std::invalid_argument& e) {
+      where.fail_text("a trace whose header describes a volume the content rung can build", e.what());
+    }
+  }
+
+ private:
+  std::map<std::string, TraceSummary, std::less<>> summaries_;
+  std::map<std::string, std::shared_ptr<const ContentVolume>, std::less<>> volumes_;
+};
 
 // " (FIX)", or " (cluster.memory_mib: the default, …; FIX)" where no file, sweep or --set wrote the memory: the error
 // line then points at a key the user never wrote, and says so.
@@ -574,22 +593,8 @@ std::string memory_hint(const Origins& origins, const std::string& fix) {
   return " (cluster.memory_mib: the default, which no file, sweep or --set writes; " + fix + ")";
 }
 
-// The content rung's volume described by a trace header, resolved once per header and step (a volume file is read
-// once). Experiments are read on one thread.
-std::shared_ptr<const ContentVolume> content_of(const TraceHeader& h, double step, const JsonWhere& where) {
-  static std::map<std::string, std::shared_ptr<const ContentVolume>, std::less<>> volumes;
-  const std::string key = h.volume_source + "\n" + h.transfer_function + "\n" + h.renderer + "\n" +
-                          std::to_string(h.voxel_bytes) + "\n" + number_text(step);
-  if (const auto it = volumes.find(key); it != volumes.end()) return it->second;
-  try {
-    return volumes.emplace(key, content_volume(h, step)).first->second;
-  } catch (const std::invalid_argument& e) {
-    where.fail_text("a trace whose header describes a volume the content rung can build", e.what());
-  }
-}
-
 // What only a whole point can tell: list lengths against the device count, memory for bricks, the trace file.
-void validate_point(SimConfig& c, const Origins& origins, const std::string& source) {
+void validate_point(SimConfig& c, const Origins& origins, const std::string& source, PointInputs& inputs) {
   const auto at = [&](std::string_view key) { return where_of(origins, key, source); };
   std::optional<BrickGrid> grid;
   try {
@@ -670,7 +675,7 @@ void validate_point(SimConfig& c, const Origins& origins, const std::string& sou
     }
     // A trace of another scene is named at the key that differs; a trace has one camera path, so every camera seed
     // of the point must be its seed.
-    const TraceSummary& t = trace_summary(path);
+    const TraceSummary& t = inputs.trace_summary(path);
     for (const std::uint64_t s : camera_seeds_of(c)) {
       SimConfig one = c;
       one.camera.seed = s;
@@ -685,7 +690,7 @@ void validate_point(SimConfig& c, const Origins& origins, const std::string& sou
   if (c.costs.source == CostSourceKind::trace) check_trace("costs.trace", c.costs.trace_path, "costs.source \"trace\"");
   if (c.costs.source == CostSourceKind::content) {
     check_trace("costs.trace", c.costs.trace_path, "costs.source \"content\" (its header describes the volume)");
-    c.costs.content = content_of(trace_summary(c.costs.trace_path).header, c.scene.step, at("costs.trace"));
+    c.costs.content = inputs.content(inputs.trace_summary(c.costs.trace_path).header, c.scene.step, at("costs.trace"));
   }
   if (!c.costs.reference_path.empty()) check_trace("costs.reference", c.costs.reference_path, "costs.reference");
   // The simulator's own checks, in case it knows a rule this schema does not (its message names the field).
@@ -945,6 +950,7 @@ std::vector<Point> expand_points(const Experiment& experiment) {
   }
   std::vector<Point> points;
   points.reserve(count);
+  PointInputs inputs;
   std::vector<std::size_t> index(experiment.sweep.size(), 0);
   for (std::size_t n = 0; n < count; ++n) {
     Point p{Json::object(), experiment.base, experiment.base_origins, {}};
@@ -957,7 +963,7 @@ std::vector<Point> expand_points(const Experiment& experiment) {
     }
     for (const auto& o : experiment.overrides) apply_key(p.config, p.origins, o.key, o.value, o.where, "");
     try {
-      validate_point(p.config, p.origins, experiment.source);
+      validate_point(p.config, p.origins, experiment.source, inputs);
     } catch (const InputError& e) {
       if (count == 1) throw;
       throw InputError(std::string(e.what()) + " (at point " + std::to_string(n) + ": " + params_text(p.params) + ")");

@@ -70,7 +70,8 @@ SetOption parse_set_option(std::string_view text);
 void apply_set(Experiment& experiment, const SetOption& option);
 
 // Every point of the sweep, validated as a whole (memory for one brick, list lengths against the device count,
-// the trace file, ...). Throws InputError naming the value and, for a swept experiment, the point.
+// the trace file, ...). Throws InputError naming the value and, for a swept experiment, the point. Each call reads
+// its trace files and builds its content volumes anew, once: the points that share one share it.
 std::vector<Point> expand_points(const Experiment& experiment);
 
 // The camera seeds a point repeats over: camera.seeds' list, or its count of seeds from camera.seed on.

@@ -264,6 +264,24 @@ TEST(ExperimentSchema, TheContentRungReadsItsVolumeTransferFunctionAndTerminatio
       std::string::npos);
 }
 
+TEST(ExperimentSchema, ThePointsOfOneExpansionShareOneContentVolumeAndAnotherExpansionBuildsItsOwn) {
+  const std::string data = std::string(BRICKYARD_SOURCE_DIR) + "/data";
+  const Experiment e = parse(R"({"policy": {"max_depth": 3}, "camera": {"frames": 2},
+                                 "costs": {"source": "content", "trace": "trace-352.bytrace"},
+                                 "sweep": {"cluster.devices": [4, 8]}})",
+                             data);
+  const std::vector<Point> points = expand_points(e);
+  ASSERT_EQ(points.size(), 2u);
+  ASSERT_NE(points[0].config.costs.content, nullptr);
+  EXPECT_EQ(points[0].config.costs.content.get(), points[1].config.costs.content.get());
+  // Nothing is kept between expansions (no process-wide cache): a second one builds its own, the same volume.
+  const std::vector<Point> again = expand_points(e);
+  ASSERT_EQ(again.size(), 2u);
+  EXPECT_NE(again[0].config.costs.content.get(), points[0].config.costs.content.get());
+  EXPECT_EQ(again[0].config.costs.content.get(), again[1].config.costs.content.get());
+  EXPECT_EQ(again[0].config.costs.content->key, points[0].config.costs.content->key);
+}
+
 TEST(ExperimentSchema, EveryKeyIsDocumentedInTheReadme) {
   const std::string readme = slurp(std::string(BRICKYARD_SOURCE_DIR) + "/experiments/README.md");
   ASSERT_FALSE(readme.empty());
