@@ -201,7 +201,10 @@ int cmd_render(int argc, char** argv) {
     }
     points = expand_points(*experiment);
     setup.config = points.at(0).config;
-    if (doc.contains("render")) setup.options = read_render_options(doc["render"], JsonWhere(file) / "render");
+    if (doc.contains("render")) {
+      setup.options = read_render_options(doc["render"], JsonWhere(file) / "render",
+                                          std::filesystem::path(file).parent_path().string());
+    }
     const int devices = setup.config.cluster.devices;
     if (devices != ranks) {
       throw InputError(file + ": /cluster/devices: expected " + std::to_string(ranks) + " (the ranks " +
@@ -211,6 +214,7 @@ int cmd_render(int argc, char** argv) {
     }
     try {
       check_renderable(setup.config, ranks);
+      if (!setup.options.volume_file.empty()) (void)open_render_volume(setup.options, setup.config.scene);
     } catch (const std::invalid_argument& e) {
       throw InputError(file + ": " + e.what());
     }

@@ -82,14 +82,6 @@ std::string_view cost_source_name(CostSourceKind k) {
   return "model";
 }
 
-// A path as written, relative to the experiment file's folder (to the working directory in a --set).
-std::string resolve_path(const Json& v, const JsonWhere& w, const std::string& base_dir) {
-  const std::filesystem::path p = read_string(v, w);
-  return p.empty() || p.is_absolute() || base_dir.empty()
-             ? p.string()
-             : (std::filesystem::path(base_dir) / p).lexically_normal().string();
-}
-
 // ---- effects: a list of names or {"name": …, parameters}
 
 struct EffectParam {
@@ -413,7 +405,7 @@ const std::vector<Field>& fields() {
        },
        [](const SimConfig& c) { return Json(std::string(cost_source_name(c.costs.source))); }},
       {"costs.trace",
-       [](SimConfig& c, const Json& v, W w, S base_dir) { c.costs.trace_path = resolve_path(v, w, base_dir); },
+       [](SimConfig& c, const Json& v, W w, S base_dir) { c.costs.trace_path = read_path(v, w, base_dir); },
        [](const SimConfig& c) { return Json(c.costs.trace_path); }},
       {"costs.model", [](SimConfig& c, const Json& v, W w, S) { c.costs.model = read_enum(v, w, kCostModelPresets); },
        [](const SimConfig& c) { return Json(std::string(to_string(c.costs.model))); }},
@@ -435,7 +427,7 @@ const std::vector<Field>& fields() {
        [](SimConfig& c, const Json& v, W w, S) { c.costs.cell_samples = static_cast<int>(read_int(v, w, 1, 4096)); },
        [](const SimConfig& c) { return Json(c.costs.cell_samples); }},
       {"costs.reference",
-       [](SimConfig& c, const Json& v, W w, S base_dir) { c.costs.reference_path = resolve_path(v, w, base_dir); },
+       [](SimConfig& c, const Json& v, W w, S base_dir) { c.costs.reference_path = read_path(v, w, base_dir); },
        [](const SimConfig& c) { return Json(c.costs.reference_path); }},
 
       {"effects", [](SimConfig& c, const Json& v, W w, S) { c.effects = read_effects(v, w); },
@@ -745,7 +737,7 @@ Experiment parse_experiment(const Json& doc, const std::string& source, const st
     } else if (key == "compare") {
       e.compare = read_choice(value, at, {"table1", "network", "fidelity"});
     } else if (key == "render") {
-      read_render_options(value, at);  // brickyard render's section: checked here, used there
+      read_render_options(value, at, base_dir);  // brickyard render's section: checked here, used there
     } else if (key == "sweep") {
       read_object(value, at);
       for (const auto& [axis_key, values] : value.items()) {

@@ -223,6 +223,13 @@ std::string read_string(const Json& value, const JsonWhere& where) {
   return value.get<std::string>();
 }
 
+std::string read_path(const Json& value, const JsonWhere& where, const std::string& base_dir) {
+  const std::filesystem::path p = read_string(value, where);
+  return p.empty() || p.is_absolute() || base_dir.empty()
+             ? p.string()
+             : (std::filesystem::path(base_dir) / p).lexically_normal().string();
+}
+
 std::string read_choice(const Json& value, const JsonWhere& where, std::initializer_list<std::string_view> names) {
   std::vector<std::string> list(names.begin(), names.end());
   const std::string expected = "one of " + join(list);

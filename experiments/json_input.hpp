@@ -64,6 +64,9 @@ double read_number(const Json& value, const JsonWhere& where, double lo = -std::
                    bool lo_open = false, double hi = std::numeric_limits<double>::max());
 bool read_bool(const Json& value, const JsonWhere& where);
 std::string read_string(const Json& value, const JsonWhere& where);
+// A path as written, relative to `base_dir` (the experiment file's folder; empty: the working directory, as for a
+// --set); an absolute path as it is.
+std::string read_path(const Json& value, const JsonWhere& where, const std::string& base_dir);
 // One of `names`; the error lists them.
 std::string read_choice(const Json& value, const JsonWhere& where, std::initializer_list<std::string_view> names);
 const Json& read_object(const Json& value, const JsonWhere& where);

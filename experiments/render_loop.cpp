@@ -44,17 +44,6 @@ std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
   return h;
 }
 
-gpu::VoxelType voxel_type_of(int voxel_bytes) {
-  switch (voxel_bytes) {
-    case 1:
-      return gpu::VoxelType::uint8;
-    case 2:
-      return gpu::VoxelType::uint16;
-    default:
-      return gpu::VoxelType::float32;
-  }
-}
-
 static_assert(sizeof(gpu::Pixel) == 4 * sizeof(float), "a sub-image pixel travels as 4 floats");
 
 // The sends and receives of one frame. Waiting polls with short sleeps, so that a rank that waits leaves the cores
@@ -246,7 +235,7 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
   const bool on_gpu = dev.available;
 
   // Memory: every rank's bricks as its renderer stores them against what it has, known to every rank before
-  // anything is generated, so that all refuse alike.
+  // anything is generated or read, so that all refuse alike.
   std::int64_t need = stored_bytes(grid, mine, on_gpu, scene.voxel_bytes);
   std::int64_t room = setup.options.memory_mib > 0 ? mib(setup.options.memory_mib)
                                                    : (on_gpu ? dev.free_bytes : available_host_bytes() / local_ranks);
@@ -274,14 +263,19 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
   renderer.settings.step = scene.step;
   renderer.settings.ert_opacity = setup.options.ert;
   renderer.settings.tf = gpu::make_transfer_function(setup.options.tf, scene.step);
-  const gpu::VoxelType type = voxel_type_of(scene.voxel_bytes);
+  // The bricks: read from the volume file, each alone (only this rank's voxels), or generated.
+  const gpu::VoxelType type = scene_voxel_type(scene);
+  std::optional<gpu::VolumeFile> file;
+  if (!setup.options.volume_file.empty()) file = open_render_volume(setup.options, scene);
   if (on_gpu) {
-    renderer.gpu = std::make_unique<gpu::Raycaster>(grid, setup.options.volume, type, mine);
+    renderer.gpu = file ? std::make_unique<gpu::Raycaster>(grid, *file, mine)
+                        : std::make_unique<gpu::Raycaster>(grid, setup.options.volume, type, mine);
     renderer.gpu->set_settings(renderer.settings);
     result.backend =
         "gpu: " + dev.name + " (GPU " + std::to_string(dev.ordinal) + " of " + std::to_string(dev.count) + ")";
   } else {
-    renderer.cpu = std::make_unique<gpu::CpuRaycaster>(grid, setup.options.volume, type, mine);
+    renderer.cpu = file ? std::make_unique<gpu::CpuRaycaster>(grid, *file, mine)
+                        : std::make_unique<gpu::CpuRaycaster>(grid, setup.options.volume, type, mine);
     renderer.cpu->set_threads(setup.options.threads);
     result.backend = "cpu";
   }

@@ -53,7 +53,7 @@ struct RenderSetup {
   std::function<void(const RenderFrameResult&, const gpu::Image&)> on_frame;
 };
 
-// A rank's bricks do not fit its memory: found on every rank alike before anything is generated.
+// A rank's bricks do not fit its memory: found on every rank alike before anything is generated or read.
 struct MemoryRefusal {
   std::string message;  // one line naming the rank
 };

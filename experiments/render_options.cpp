@@ -18,13 +18,20 @@ std::string_view to_string(RenderBackend b) {
   return "?";
 }
 
-RenderOptions read_render_options(const Json& value, const JsonWhere& where) {
+RenderOptions read_render_options(const Json& value, const JsonWhere& where, const std::string& base_dir) {
   read_object(value, where);
-  check_keys(value, where, {"source", "volume_seed", "tf", "ert", "threads", "png_frames", "backend", "memory_mib"});
+  check_keys(value, where,
+             {"source", "volume_seed", "volume_file", "tf", "ert", "threads", "png_frames", "backend", "memory_mib"});
   RenderOptions o;
   for (const auto& [key, v] : value.items()) {
     const JsonWhere at = where / key;
-    if (key == "source") {
+    if (value.contains("volume_file") && (key == "source" || key == "volume_seed")) {
+      at.fail("no procedural " + key + " beside volume_file (the file holds the voxels)", v);
+    }
+    if (key == "volume_file") {
+      o.volume_file = read_path(v, at, base_dir);
+      if (o.volume_file.empty()) at.fail("a volume file (NAME_XxYxZ_TYPE.raw, .nhdr or .nrrd)", v);
+    } else if (key == "source") {
       o.volume.kind = gpu::parse_procedural_kind(read_choice(v, at, {"shells", "marschner-lobb"}));
     } else if (key == "volume_seed") {
       o.volume.seed = read_seed(v, at);
@@ -51,14 +58,48 @@ RenderOptions read_render_options(const Json& value, const JsonWhere& where) {
 }
 
 Json render_options_json(const RenderOptions& o) {
-  return Json{{"source", std::string(gpu::to_string(o.volume.kind))},
-              {"volume_seed", o.volume.seed},
-              {"tf", o.tf},
-              {"ert", o.ert},
-              {"threads", o.threads},
-              {"png_frames", o.png_frames},
-              {"backend", std::string(to_string(o.backend))},
-              {"memory_mib", o.memory_mib}};
+  Json j = o.volume_file.empty()
+               ? Json{{"source", std::string(gpu::to_string(o.volume.kind))}, {"volume_seed", o.volume.seed}}
+               : Json{{"volume_file", o.volume_file}};
+  j.update(Json{{"tf", o.tf},
+                {"ert", o.ert},
+                {"threads", o.threads},
+                {"png_frames", o.png_frames},
+                {"backend", std::string(to_string(o.backend))},
+                {"memory_mib", o.memory_mib}});
+  return j;
+}
+
+gpu::VoxelType scene_voxel_type(const SceneParams& scene) {
+  switch (scene.voxel_bytes) {
+    case 1:
+      return gpu::VoxelType::uint8;
+    case 2:
+      return gpu::VoxelType::uint16;
+    default:
+      return gpu::VoxelType::float32;
+  }
+}
+
+gpu::VolumeFile open_render_volume(const RenderOptions& options, const SceneParams& scene) {
+  const std::string where = "/render/volume_file: expected ";
+  gpu::VolumeFile file;
+  try {
+    file = gpu::open_volume_file(options.volume_file);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(
+        where + "a readable volume file (NAME_XxYxZ_TYPE.raw, or a .nhdr or .nrrd header with raw encoding), got " +
+        e.what());
+  }
+  const auto text = [](Extent3 e, std::string_view type) {
+    return std::to_string(e.x) + "x" + std::to_string(e.y) + "x" + std::to_string(e.z) + " " + std::string(type);
+  };
+  if (!(file.extent == scene.volume) || file.type != scene_voxel_type(scene)) {
+    throw std::invalid_argument(where + "a volume of " + text(scene.volume, gpu::to_string(scene_voxel_type(scene))) +
+                                " voxels (scene.volume, scene.voxel_bytes " + std::to_string(scene.voxel_bytes) +
+                                "), got " + text(file.extent, gpu::to_string(file.type)) + " in " + file.path);
+  }
+  return file;
 }
 
 }  // namespace brickyard

@@ -96,15 +96,21 @@ SubImage render(const BrickVoxels& brick, const Camera& cam, const VoxelBox& box
   return sub;
 }
 
+std::string extent_text(Extent3 e) {
+  return std::to_string(e.x) + "x" + std::to_string(e.y) + "x" + std::to_string(e.z);
+}
+
+void check_extent(const BrickGrid& grid, Extent3 extent, const std::string& whose) {
+  if (!(grid.volume() == extent)) {
+    throw std::invalid_argument("CpuRaycaster: the brick grid's volume " + extent_text(grid.volume()) + " is not " +
+                                whose + " " + extent_text(extent));
+  }
+}
+
 }  // namespace
 
 CpuRaycaster::CpuRaycaster(const HostVolume& volume, const BrickGrid& grid) : grid_(grid) {
-  if (!(grid.volume() == volume.extent)) {
-    throw std::invalid_argument("CpuRaycaster: the brick grid's volume " + std::to_string(grid.volume().x) + "x" +
-                                std::to_string(grid.volume().y) + "x" + std::to_string(grid.volume().z) +
-                                " is not the volume's " + std::to_string(volume.extent.x) + "x" +
-                                std::to_string(volume.extent.y) + "x" + std::to_string(volume.extent.z));
-  }
+  check_extent(grid, volume.extent, "the volume's");
   bricks_.resize(static_cast<std::size_t>(grid.brick_count()));
   slot_.resize(static_cast<std::size_t>(grid.brick_count()));
   for (std::int32_t b = 0; b < grid.brick_count(); ++b) slot_[static_cast<std::size_t>(b)] = b;
@@ -115,15 +121,26 @@ CpuRaycaster::CpuRaycaster(const HostVolume& volume, const BrickGrid& grid) : gr
 
 CpuRaycaster::CpuRaycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type,
                            std::span<const BrickId> bricks)
-    : grid_(grid), slot_(static_cast<std::size_t>(grid.brick_count()), -1) {
+    : grid_(grid) {
+  hold(bricks, [&](const VoxelBox& box) { return generate_brick(spec, grid.volume(), type, box); });
+}
+
+CpuRaycaster::CpuRaycaster(const BrickGrid& grid, const VolumeFile& file, std::span<const BrickId> bricks)
+    : grid_(grid) {
+  check_extent(grid, file.extent, file.path + "'s");
+  hold(bricks, [&](const VoxelBox& box) { return read_brick(file, box); });
+}
+
+void CpuRaycaster::hold(std::span<const BrickId> bricks, const std::function<BrickVoxels(const VoxelBox&)>& load) {
+  slot_.assign(static_cast<std::size_t>(grid_.brick_count()), -1);
   bricks_.reserve(bricks.size());
   for (const BrickId b : bricks) {
-    if (b.value() < 0 || b.value() >= grid.brick_count()) {
+    if (b.value() < 0 || b.value() >= grid_.brick_count()) {
       throw std::invalid_argument("CpuRaycaster: brick " + std::to_string(b.value()) + " is not in the grid");
     }
     if (slot_[b.index()] >= 0) continue;
     slot_[b.index()] = static_cast<std::int32_t>(bricks_.size());
-    bricks_.push_back(generate_brick(spec, grid.volume(), type, grid.voxels(b)));
+    bricks_.push_back(load(grid_.voxels(b)));
   }
 }
 

@@ -26,6 +26,9 @@ class CpuRaycaster {
   // Only the listed bricks of a procedural volume, each generated alone (gpu/volume.hpp generate_brick): the
   // renderer of one device that holds some bricks. A job on another brick throws std::invalid_argument.
   CpuRaycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type, std::span<const BrickId> bricks);
+  // Only the listed bricks of a volume file, each read alone (gpu/volume.hpp read_brick). Throws
+  // std::invalid_argument when the grid's volume is not the file's extent.
+  CpuRaycaster(const BrickGrid& grid, const VolumeFile& file, std::span<const BrickId> bricks);
 
   // Threads that render one job's footprint together, rows interleaved (default 1); the pixels do not depend on it.
   // Throws std::invalid_argument below 1.
@@ -60,6 +63,8 @@ class CpuRaycaster {
 
  private:
   const BrickVoxels& brick(BrickId b) const;
+  // Holds the listed bricks (each once), their voxels from load(box).
+  void hold(std::span<const BrickId> bricks, const std::function<BrickVoxels(const VoxelBox&)>& load);
 
   BrickGrid grid_;
   std::vector<BrickVoxels> bricks_;

@@ -412,6 +412,35 @@ struct Raycaster::Impl {
   std::vector<cuda::Event> events;
   cuda::MappedHost<int> flag;
 
+  // Marks the listed bricks held, and every other brick `others` (0: its texture is a placeholder).
+  void hold(std::span<const BrickId> bricks, std::uint8_t others) {
+    held.assign(static_cast<std::size_t>(grid.brick_count()), others);
+    for (const BrickId b : bricks) {
+      if (b.value() < 0 || b.value() >= grid.brick_count()) {
+        throw std::invalid_argument("Raycaster: brick " + std::to_string(b.value()) + " is not in the grid");
+      }
+      held[b.index()] = 1;
+    }
+  }
+
+  // The next brick's texture, one voxel: a brick not held here.
+  void add_placeholder() { textures.emplace_back(channel(type), make_cudaExtent(1, 1, 1), type != VoxelType::float32); }
+
+  // The next brick's texture from its ghosted voxels on the host (extract_brick_bytes' layout), uploaded and
+  // waited for.
+  void upload_host_brick(const VoxelBox& box, const std::vector<std::uint8_t>& bytes) {
+    const cudaExtent ext = ghosted_extent(box);
+    textures.emplace_back(channel(type), ext, type != VoxelType::float32);
+    cudaMemcpy3DParms copy{};
+    copy.srcPtr = make_cudaPitchedPtr(const_cast<std::uint8_t*>(bytes.data()),
+                                      ext.width * static_cast<std::size_t>(voxel_bytes(type)), ext.width, ext.height);
+    copy.dstArray = textures.back().array();
+    copy.extent = ext;
+    copy.kind = cudaMemcpyHostToDevice;
+    BRICKYARD_CUDA(cudaMemcpy3DAsync(&copy, stream.get()));
+    BRICKYARD_CUDA(cudaStreamSynchronize(stream.get()));  // before `bytes` goes
+  }
+
   void upload_settings(const RenderSettings& s) {
     static_assert(sizeof(TfEntry) == sizeof(float4));
     const auto& table = kernel_table(s.tf);
@@ -573,17 +602,11 @@ Raycaster::Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelTyp
   const bool normalized = type != VoxelType::float32;
   const Extent3 vol = grid.volume();
   // An empty list from the constructor above means every brick; held is cleared there afterwards.
-  impl_->held.assign(static_cast<std::size_t>(grid.brick_count()), bricks.empty() ? 1 : 0);
-  for (const BrickId b : bricks) {
-    if (b.value() < 0 || b.value() >= grid.brick_count()) {
-      throw std::invalid_argument("Raycaster: brick " + std::to_string(b.value()) + " is not in the grid");
-    }
-    impl_->held[b.index()] = 1;
-  }
+  impl_->hold(bricks, bricks.empty() ? 1 : 0);
   cuda::DeviceBuffer<std::uint8_t> staging;
   for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
     if (impl_->held[static_cast<std::size_t>(b)] == 0) {
-      impl_->textures.emplace_back(channel(type), make_cudaExtent(1, 1, 1), normalized);
+      impl_->add_placeholder();
       continue;
     }
     const VoxelBox box = grid.voxels(BrickId(b));
@@ -626,19 +649,26 @@ Raycaster::Raycaster(const BrickGrid& grid, const HostVolume& volume)
   if (!(grid.volume() == volume.extent)) {
     throw std::invalid_argument("Raycaster: the brick grid's volume is not the volume's extent");
   }
-  const int vb = voxel_bytes(volume.type);
   for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
     const VoxelBox box = grid.voxels(BrickId(b));
-    const cudaExtent ext = ghosted_extent(box);
-    impl_->textures.emplace_back(channel(volume.type), ext, volume.type != VoxelType::float32);
-    std::vector<std::uint8_t> bytes = extract_brick_bytes(volume, box);
-    cudaMemcpy3DParms copy{};
-    copy.srcPtr = make_cudaPitchedPtr(bytes.data(), ext.width * static_cast<std::size_t>(vb), ext.width, ext.height);
-    copy.dstArray = impl_->textures.back().array();
-    copy.extent = ext;
-    copy.kind = cudaMemcpyHostToDevice;
-    BRICKYARD_CUDA(cudaMemcpy3DAsync(&copy, impl_->stream.get()));
-    BRICKYARD_CUDA(cudaStreamSynchronize(impl_->stream.get()));  // before `bytes` goes
+    impl_->upload_host_brick(box, extract_brick_bytes(volume, box));
+  }
+  impl_->upload_settings(RenderSettings{});
+}
+
+Raycaster::Raycaster(const BrickGrid& grid, const VolumeFile& file, std::span<const BrickId> bricks)
+    : impl_(std::make_unique<Impl>(grid, file.type)) {
+  if (!(grid.volume() == file.extent)) {
+    throw std::invalid_argument("Raycaster: the brick grid's volume is not the extent of " + file.path);
+  }
+  impl_->hold(bricks, 0);
+  for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
+    if (impl_->held[static_cast<std::size_t>(b)] == 0) {
+      impl_->add_placeholder();
+      continue;
+    }
+    const VoxelBox box = grid.voxels(BrickId(b));
+    impl_->upload_host_brick(box, read_brick_bytes(file, box));
   }
   impl_->upload_settings(RenderSettings{});
 }

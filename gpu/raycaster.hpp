@@ -80,6 +80,9 @@ class Raycaster {
   Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type, std::span<const BrickId> bricks);
   // The bricks of `grid` uploaded from a host volume of the grid's extent.
   Raycaster(const BrickGrid& grid, const HostVolume& volume);
+  // Only the listed bricks, each read alone from a volume file of the grid's extent (gpu/volume.hpp
+  // read_brick_bytes) and uploaded; every other brick as in the procedural constructor above (an empty list: none).
+  Raycaster(const BrickGrid& grid, const VolumeFile& file, std::span<const BrickId> bricks);
   ~Raycaster();
   Raycaster(Raycaster&&) noexcept;
   Raycaster& operator=(Raycaster&&) noexcept;

@@ -15,6 +15,7 @@ namespace {
 Raycaster::Raycaster(const BrickGrid&, const ProceduralSpec&, VoxelType) { unavailable(); }
 Raycaster::Raycaster(const BrickGrid&, const ProceduralSpec&, VoxelType, std::span<const BrickId>) { unavailable(); }
 Raycaster::Raycaster(const BrickGrid&, const HostVolume&) { unavailable(); }
+Raycaster::Raycaster(const BrickGrid&, const VolumeFile&, std::span<const BrickId>) { unavailable(); }
 Raycaster::~Raycaster() = default;
 Raycaster::Raycaster(Raycaster&&) noexcept = default;
 Raycaster& Raycaster::operator=(Raycaster&&) noexcept = default;

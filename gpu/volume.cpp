@@ -1,6 +1,7 @@
 #include "gpu/volume.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <charconv>
 #include <cstring>
@@ -256,21 +257,22 @@ std::int64_t voxel_byte_count(const std::string& path, Extent3 extent, VoxelType
   return n;
 }
 
-std::vector<std::uint8_t> read_bytes(const std::string& path, std::int64_t offset, std::int64_t count) {
+std::ifstream open_for_reading(const std::string& path) {
   refuse_directory(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open for reading");
+  return in;
+}
+
+// Refuses a data file whose bytes from `offset` on are not `count`, naming it.
+void check_data_size(const std::string& path, std::int64_t offset, std::int64_t count) {
+  std::ifstream in = open_for_reading(path);
   in.seekg(0, std::ios::end);
   const std::int64_t size = in.tellg();
   if (size - offset != count) {
     throw std::invalid_argument(path + ": expected " + std::to_string(count) + " bytes of voxels, found " +
                                 std::to_string(size - offset));
   }
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(count));
-  in.seekg(offset);
-  in.read(reinterpret_cast<char*>(bytes.data()), count);
-  if (!in) throw std::invalid_argument(path + ": read failed");
-  return bytes;
 }
 
 std::string trim(std::string s) {
@@ -288,23 +290,17 @@ VoxelType nrrd_type(const std::string& path, const std::string& t) {
   throw std::invalid_argument(path + ": NRRD type '" + t + "' is not supported (expected uchar, ushort or float)");
 }
 
-// A NRRD header: the volume's extent and type (no voxels), and where its voxels are.
-struct NrrdHeader {
-  HostVolume volume;
-  std::string data_file;  // empty: attached, from data_offset of the header file on
-  std::int64_t data_offset{0};
-};
-
-NrrdHeader read_nrrd_header(const std::string& path) {
-  refuse_directory(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open for reading");
+// A NRRD header: the volume's extent and type, and where its voxels are (its data file's size unchecked).
+VolumeFile read_nrrd_header(const std::string& path) {
+  std::ifstream in = open_for_reading(path);
   std::string line;
   if (!std::getline(in, line) || line.rfind("NRRD", 0) != 0) {
     throw std::invalid_argument(path + ": expected a NRRD header starting with 'NRRD000X'");
   }
-  NrrdHeader h;
-  HostVolume& vol = h.volume;
+  VolumeFile vol;
+  vol.path = path;
+  vol.data_path = path;  // attached: from data_offset of the header file on
+  bool detached = false;
   bool have_type = false, have_sizes = false;
   bool big_endian = false;
   while (std::getline(in, line)) {
@@ -333,22 +329,17 @@ NrrdHeader read_nrrd_header(const std::string& path) {
     } else if (key == "endian") {
       big_endian = value == "big";
     } else if (key == "data file" || key == "datafile") {
-      h.data_file = (std::filesystem::path(path).parent_path() / value).string();
+      vol.data_path = (std::filesystem::path(path).parent_path() / value).string();
+      detached = true;
     }
   }
   if (!have_type || !have_sizes) throw std::invalid_argument(path + ": NRRD header lacks 'type' or 'sizes'");
   if (big_endian && vol.type != VoxelType::uint8) {
     throw std::invalid_argument(path + ": big-endian NRRD data is not supported");
   }
-  h.data_offset = h.data_file.empty() ? static_cast<std::int64_t>(in.tellg()) : 0;
-  return h;
-}
-
-HostVolume read_nrrd(const std::string& path) {
-  NrrdHeader h = read_nrrd_header(path);
-  const std::int64_t count = voxel_byte_count(path, h.volume.extent, h.volume.type);
-  h.volume.bytes = read_bytes(h.data_file.empty() ? path : h.data_file, h.data_offset, count);
-  return std::move(h.volume);
+  in.clear();  // a header that ends without its blank line: attached data would start at the end of the file
+  vol.data_offset = detached ? 0 : static_cast<std::int64_t>(in.tellg());
+  return vol;
 }
 
 bool is_nrrd(const std::string& path) {
@@ -358,19 +349,87 @@ bool is_nrrd(const std::string& path) {
 
 }  // namespace
 
+VolumeFile open_volume_file(const std::string& path) {
+  VolumeFile f;
+  if (is_nrrd(path)) {
+    f = read_nrrd_header(path);
+  } else {
+    const RawName n = parse_raw_file_name(path);
+    f = VolumeFile{path, path, 0, n.extent, n.type};
+  }
+  check_data_size(f.data_path, f.data_offset, voxel_byte_count(path, f.extent, f.type));
+  return f;
+}
+
 HostVolume read_volume(const std::string& path) {
-  if (is_nrrd(path)) return read_nrrd(path);
-  const RawName n = parse_raw_file_name(path);
-  HostVolume vol{n.extent, n.type, {}};
-  vol.bytes = read_bytes(path, 0, voxel_byte_count(path, n.extent, n.type));
+  const VolumeFile f = open_volume_file(path);
+  HostVolume vol{f.extent, f.type, {}};
+  vol.bytes.resize(static_cast<std::size_t>(f.extent.volume() * voxel_bytes(f.type)));
+  std::ifstream in = open_for_reading(f.data_path);
+  in.seekg(f.data_offset);
+  in.read(reinterpret_cast<char*>(vol.bytes.data()), static_cast<std::streamsize>(vol.bytes.size()));
+  if (!in) throw std::invalid_argument(f.data_path + ": read failed");
   return vol;
+}
+
+namespace {
+
+// The ghosted box [lo − 1, hi + 1) of `box` clamped to the file's extent, read as a volume of its own, row by row
+// along x; `local` is `box` in its coordinates. The clamped border of the sub-volume is the volume's own wherever a
+// ghost voxel falls outside the volume, so its bricks are the volume's.
+struct SubVolume {
+  HostVolume volume;
+  VoxelBox local;
+};
+
+SubVolume read_sub_volume(const VolumeFile& file, const VoxelBox& box) {
+  check_box(file.extent, box);
+  SubVolume sub;
+  std::array<std::int64_t, 3> origin{}, size{};
+  for (int a = 0; a < 3; ++a) {
+    origin[a] = std::max<std::int64_t>(box.lo[a] - 1, 0);
+    size[a] = std::min(box.hi[a] + 1, file.extent[a]) - origin[a];
+    sub.local.lo[a] = box.lo[a] - origin[a];
+    sub.local.hi[a] = box.hi[a] - origin[a];
+  }
+  sub.volume = HostVolume{{size[0], size[1], size[2]}, file.type, {}};
+  const std::int64_t vb = voxel_bytes(file.type);
+  const std::int64_t row_bytes = size[0] * vb;
+  sub.volume.bytes.resize(static_cast<std::size_t>(row_bytes * size[1] * size[2]));
+  std::ifstream in = open_for_reading(file.data_path);
+  char* row = reinterpret_cast<char*>(sub.volume.bytes.data());
+  for (std::int64_t k = origin[2]; k < origin[2] + size[2]; ++k) {
+    for (std::int64_t j = origin[1]; j < origin[1] + size[1]; ++j, row += row_bytes) {
+      in.seekg(file.data_offset + ((k * file.extent.y + j) * file.extent.x + origin[0]) * vb);
+      in.read(row, row_bytes);
+      if (!in) {
+        throw std::invalid_argument(file.data_path + ": read failed at the voxel row y=" + std::to_string(j) +
+                                    " z=" + std::to_string(k) + " (shorter than when it was opened?)");
+      }
+    }
+  }
+  return sub;
+}
+
+}  // namespace
+
+BrickVoxels read_brick(const VolumeFile& file, const VoxelBox& box) {
+  const SubVolume sub = read_sub_volume(file, box);
+  BrickVoxels b = extract_brick(sub.volume, sub.local);
+  b.box = box;
+  return b;
+}
+
+std::vector<std::uint8_t> read_brick_bytes(const VolumeFile& file, const VoxelBox& box) {
+  const SubVolume sub = read_sub_volume(file, box);
+  return extract_brick_bytes(sub.volume, sub.local);
 }
 
 std::vector<std::string> volume_files(const std::string& path) {
   if (!is_nrrd(path)) return {path};
-  const NrrdHeader h = read_nrrd_header(path);
-  if (h.data_file.empty()) return {path};
-  return {path, h.data_file};
+  const VolumeFile h = read_nrrd_header(path);
+  if (h.data_path == path) return {path};
+  return {path, h.data_path};
 }
 
 std::string write_volume(const std::string& dir, const std::string& name, const HostVolume& volume) {

@@ -77,6 +77,25 @@ RawName parse_raw_file_name(std::string_view path);
 // be 3D, `encoding: raw`, little endian for multi-byte types. Throws std::invalid_argument naming the file and the
 // problem (size mismatch, unsupported field, unreadable file).
 HostVolume read_volume(const std::string& path);
+// A volume file opened without reading a voxel: its extent and type (from the raw file's name or the NRRD header)
+// and where its voxels lie, the data file's size checked against them.
+struct VolumeFile {
+  std::string path;       // as given: the raw file or the NRRD header
+  std::string data_path;  // the file that holds the voxels: `path`, or a detached header's data file
+  std::int64_t data_offset{0};
+  Extent3 extent{};
+  VoxelType type{VoxelType::uint16};
+};
+// Parses the name or header as read_volume does and throws as it does (unknown name or format, unreadable file, a
+// data file shorter or longer than its voxels).
+VolumeFile open_volume_file(const std::string& path);
+// One brick of the file with its ghost voxels, read alone: value for value what extract_brick(read_volume(path), box)
+// gives, reading only the box [lo − 1, hi + 1) clamped to the volume (one seek and read per row of voxels along x).
+// Throws std::invalid_argument for a box outside the extent and, naming the file, for a file that cannot be read
+// (or has become shorter since it was opened).
+BrickVoxels read_brick(const VolumeFile& file, const VoxelBox& box);
+// The same in the file's own voxel type, x fastest: what extract_brick_bytes(read_volume(path), box) gives.
+std::vector<std::uint8_t> read_brick_bytes(const VolumeFile& file, const VoxelBox& box);
 // The files read_volume reads for `path`: the file itself and, for a detached NRRD header, its data file. Throws as
 // read_volume for a header it cannot read.
 std::vector<std::string> volume_files(const std::string& path);

@@ -18,6 +18,20 @@ extern char** environ;
 
 namespace brickyard::testing {
 
+#ifdef BRICKYARD_MPIEXEC
+int mpirun(int ranks, const std::vector<std::string>& args, const std::filesystem::path& err) {
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  std::string command = "ASAN_OPTIONS='" + std::string(asan != nullptr ? std::string(asan) + ":" : "") +
+                        "detect_leaks=0' OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 '" +
+                        std::string(BRICKYARD_MPIEXEC) + "' -n " + std::to_string(ranks) + " --oversubscribe '" +
+                        brickyard_binary() + "'";
+  for (const std::string& a : args) command += " '" + a + "'";
+  command += " >/dev/null 2>'" + err.string() + "'";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+#endif
+
 std::string brickyard_binary() { return std::string(BRICKYARD_BINARY_DIR) + "/brickyard"; }
 
 std::string read_file(const std::filesystem::path& path) {

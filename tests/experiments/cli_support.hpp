@@ -24,6 +24,14 @@ std::string brickyard_binary();
 CommandResult run_brickyard(const std::vector<std::string>& args, const std::string& cwd = {},
                             const std::function<bool(int pid, const std::string& err)>& while_running = {});
 
+#ifdef BRICKYARD_MPIEXEC
+// `brickyard ARGS` under mpirun with `ranks` ranks (root allowed, as in CI containers, and more ranks than cores):
+// its exit status, stdout discarded, stderr into `err`. In a sanitizer build the ranks do not check for leaks: Open
+// MPI's plugins keep allocations past MPI_Finalize and are unloaded before LeakSanitizer looks, so their frames have
+// no module a suppression could name (address and undefined-behaviour checks stay on).
+int mpirun(int ranks, const std::vector<std::string>& args, const std::filesystem::path& err);
+#endif
+
 // A fresh directory under the system temporary directory, removed with everything in it on destruction.
 class TempDir {
  public:

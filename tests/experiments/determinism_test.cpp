@@ -24,6 +24,9 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 using testing::CommandResult;
+#ifdef BRICKYARD_MPIEXEC
+using testing::mpirun;
+#endif
 using testing::read_file;
 using testing::result_files_without_wall_times;
 using testing::run_brickyard;
@@ -50,24 +53,6 @@ std::string without_cost_source(const fs::path& dir) {
   for (auto& p : summary["points"]) p.erase("costs");
   return summary.dump(2) + "\n" + files.substr(csv);
 }
-
-#ifdef BRICKYARD_MPIEXEC
-// `brickyard ARGS` under mpirun with `ranks` ranks (root allowed, as in CI containers): its exit status. In a
-// sanitizer build the ranks do not check for leaks: Open MPI's plugins keep allocations past MPI_Finalize and are
-// unloaded before LeakSanitizer looks, so their frames have no module a suppression could name (address and
-// undefined-behaviour checks stay on).
-int mpirun(int ranks, const std::vector<std::string>& args, const fs::path& err) {
-  const char* asan = std::getenv("ASAN_OPTIONS");
-  std::string command = "ASAN_OPTIONS='" + std::string(asan != nullptr ? std::string(asan) + ":" : "") +
-                        "detect_leaks=0' OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 '" +
-                        std::string(BRICKYARD_MPIEXEC) + "' -n " + std::to_string(ranks) + " --oversubscribe '" +
-                        testing::brickyard_binary() + "'";
-  for (const std::string& a : args) command += " '" + a + "'";
-  command += " >/dev/null 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-#endif
 
 TEST(Determinism, OneExperimentGivesByteIdenticalResultsHoweverItIsRun) {
   TempDir dir;

@@ -1,6 +1,7 @@
-// Fuzzes the raw/NRRD volume reader (gpu/volume, its CPU part). The first byte picks the form: an attached NRRD
-// (the rest is the file), a detached NRRD header (the rest up to a line "#data" is the header, after it the file
-// data.raw beside it), or a raw file whose name is the first line of the rest (its other bytes are the voxels).
+// Fuzzes the raw/NRRD volume reader (gpu/volume, its CPU part), whole and brick by brick. The first byte picks the
+// form: an attached NRRD (the rest is the file), a detached NRRD header (the rest up to a line "#data" is the header,
+// after it the file data.raw beside it), or a raw file whose name is the first line of the rest (its other bytes are
+// the voxels).
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -39,6 +40,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (static_cast<std::int64_t>(v.bytes.size()) !=
         v.extent.x * v.extent.y * v.extent.z * brickyard::gpu::voxel_bytes(v.type)) {
       std::abort();
+    }
+    // The brick reader agrees with the whole volume's: the whole box and its last voxel, ghosts included.
+    const brickyard::gpu::VolumeFile file = brickyard::gpu::open_volume_file(path);
+    const brickyard::Extent3 e = v.extent;
+    for (const brickyard::VoxelBox& box : {brickyard::VoxelBox{{0, 0, 0}, {e.x, e.y, e.z}},
+                                           brickyard::VoxelBox{{e.x - 1, e.y - 1, e.z - 1}, {e.x, e.y, e.z}}}) {
+      if (brickyard::gpu::read_brick_bytes(file, box) != brickyard::gpu::extract_brick_bytes(v, box)) std::abort();
     }
   });
   if (form == 2) std::remove(path.c_str());  // one file per name tried would pile up
