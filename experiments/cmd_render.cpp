@@ -154,9 +154,10 @@ int cmd_render(int argc, char** argv) {
   const CommandSpec spec{
       "render", "FILE [--set KEY=VALUE]... [--frames N] [--out DIR] [--force] [--json]   (under mpirun -np D)",
       "Renders the experiment's scene for real, one MPI rank per device (cluster.devices = D): each rank holds only "
-      "its bricks, all ranks compute the same schedule from the last frame's measured job times, render their jobs "
-      "(on their GPU, else with the CPU reference raycaster) and send the sub-images to the compositing rank; "
-      "then the simulator predicts the same run from the measured job times, and the summary compares both."};
+      "its bricks (generated, or read from render.volume_file), all ranks compute the same schedule from the last "
+      "frame's measured job times, render their jobs (on their GPU, else with the CPU reference raycaster) and send "
+      "the sub-images to the compositing rank; then the simulator predicts the same run from the measured job times, "
+      "and the summary compares both."};
   po::variables_map vm;
   if (!parse_command_line(spec, options, &positional, argc, argv, vm)) return 0;
 
