@@ -257,9 +257,13 @@ std::int64_t voxel_byte_count(const std::string& path, Extent3 extent, VoxelType
   return n;
 }
 
-std::ifstream open_for_reading(const std::string& path) {
+// Unbuffered, each read is one read of the file of exactly its bytes (a brick's rows, not the buffer's worth after
+// every seek).
+std::ifstream open_for_reading(const std::string& path, bool buffered = true) {
   refuse_directory(path);
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in;
+  if (!buffered) in.rdbuf()->pubsetbuf(nullptr, 0);
+  in.open(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open for reading");
   return in;
 }
@@ -396,7 +400,7 @@ SubVolume read_sub_volume(const VolumeFile& file, const VoxelBox& box) {
   const std::int64_t vb = voxel_bytes(file.type);
   const std::int64_t row_bytes = size[0] * vb;
   sub.volume.bytes.resize(static_cast<std::size_t>(row_bytes * size[1] * size[2]));
-  std::ifstream in = open_for_reading(file.data_path);
+  std::ifstream in = open_for_reading(file.data_path, false);
   char* row = reinterpret_cast<char*>(sub.volume.bytes.data());
   for (std::int64_t k = origin[2]; k < origin[2] + size[2]; ++k) {
     for (std::int64_t j = origin[1]; j < origin[1] + size[1]; ++j, row += row_bytes) {
