@@ -240,10 +240,15 @@ int cmd_render(int argc, char** argv) {
     if (vm.count("out") != 0) {
       out_dir = vm["out"].as<std::string>();
       if (rank == compositing_rank(setup.config)) {
-        check_out_dir(out_dir, force, {file});
+        // No output may be a file the run reads: the experiment, the volume file and a detached header's data file.
+        std::vector<std::string> inputs{file};
+        if (!setup.options.volume_file.empty()) {
+          for (const std::string& f : gpu::volume_files(setup.options.volume_file)) inputs.push_back(f);
+        }
+        check_out_dir(out_dir, force, inputs);
         for (const std::int32_t f : setup.options.png_frames) {
           const std::filesystem::path png = std::filesystem::path(out_dir) / png_name(f);
-          if (std::filesystem::exists(png)) check_out_file("--out", png.string(), force, {file});
+          if (std::filesystem::exists(png)) check_out_file("--out", png.string(), force, inputs);
         }
       }
     }

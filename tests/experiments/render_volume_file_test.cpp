@@ -185,6 +185,17 @@ TEST(RenderVolumeFileCli, AFileThatDoesNotFitTheSceneOrCannotBeReadIsRefusedWith
   EXPECT_NE(refusal(render_small(1, unnamed)).find(readable + unnamed + ": expected a raw volume named"),
             std::string::npos);
 
+  // An output that is the file the voxels are read from (a detached header's data file), even with --force.
+  fs::create_directories(dir.path() / "out");
+  fs::copy_file(raw, dir.path() / "out" / "frames.csv");
+  const std::string nhdr = dir.write("data_96x96x96_float32.nhdr",
+                                     "NRRD0004\ntype: float\ndimension: 3\n"
+                                     "sizes: 96 96 96\nencoding: raw\n"
+                                     "data file: out/frames.csv\n");
+  const std::string frames_csv = (dir.path() / "out" / "frames.csv").string();
+  EXPECT_EQ(refusal(render_small(1, nhdr), {"--out", (dir.path() / "out").string(), "--force"}),
+            "--out " + frames_csv + ": expected a file other than the input " + frames_csv + ", got that file");
+
   // A procedural source or seed beside the file contradicts it.
   json both = render_small(1, raw);
   both["render"]["source"] = "shells";
