@@ -149,9 +149,10 @@ int cmd_render(int argc, char** argv) {
   const CommandSpec spec{
       "render", "FILE [--set KEY=VALUE]... [--frames N] [--out DIR] [--force] [--json]   (under mpirun -np D)",
       "Renders the experiment's scene for real, one MPI rank per device (cluster.devices = D): each rank holds only "
-      "its bricks, all ranks compute the same schedule from the last frame's measured job times, render their jobs "
-      "(on their GPU, else with the CPU reference raycaster) and send the sub-images to the compositing rank; "
-      "then the simulator predicts the same run from the measured job times, and the summary compares both."};
+      "its bricks (generated, or read from render.volume_file), all ranks compute the same schedule from the last "
+      "frame's measured job times, render their jobs (on their GPU, else with the CPU reference raycaster) and send "
+      "the sub-images to the compositing rank; then the simulator predicts the same run from the measured job times, "
+      "and the summary compares both."};
   po::variables_map vm;
   if (!parse_command_line(spec, options, &positional, argc, argv, vm)) return 0;
 
@@ -196,7 +197,10 @@ int cmd_render(int argc, char** argv) {
     }
     points = expand_points(*experiment);
     setup.config = points.at(0).config;
-    if (doc.contains("render")) setup.options = read_render_options(doc["render"], JsonWhere(file) / "render");
+    if (doc.contains("render")) {
+      setup.options = read_render_options(doc["render"], JsonWhere(file) / "render",
+                                          std::filesystem::path(file).parent_path().string());
+    }
     const int devices = setup.config.cluster.devices;
     if (devices != ranks) {
       throw InputError(file + ": /cluster/devices: expected " + std::to_string(ranks) + " (the ranks " +
@@ -206,6 +210,7 @@ int cmd_render(int argc, char** argv) {
     }
     try {
       check_renderable(setup.config, ranks);
+      if (!setup.options.volume_file.empty()) (void)open_render_volume(setup.options, setup.config.scene);
     } catch (const std::invalid_argument& e) {
       throw InputError(file + ": " + e.what());
     }
@@ -239,10 +244,15 @@ int cmd_render(int argc, char** argv) {
     if (vm.count("out") != 0) {
       out_dir = vm["out"].as<std::string>();
       if (rank == compositing_rank(setup.config)) {
-        check_out_dir(out_dir, force, {file});
+        // No output may be a file the run reads: the experiment, the volume file and a detached header's data file.
+        std::vector<std::string> inputs{file};
+        if (!setup.options.volume_file.empty()) {
+          for (const std::string& f : gpu::volume_files(setup.options.volume_file)) inputs.push_back(f);
+        }
+        check_out_dir(out_dir, force, inputs);
         for (const std::int32_t f : setup.options.png_frames) {
           const std::filesystem::path png = std::filesystem::path(out_dir) / png_name(f);
-          if (std::filesystem::exists(png)) check_out_file("--out", png.string(), force, {file});
+          if (std::filesystem::exists(png)) check_out_file("--out", png.string(), force, inputs);
         }
       }
     }

@@ -26,6 +26,9 @@ class CpuRaycaster {
   // Only the listed bricks of a procedural volume, each generated alone (gpu/volume.hpp generate_brick): the
   // renderer of one device that holds some bricks. A job on another brick throws std::invalid_argument.
   CpuRaycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type, std::span<const BrickId> bricks);
+  // Only the listed bricks of a volume file, each read alone (gpu/volume.hpp read_brick). Throws
+  // std::invalid_argument when the grid's volume is not the file's extent.
+  CpuRaycaster(const BrickGrid& grid, const VolumeFile& file, std::span<const BrickId> bricks);
 
   // Threads that render (default 1): render_job spreads one job's rows over them, render_frame its jobs (each job's
   // rows on one thread). The pixels do not depend on it. Throws std::invalid_argument below 1.
@@ -61,6 +64,8 @@ class CpuRaycaster {
   // render_job with the job's rows on `threads` threads.
   SubImage render_rows(const Camera& cam, const JobSpec& job, const RenderSettings& settings, Precision precision,
                        std::vector<float>* error_bound, int threads) const;
+  // Holds the listed bricks (each once), their voxels from load(box).
+  void hold(std::span<const BrickId> bricks, const std::function<BrickVoxels(const VoxelBox&)>& load);
 
   BrickGrid grid_;
   std::vector<BrickVoxels> bricks_;
