@@ -413,8 +413,8 @@ struct Raycaster::Impl {
   cuda::MappedHost<int> flag;
 
   // Marks the listed bricks held, and every other brick `others` (0: its texture is a placeholder).
-  void hold(std::span<const BrickId> bricks, std::uint8_t others) {
-    held.assign(static_cast<std::size_t>(grid.brick_count()), others);
+  void hold(std::span<const BrickId> bricks) {
+    held.assign(static_cast<std::size_t>(grid.brick_count()), 0);
     for (const BrickId b : bricks) {
       if (b.value() < 0 || b.value() >= grid.brick_count()) {
         throw std::invalid_argument("Raycaster: brick " + std::to_string(b.value()) + " is not in the grid");
@@ -591,9 +591,18 @@ struct Raycaster::Impl {
   }
 };
 
+namespace {
+std::vector<BrickId> every_brick(const BrickGrid& grid) {
+  std::vector<BrickId> all;
+  all.reserve(static_cast<std::size_t>(grid.brick_count()));
+  for (std::int32_t b = 0; b < grid.brick_count(); ++b) all.emplace_back(b);
+  return all;
+}
+}  // namespace
+
 Raycaster::Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type)
-    : Raycaster(grid, spec, type, std::vector<BrickId>{}) {
-  impl_->held.clear();
+    : Raycaster(grid, spec, type, every_brick(grid)) {
+  impl_->held.clear();  // every brick: no job is refused
 }
 
 Raycaster::Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type, std::span<const BrickId> bricks)
@@ -601,8 +610,7 @@ Raycaster::Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelTyp
   const int vb = voxel_bytes(type);
   const bool normalized = type != VoxelType::float32;
   const Extent3 vol = grid.volume();
-  // An empty list from the constructor above means every brick; held is cleared there afterwards.
-  impl_->hold(bricks, bricks.empty() ? 1 : 0);
+  impl_->hold(bricks);
   cuda::DeviceBuffer<std::uint8_t> staging;
   for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
     if (impl_->held[static_cast<std::size_t>(b)] == 0) {
@@ -661,7 +669,7 @@ Raycaster::Raycaster(const BrickGrid& grid, const VolumeFile& file, std::span<co
   if (!(grid.volume() == file.extent)) {
     throw std::invalid_argument("Raycaster: the brick grid's volume is not the extent of " + file.path);
   }
-  impl_->hold(bricks, 0);
+  impl_->hold(bricks);
   for (std::int32_t b = 0; b < grid.brick_count(); ++b) {
     if (impl_->held[static_cast<std::size_t>(b)] == 0) {
       impl_->add_placeholder();

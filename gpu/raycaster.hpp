@@ -75,13 +75,13 @@ class Raycaster {
   // The bricks of `grid` generated on the GPU, voxel for voxel what generate_volume + extract_brick give on the CPU.
   Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type);
   // Only the listed bricks, generated on the GPU (the renderer of one device that holds some of them): every other
-  // brick gets a one-voxel placeholder texture, and a job on it throws std::invalid_argument. An empty list: every
-  // brick.
+  // brick gets a one-voxel placeholder texture, and a job on it throws std::invalid_argument. An empty list: none
+  // (a device that holds no brick).
   Raycaster(const BrickGrid& grid, const ProceduralSpec& spec, VoxelType type, std::span<const BrickId> bricks);
   // The bricks of `grid` uploaded from a host volume of the grid's extent.
   Raycaster(const BrickGrid& grid, const HostVolume& volume);
   // Only the listed bricks, each read alone from a volume file of the grid's extent (gpu/volume.hpp
-  // read_brick_bytes) and uploaded; every other brick as in the procedural constructor above (an empty list: none).
+  // read_brick_bytes) and uploaded; every other brick as in the procedural constructor above.
   Raycaster(const BrickGrid& grid, const VolumeFile& file, std::span<const BrickId> bricks);
   ~Raycaster();
   Raycaster(Raycaster&&) noexcept;
