@@ -132,7 +132,7 @@ int cmd_render(int argc, char** argv) {
   // clang-format off
   options.add_options()
       ("file", po::value<std::string>(), "the experiment file (JSON; one point; its \"render\" section says how)")
-      ("set", po::value<std::vector<std::string>>()->composing(), "KEY=VALUE: override a key (repeatable; one value)")
+      ("set", po::value<std::vector<std::string>>()->composing(), "KEY=VALUE: override a key (repeatable; one value), render.KEY too")
       ("frames", po::value<std::int64_t>(), "shorthand for --set camera.frames=N")
       ("out", po::value<std::string>(),
        "write summary.json, frames.csv (row by row as frames finish), config.json and the render.png_frames as "
@@ -180,12 +180,17 @@ int cmd_render(int argc, char** argv) {
     const std::string file = vm["file"].as<std::string>();
     const Json doc = read_json_file(file, file);
     experiment = parse_experiment(doc, file, std::filesystem::path(file).parent_path().string());
+    std::vector<RenderSet> render_sets;  // --set render.KEY=VALUE: the render section, applied after the file's
     if (vm.count("set") != 0) {
       for (const auto& text : vm["set"].as<std::vector<std::string>>()) {
-        const SetOption set = parse_set_option(text);
+        const SetOption set = parse_set_option(text, true);
         if (set.values.size() != 1)
           throw InputError("--set " + set.key + ": expected one value (render runs one point)");
-        apply_set(*experiment, set);
+        if (set.key.starts_with("render.")) {
+          render_sets.push_back({set.key.substr(7), set.values.front()});
+        } else {
+          apply_set(*experiment, set);
+        }
       }
     }
     if (vm.count("frames") != 0) {
@@ -201,6 +206,7 @@ int cmd_render(int argc, char** argv) {
       setup.options = read_render_options(doc["render"], JsonWhere(file) / "render",
                                           std::filesystem::path(file).parent_path().string());
     }
+    apply_render_sets(setup.options, render_sets);
     const int devices = setup.config.cluster.devices;
     if (devices != ranks) {
       throw InputError(file + ": /cluster/devices: expected " + std::to_string(ranks) + " (the ranks " +
@@ -210,9 +216,19 @@ int cmd_render(int argc, char** argv) {
     }
     try {
       check_renderable(setup.config, ranks);
-      if (!setup.options.volume_file.empty()) (void)open_render_volume(setup.options, setup.config.scene);
     } catch (const std::invalid_argument& e) {
       throw InputError(file + ": " + e.what());
+    }
+    if (!setup.options.volume_file.empty()) {
+      const bool from_set = std::any_of(render_sets.begin(), render_sets.end(),
+                                        [](const RenderSet& s) { return s.key == "volume_file"; });
+      try {
+        (void)open_render_volume(setup.options, setup.config.scene);
+      } catch (const std::invalid_argument& e) {
+        // "/render/volume_file: expected …": named as the user gave it, in the file or by --set.
+        const std::string what = e.what();
+        throw InputError(from_set ? "--set render.volume_file" + what.substr(what.find(':')) : file + ": " + what);
+      }
     }
     for (std::size_t i = 0; i < setup.options.png_frames.size(); ++i) {
       if (setup.options.png_frames[i] >= setup.config.camera.frames) {

@@ -809,7 +809,7 @@ std::optional<std::vector<Json>> parse_range(const std::string& piece, const Jso
 
 }  // namespace
 
-SetOption parse_set_option(std::string_view text) {
+SetOption parse_set_option(std::string_view text, bool render_section) {
   const auto eq = text.find('=');
   if (eq == std::string_view::npos || eq == 0) {
     throw InputError("--set " + std::string(text) + ": expected KEY=VALUE[,VALUE...], got no KEY=");
@@ -817,7 +817,8 @@ SetOption parse_set_option(std::string_view text) {
   SetOption option;
   option.key = std::string(text.substr(0, eq));
   const JsonWhere where("--set " + option.key);
-  if (!is_config_key(option.key)) fail_unknown_config_key(where, option.key);
+  if (!is_config_key(option.key) && !(render_section && option.key.starts_with("render.")))
+    fail_unknown_config_key(where, option.key);
   const std::string_view values = text.substr(eq + 1);
   // Split at commas that are not inside brackets, braces or a string.
   int depth = 0;

@@ -64,7 +64,9 @@ struct SetOption {
   std::string key;
   std::vector<Json> values;
 };
-SetOption parse_set_option(std::string_view text);
+// The key must be one of the schema's; with `render_section`, a key under "render." is also taken (brickyard render
+// reads those itself, experiments/render_options.hpp apply_render_sets).
+SetOption parse_set_option(std::string_view text, bool render_section = false);
 // One value on a key the file does not sweep overrides it; on a swept key it replaces that axis' values, as do
 // several values, which otherwise add a new axis after the file's.
 void apply_set(Experiment& experiment, const SetOption& option);

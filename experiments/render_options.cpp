@@ -1,6 +1,8 @@
 #include "experiments/render_options.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 #include "gpu/transfer_function.hpp"
 
@@ -18,41 +20,75 @@ std::string_view to_string(RenderBackend b) {
   return "?";
 }
 
+namespace {
+const std::vector<std::string> kRenderKeys{"source",  "volume_seed", "volume_file", "tf",        "ert",
+                                           "threads", "png_frames",  "backend",     "memory_mib"};
+}  // namespace
+
+void read_render_key(RenderOptions& o, std::string_view key, const Json& v, const JsonWhere& at,
+                     const std::string& base_dir) {
+  if (key == "volume_file") {
+    o.volume_file = read_path(v, at, base_dir);
+    if (o.volume_file.empty()) at.fail("a volume file (NAME_XxYxZ_TYPE.raw, .nhdr or .nrrd)", v);
+  } else if (key == "source") {
+    o.volume.kind = gpu::parse_procedural_kind(read_choice(v, at, {"shells", "marschner-lobb"}));
+  } else if (key == "volume_seed") {
+    o.volume.seed = read_seed(v, at);
+  } else if (key == "tf") {
+    o.tf = read_choice(v, at, {"ct", "ml", "ramp"});
+  } else if (key == "ert") {
+    o.ert = read_number(v, at, 0.0, true, 1.0);
+  } else if (key == "threads") {
+    o.threads = static_cast<int>(read_int(v, at, 1, 1024));
+  } else if (key == "png_frames") {
+    read_array(v, at);
+    o.png_frames.clear();
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      o.png_frames.push_back(static_cast<std::int32_t>(read_int(v[i], at / i, 0, 100'000'000)));
+    }
+  } else if (key == "memory_mib") {
+    o.memory_mib = read_int(v, at, 0, std::int64_t{1} << 40);
+  } else if (key == "backend") {
+    const std::string b = read_choice(v, at, {"auto", "cpu", "gpu"});
+    o.backend = b == "cpu" ? RenderBackend::cpu : (b == "gpu" ? RenderBackend::gpu : RenderBackend::automatic);
+  } else {
+    fail_unknown_key(at, key, kRenderKeys);
+  }
+}
+
+void apply_render_sets(RenderOptions& o, std::span<const RenderSet> sets) {
+  const RenderSet* file = nullptr;
+  const RenderSet* procedural = nullptr;
+  for (const RenderSet& set : sets) {
+    const JsonWhere at("--set render." + set.key);
+    read_render_key(o, set.key, set.value, at, {});
+    if (set.key == "volume_file") {
+      file = &set;
+      o.volume = gpu::ProceduralSpec{};
+    } else if (set.key == "source" || set.key == "volume_seed") {
+      procedural = &set;
+      o.volume_file.clear();
+    }
+    if (file != nullptr && procedural != nullptr) {
+      at.fail_text("either render.volume_file or a procedural render." + procedural->key,
+                   "both (--set render.volume_file and --set render." + procedural->key + ")");
+    }
+  }
+}
+
 RenderOptions read_render_options(const Json& value, const JsonWhere& where, const std::string& base_dir) {
   read_object(value, where);
-  check_keys(value, where,
-             {"source", "volume_seed", "volume_file", "tf", "ert", "threads", "png_frames", "backend", "memory_mib"});
+  for (const auto& [key, v] : value.items()) {
+    if (std::find(kRenderKeys.begin(), kRenderKeys.end(), key) == kRenderKeys.end())
+      fail_unknown_key(where / key, key, kRenderKeys);
+  }
   RenderOptions o;
   for (const auto& [key, v] : value.items()) {
     const JsonWhere at = where / key;
     if (value.contains("volume_file") && (key == "source" || key == "volume_seed")) {
       at.fail("no procedural " + key + " beside volume_file (the file holds the voxels)", v);
     }
-    if (key == "volume_file") {
-      o.volume_file = read_path(v, at, base_dir);
-      if (o.volume_file.empty()) at.fail("a volume file (NAME_XxYxZ_TYPE.raw, .nhdr or .nrrd)", v);
-    } else if (key == "source") {
-      o.volume.kind = gpu::parse_procedural_kind(read_choice(v, at, {"shells", "marschner-lobb"}));
-    } else if (key == "volume_seed") {
-      o.volume.seed = read_seed(v, at);
-    } else if (key == "tf") {
-      o.tf = read_choice(v, at, {"ct", "ml", "ramp"});
-    } else if (key == "ert") {
-      o.ert = read_number(v, at, 0.0, true, 1.0);
-    } else if (key == "threads") {
-      o.threads = static_cast<int>(read_int(v, at, 1, 1024));
-    } else if (key == "png_frames") {
-      read_array(v, at);
-      o.png_frames.clear();
-      for (std::size_t i = 0; i < v.size(); ++i) {
-        o.png_frames.push_back(static_cast<std::int32_t>(read_int(v[i], at / i, 0, 100'000'000)));
-      }
-    } else if (key == "memory_mib") {
-      o.memory_mib = read_int(v, at, 0, std::int64_t{1} << 40);
-    } else if (key == "backend") {
-      const std::string b = read_choice(v, at, {"auto", "cpu", "gpu"});
-      o.backend = b == "cpu" ? RenderBackend::cpu : (b == "gpu" ? RenderBackend::gpu : RenderBackend::automatic);
-    }
+    read_render_key(o, key, v, at, base_dir);
   }
   return o;
 }

@@ -3,7 +3,9 @@
 // voxels, the transfer function, the renderer's threads, which frames become PNGs). `brickyard run` validates the
 // section and ignores it. Every key is in experiments/README.md.
 #include <cstdint>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "experiments/json_input.hpp"
@@ -31,6 +33,17 @@ struct RenderOptions {
 // procedural source or seed beside a volume file. volume_file is relative to `base_dir` (the experiment file's
 // folder). Frames are checked against camera.frames by the command, which knows the point.
 RenderOptions read_render_options(const Json& value, const JsonWhere& where, const std::string& base_dir = {});
+// One key of the section from its JSON value, as the file gives it (a path relative to `base_dir`).
+void read_render_key(RenderOptions& options, std::string_view key, const Json& value, const JsonWhere& at,
+                     const std::string& base_dir);
+// `brickyard render --set render.KEY=VALUE`, in order, each read as in the file (a path relative to the working
+// directory), errors naming "--set render.KEY". A volume_file set so replaces the file's procedural volume, a source
+// or volume_seed the file's volume_file; sets of both kinds are refused.
+struct RenderSet {
+  std::string key;  // without "render."
+  Json value;
+};
+void apply_render_sets(RenderOptions& options, std::span<const RenderSet> sets);
 // The voxel type of scene.voxel_bytes (1, 2 or 4 bytes: uint8, uint16, float32).
 gpu::VoxelType scene_voxel_type(const SceneParams& scene);
 // The options' volume file opened (no voxel read) and checked against the scene: its extent scene.volume, its voxels

@@ -209,5 +209,49 @@ TEST(RenderVolumeFileCli, AFileThatDoesNotFitTheSceneOrCannotBeReadIsRefusedWith
             std::string::npos);
 }
 
+// --set render.KEY=VALUE sets the render section as the file would: a volume file so given replaces the file's
+// procedural source (the same image as the file naming it), bad values and keys are one line naming the --set.
+TEST(RenderSetCli, SetsRenderKeysAsTheFileWouldAndRefusesBadOnesNamingTheSet) {
+  const TempDir dir;
+  const std::string raw = gpu::write_volume(dir.path().string(), "shells", render_small_volume());
+  const std::string procedural = dir.write("p.json", render_small(1, "").dump());
+  const std::string named = dir.write("f.json", render_small(1, raw).dump());
+  const auto out = [&](const std::string& name) { return (dir.path() / name).string(); };
+  const testing::CommandResult a = run_brickyard(
+      {"render", procedural, "--set", "render.volume_file=" + raw, "--set", "render.threads=2", "--out", out("a")});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const testing::CommandResult b = run_brickyard({"render", named, "--out", out("b")});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const json config = json::parse(read_file(fs::path(out("a")) / "config.json"));
+  EXPECT_EQ(config["render"]["volume_file"], raw);
+  EXPECT_FALSE(config["render"].contains("source"));
+  EXPECT_EQ(config["render"]["threads"], 2);
+  EXPECT_TRUE(read_file(fs::path(out("a")) / "frame-00000.png") == read_file(fs::path(out("b")) / "frame-00000.png"))
+      << "the PNGs differ";
+  // And back: a procedural source by --set replaces the file's volume_file.
+  const testing::CommandResult c = run_brickyard({"render", named, "--set", "render.source=shells", "--out", out("c")});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_TRUE(read_file(fs::path(out("c")) / "frame-00000.png") == read_file(fs::path(out("b")) / "frame-00000.png"));
+
+  const auto refusal = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"render", procedural};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return expect_input_error(run_brickyard(args));
+  };
+  EXPECT_EQ(refusal({"--set", "render.threads=0"}), "--set render.threads: expected an integer in [1, 1024], got 0");
+  EXPECT_EQ(refusal({"--set", "render.thread=2"}),
+            "--set render.thread: expected one of source, volume_seed, volume_file, tf, ert, threads, png_frames, "
+            "backend, memory_mib (did you mean threads?), got the unknown key \"thread\"");
+  EXPECT_EQ(refusal({"--set", "render.volume_file=" + raw, "--set", "render.volume_seed=3"}),
+            "--set render.volume_seed: expected either render.volume_file or a procedural render.volume_seed, got both "
+            "(--set render.volume_file and --set render.volume_seed)");
+  const std::string missing = (dir.path() / "missing_96x96x96_float32.raw").string();
+  EXPECT_EQ(refusal({"--set", "render.volume_file=" + missing}),
+            "--set render.volume_file: expected a readable volume file (NAME_XxYxZ_TYPE.raw, or a .nhdr or .nrrd "
+            "header with raw encoding), got " +
+                missing + ": cannot open for reading");
+  EXPECT_EQ(refusal({"--set", "render.tf=ml,ct"}), "--set render.tf: expected one value (render runs one point)");
+}
+
 }  // namespace
 }  // namespace brickyard
