@@ -32,7 +32,9 @@ int main(int argc, char** argv) {
     if (c == "trace") return brickyard::cmd_trace(argc - 1, argv + 1);
     if (c == "render-frame") return brickyard::cmd_render_frame(argc - 1, argv + 1);
     if (c == "calibrate") return brickyard::cmd_calibrate(argc - 1, argv + 1);
-    std::cerr << "usage: brickyard trace|render-frame|calibrate ...\n";
+    if (c == "trace-stats") return brickyard::cmd_trace_stats(argc - 1, argv + 1);
+    if (c == "trace-encode") return brickyard::cmd_trace_encode(argc - 1, argv + 1);
+    std::cerr << "usage: brickyard trace|render-frame|calibrate|trace-stats|trace-encode ...\n";
   } catch (const brickyard::InputError& e) {
     std::cerr << e.what() << "\n";
   } catch (const std::exception& e) {

@@ -158,6 +158,10 @@ for bs in $bricks; do
   rm -f "/tmp/$name.resume.bytrace"
   tail -2 "$out/$name.txt"
   echo "trace $bs: $(( $(date +%s) - t1 )) s"
+  # The regime the trace measured (brick cost against the per-job overhead, spread, split children), with this
+  # machine's overhead when the benchmark measured it.
+  over=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['launch_overhead_us'])" 2>/dev/null || true)
+  "$by" trace-stats --trace "$top/$name.bytrace" ${over:+--overhead-us "$over"} 2>&1 | tail -12
 done
 "$by" render-frame --brick-size 352 --frame 0 --unroll "$unroll" --kernel-shape "$shape" --out "$top/frame0.png" 2>&1 | tail -1
 # The files that come back: at most 16 MB each, so a large trace travels in parts (cat them together here).

@@ -2,7 +2,8 @@
 # gpu/device-run.sh, which runs on the GPU machine, with stand-ins for the prebuilt binaries (gzipped, as
 # gpu/device-prepare.sh packs them): without RAY_ORDER the capture takes the order and unroll that rendered the
 # benchmark's bricked frame fastest; BUDGET caps a capture's --time-limit by what is left of the call; RESUME joins a
-# trace's parts and passes them to --resume; a second call with SPEED=0 reuses the first call's kernel and order.
+# trace's parts and passes them to --resume; a second call with SPEED=0 reuses the first call's kernel and order;
+# every capture is described by trace-stats.
 # Usage: device_run_smoke.sh SOURCE_DIR PYTHON3
 set -euo pipefail
 src="$1"
@@ -45,6 +46,7 @@ trace="$(grep '^trace ' "$tmp/calls.log")" || fail "no trace call"
 limit="$(sed -n 's/.*--time-limit \([0-9]*\).*/\1/p' <<<"$trace")"
 [ "$limit" -gt 0 ] && [ "$limit" -le 70 ] || fail "BUDGET=100 must cap the limit at 100 - 30 s or less, got $limit"
 [[ "$trace" == *"--resume"* ]] && fail "no RESUME given, yet --resume: $trace"
+grep -q "^trace-stats --trace $tmp/out/trace-352-2048.bytrace" "$tmp/calls.log" || fail "no trace-stats of the capture"
 # A second call, resuming from parts as a call brings back a large trace, with SPEED=0 on the same machine.
 mkdir -p "$tmp/work/resume"
 printf 'ab' > "$tmp/work/resume/trace-352-2048.bytrace.part00"
