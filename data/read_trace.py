@@ -61,8 +61,14 @@ def read_trace(path):
 def _log8_costs(path, raw, off, n):
     """Code 0 is 0 ms, code c >= 1 is exp(ln lo + (c - 1) step) ms rounded to float32, as the C++ reader does."""
     lo, step = np.frombuffer(raw, "<f8", 2, off)
-    if not (np.isfinite(lo) and lo > 0 and np.isfinite(step) and step >= 0):
-        raise ValueError(f"{path}: log8 cost range: expected lo_ms > 0 and step >= 0, got {lo!r}, {step!r}")
+    f32 = np.finfo(np.float32)
+    # The C++ reader's checks: lo a positive float32 (from its smallest subnormal), step >= 0, code 255 a float32.
+    if not (np.isfinite(lo) and f32.smallest_subnormal <= lo <= f32.max and np.isfinite(step) and step >= 0):
+        raise ValueError(f"{path}: log8 cost range: expected lo_ms a positive float32 and step >= 0, got {lo!r}, {step!r}")
+    with np.errstate(over="ignore"):
+        top = np.exp(np.log(lo) + 254 * step)
+    if not top <= f32.max:
+        raise ValueError(f"{path}: log8 cost range: expected code 255 within float32, got {top!r} ms")
     table = np.zeros(256)
     table[1:] = np.exp(np.log(lo) + np.arange(255) * step).astype(np.float32)
     return table[np.frombuffer(raw, "u1", n, off + 16)]

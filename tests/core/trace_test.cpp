@@ -229,9 +229,15 @@ TEST(Trace, AMalformedLog8RangeIsRefusedNamingWhatIsWrong) {
       {0.003, inf, "log8 cost range: expected step a finite number >= 0, got inf"},
       // e^254 ms: code 255 would be infinite as a float32 cost.
       {1.0, 1.0, "log8 cost range: expected code 255 within float32, got lo_ms 1 and step 1"}};
+  // data/read_trace.py refuses the same ranges (where numpy is there): it exits non-zero.
+  const bool numpy = std::system("/usr/bin/python3 -c 'import numpy' > /dev/null 2>&1") == 0;
+  const std::string python_reads = std::string("/usr/bin/python3 -c 'import sys; sys.path.insert(0, \"") +
+                                   BRICKYARD_SOURCE_DIR + "/data\"); from read_trace import read_trace; " +
+                                   "read_trace(sys.argv[1])' " + p + " > /dev/null 2>&1";
   for (const auto& [lo, step, message] : cases) {
     write_trace(p, t, CostEncoding::log8);
     ASSERT_NO_THROW(read_trace(p));
+    if (numpy) ASSERT_EQ(std::system(python_reads.c_str()), 0);
     const double range[2] = {lo, step};
     patch_bytes(p, range_at, range, sizeof range);
     try {
@@ -240,6 +246,7 @@ TEST(Trace, AMalformedLog8RangeIsRefusedNamingWhatIsWrong) {
     } catch (const TraceError& e) {
       EXPECT_EQ(std::string(e.what()).rfind(p + ": " + message, 0), 0u) << e.what();
     }
+    if (numpy) EXPECT_NE(std::system(python_reads.c_str()), 0) << "read_trace.py accepted " << lo << ", " << step;
   }
   // A file cut inside its range or its codes is truncated; an encoding this reader does not know is named.
   for (const std::uintmax_t cut : {std::uintmax_t{1}, t.cost_ms.size() + 8}) {
