@@ -241,11 +241,18 @@ int cmd_render(int argc, char** argv) {
       const std::string text = vm["inject-fault"].as<std::string>();
       RenderFault fault;
       char kind_text[16] = {};
-      const int fields = std::sscanf(text.c_str(), "%d:%d:%15s", &fault.rank, &fault.frame, kind_text);
+      int used = 0;
+      const int fields = std::sscanf(text.c_str(), "%d:%d:%15[a-z]%n", &fault.rank, &fault.frame, kind_text, &used);
       const std::string kind = kind_text;
-      if (fields != 3 || (kind != "error" && kind != "kill" && kind != "hash") || fault.rank < 0 || fault.frame < 0) {
+      if (fields != 3 || static_cast<std::size_t>(used) != text.size() ||
+          (kind != "error" && kind != "kill" && kind != "hash") || fault.rank < 0 || fault.frame < 0) {
         throw InputError("--inject-fault: expected RANK:FRAME:error, RANK:FRAME:kill or RANK:FRAME:hash, got '" + text +
                          "'");
+      }
+      if (fault.rank >= ranks || fault.frame >= setup.config.camera.frames) {
+        throw InputError("--inject-fault " + text + ": expected a rank below " + std::to_string(ranks) +
+                         " and a frame below camera.frames (" + std::to_string(setup.config.camera.frames) +
+                         "), got rank " + std::to_string(fault.rank) + ", frame " + std::to_string(fault.frame));
       }
       fault.kind = kind == "kill" ? RenderFault::Kind::kill
                                   : (kind == "hash" ? RenderFault::Kind::hash : RenderFault::Kind::error);

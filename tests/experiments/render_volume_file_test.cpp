@@ -253,5 +253,24 @@ TEST(RenderSetCli, SetsRenderKeysAsTheFileWouldAndRefusesBadOnesNamingTheSet) {
   EXPECT_EQ(refusal({"--set", "render.tf=ml,ct"}), "--set render.tf: expected one value (render runs one point)");
 }
 
+// --inject-fault names a rank and a frame of this run and nothing more, or it is refused with one line.
+TEST(RenderFaultCli, AFaultOutsideTheRunOrWithTextAfterItIsRefused) {
+  const TempDir dir;
+  const std::string file = dir.write("p.json", render_small(1, "", 2).dump());
+  const auto refusal = [&](const std::string& fault) {
+    return expect_input_error(run_brickyard({"render", file, "--inject-fault", fault}));
+  };
+  EXPECT_EQ(
+      refusal("1:0:error"),
+      "--inject-fault 1:0:error: expected a rank below 1 and a frame below camera.frames (2), got rank 1, frame 0");
+  EXPECT_EQ(
+      refusal("0:2:kill"),
+      "--inject-fault 0:2:kill: expected a rank below 1 and a frame below camera.frames (2), got rank 0, frame 2");
+  const std::string usage = "--inject-fault: expected RANK:FRAME:error, RANK:FRAME:kill or RANK:FRAME:hash, got '";
+  EXPECT_EQ(refusal("0:1:error junk"), usage + "0:1:error junk'");
+  EXPECT_EQ(refusal("0:1:errors"), usage + "0:1:errors'");
+  EXPECT_EQ(refusal("0:-1:error"), usage + "0:-1:error'");
+}
+
 }  // namespace
 }  // namespace brickyard
