@@ -12,6 +12,10 @@ here="$(cd "$(dirname "$0")" && pwd)"
 frames=64 repeats=3 file="$here/render-small.json" by="$here/../build/brickyard" ranks=()
 while [ $# -gt 0 ]; do
   case "$1" in
+    --frames|--repeats|--file|--brickyard)
+      [ $# -ge 2 ] || { echo "render-validation: $1: expected a value after it" >&2; exit 2; } ;;
+  esac
+  case "$1" in
     --frames) frames="$2"; shift 2 ;;
     --repeats) repeats="$2"; shift 2 ;;
     --file) file="$2"; shift 2 ;;
@@ -23,6 +27,7 @@ while [ $# -gt 0 ]; do
 done
 [[ "$frames" =~ ^[1-9][0-9]*$ && "$repeats" =~ ^[1-9][0-9]*$ ]] ||
   { echo "render-validation: --frames $frames --repeats $repeats: expected positive integers" >&2; exit 2; }
+[ -r "$file" ] || { echo "render-validation: --file $file: expected a readable experiment file" >&2; exit 2; }
 [ -x "$by" ] || { echo "render-validation: $by: no brickyard executable (build first, or --brickyard BIN)" >&2; exit 2; }
 [ ${#ranks[@]} -gt 0 ] || ranks=(2 3 4)
 py=/usr/bin/python3

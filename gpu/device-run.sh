@@ -14,6 +14,7 @@
 #                      SPEED=0 an earlier call's choice on the same warm machine, else tiles
 #   BUDGET=S           end the whole script within about S seconds of its start: each capture stops early enough
 #                      (its LIMIT at most), whatever the tests and the benchmark took
+#   DEVICE_RUN_STATE=/tmp  where the kernel choice and joined resume files are kept between calls
 #   RESUME=DIR         continue the captures whose first frames DIR holds (DIR/trace-B[-N].bytrace, as an earlier
 #                      call brought back; parts .part00, .part01, ... are joined first) with brickyard trace --resume
 #   SHAPE=8x16 UNROLL=4  the kernel that captures. Default: with SPEED=1 the benchmark's fastest on the bricked frame
@@ -26,10 +27,14 @@ image="${IMAGE:-1024}"
 ray_order="${RAY_ORDER:-}"
 resume="${RESUME:-}"
 
+for v in "${BUDGET:-0}" "${1:-0}" "${2:-0}" "${3:-0}"; do
+  [[ "$v" =~ ^[0-9]+$ ]] || { echo "device-run.sh: '$v': expected whole seconds or frames (BUDGET, FRAMES, LIMIT352, LIMIT256)" >&2; exit 2; }
+done
 frames="${1:-5000}"
 limit352="${2:-150}"
 limit256="${3:-200}"
 top="${OUT:-/tmp/brickyard-out}"
+state="${DEVICE_RUN_STATE:-/tmp}"  # what a later call on the same warm machine reads (the kernel chosen)
 out="$top/aux"  # logs, packed into logs.tgz at the end (at most 8 files come back)
 mkdir -p "$out"
 log="$top/log.txt"
@@ -90,7 +95,8 @@ if [ "$run_speed" = 1 ]; then
   "$speed" > "$top/speed.json" 2> "$out/speed.txt"; cat "$out/speed.txt"
   # The kernel that renders the bricked frame with early ray termination fastest: what a trace times.
   if [ -z "${SHAPE:-}" ]; then
-    unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_unroll'])" 2>/dev/null || echo 4)
+    [ -z "${UNROLL:-}" ] &&
+      unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_unroll'])" 2>/dev/null || echo 4)
     shape=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_shape'])" 2>/dev/null || echo 8x16)
   fi
   # The ray order (and, unless UNROLL is given, its unroll) that renders that frame fastest.
@@ -98,12 +104,14 @@ if [ "$run_speed" = 1 ]; then
     read -r ray_order best_unroll < <(python3 -c "
 import json; o = min(json.load(open('$top/speed.json'))['bricked_ert_orders'], key=lambda e: e['ms'])
 print(o['order'], o['unroll'])" 2>/dev/null || echo "tiles $unroll")
-    [ -z "${UNROLL:-}" ] && unroll=$best_unroll
+    # The benchmark measured the orders at its trace shape: their unroll applies to that shape only.
+    bench_shape=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_shape'])" 2>/dev/null || true)
+    [ -z "${UNROLL:-}" ] && [ "$shape" = "$bench_shape" ] && unroll=$best_unroll
   fi
   # Kept on the machine for a second call (SPEED=0) while it stays warm: both traces then use the same kernel.
-  echo "$shape $unroll $ray_order" > /tmp/brickyard-kernel
-elif [ -s /tmp/brickyard-kernel ]; then
-  read -r s u o < /tmp/brickyard-kernel
+  echo "$shape $unroll $ray_order" > "$state/brickyard-kernel"
+elif [ -s "$state/brickyard-kernel" ]; then
+  read -r s u o < "$state/brickyard-kernel"
   [ -z "${SHAPE:-}" ] && shape=$s
   [ -z "${UNROLL:-}" ] && unroll=$u
   [ -z "$ray_order" ] && ray_order=$o
@@ -113,7 +121,7 @@ echo "capturing with kernel shape $shape, unroll $unroll, ray order $ray_order, 
 
 if [ ! -x "$by" ]; then
   # The full executable needs every branch's code; the GPU commands alone link from the libraries.
-  echo "brickyard did not link: building a driver for trace/render-frame/calibrate only"
+  echo "brickyard did not link: building a driver for trace, render-frame, calibrate, trace-stats, trace-encode only"
   cat > build-gpu/gpu_driver.cpp <<'CPP'
 #include <iostream>
 #include <string>
@@ -125,6 +133,8 @@ int main(int argc, char** argv) {
     if (c == "trace") return brickyard::cmd_trace(argc - 1, argv + 1);
     if (c == "render-frame") return brickyard::cmd_render_frame(argc - 1, argv + 1);
     if (c == "calibrate") return brickyard::cmd_calibrate(argc - 1, argv + 1);
+    if (c == "trace-stats") return brickyard::cmd_trace_stats(argc - 1, argv + 1);
+    if (c == "trace-encode") return brickyard::cmd_trace_encode(argc - 1, argv + 1);
   } catch (const brickyard::InputError& e) { std::cerr << e.what() << "\n"; return 2; }
   catch (const std::exception& e) { std::cerr << "brickyard: " << e.what() << "\n"; return 1; }
   return 2;
@@ -144,18 +154,19 @@ for bs in $bricks; do
   fi
   name="trace-$bs"; [ "$image" = 1024 ] || name="trace-$bs-$image"
   from=()
+  rm -f "$state/$name.resume.bytrace"  # none left by a call cut off earlier
   if [ -n "$resume" ]; then
-    [ -e "$resume/$name.bytrace.part00" ] && cat "$resume/$name.bytrace".part* > "/tmp/$name.resume.bytrace"
-    [ -e "$resume/$name.bytrace" ] && cp "$resume/$name.bytrace" "/tmp/$name.resume.bytrace"
-    if [ -e "/tmp/$name.resume.bytrace" ]; then
-      from=(--resume "/tmp/$name.resume.bytrace")
-      echo "resuming $name from $(stat -c %s "/tmp/$name.resume.bytrace") bytes"
+    [ -e "$resume/$name.bytrace.part00" ] && cat "$resume/$name.bytrace".part* > "$state/$name.resume.bytrace"
+    [ -e "$resume/$name.bytrace" ] && cp "$resume/$name.bytrace" "$state/$name.resume.bytrace"
+    if [ -e "$state/$name.resume.bytrace" ]; then
+      from=(--resume "$state/$name.resume.bytrace")
+      echo "resuming $name from $(stat -c %s "$state/$name.resume.bytrace") bytes"
     fi
   fi
   "$by" trace --volume 1024 --voxel-type uint16 --source shells --brick-size "$bs" --image "$image" \
     --frames "$frames" --max-depth 3 --unroll "$unroll" --kernel-shape "$shape" --ray-order "$ray_order" \
     --time-limit "$limit" "${from[@]}" --out "$top/$name.bytrace" --force --backend gpu 2> "$out/$name.txt"
-  rm -f "/tmp/$name.resume.bytrace"
+  rm -f "$state/$name.resume.bytrace"
   tail -2 "$out/$name.txt"
   echo "trace $bs: $(( $(date +%s) - t1 )) s"
   # The regime the trace measured (brick cost against the per-job overhead, spread, split children), with this

@@ -9,8 +9,9 @@ set -euo pipefail
 src="$1"
 py="$2"
 tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp" /tmp/brickyard-kernel' EXIT
-rm -f /tmp/brickyard-kernel
+trap 'rm -rf "$tmp"' EXIT
+export DEVICE_RUN_STATE="$tmp/state"
+mkdir -p "$DEVICE_RUN_STATE"
 mkdir -p "$tmp/work/gpu" "$tmp/work/.prebuilt" "$tmp/bin"
 cp "$src/gpu/device-run.sh" "$tmp/work/gpu/"
 # python3 for the script's JSON reading: the one the build found.
@@ -56,12 +57,26 @@ rm -rf "$tmp/out"; mkdir -p "$tmp/out"
 run SPEED=0 IMAGE=2048 BRICKS=352 RESUME=resume || fail "second call failed: $(cat "$tmp/log")"
 trace="$(grep '^trace ' "$tmp/calls.log")" || fail "no trace call in the second run"
 [[ "$trace" == *"--ray-order tiles-sync-z"* && "$trace" == *"--unroll 8 "* ]] || fail "SPEED=0 lost the order: $trace"
-[[ "$trace" == *"--resume /tmp/trace-352-2048.resume.bytrace"* ]] || fail "expected --resume of the joined parts: $trace"
+[[ "$trace" == *"--resume $DEVICE_RUN_STATE/trace-352-2048.resume.bytrace"* ]] || fail "expected --resume of the joined parts: $trace"
 [ "$(cat "$tmp/resumed" 2>/dev/null)" = abcd ] || fail "the parts were not joined in order before the capture"
-# RAY_ORDER given: taken as it is.
-: > "$tmp/calls.log"; rm -f /tmp/brickyard-kernel
-run RAY_ORDER=tiles UNROLL=4 BRICKS=256 || fail "third call failed"
+# RAY_ORDER and UNROLL given: taken as they are.
+: > "$tmp/calls.log"; rm -f "$DEVICE_RUN_STATE/brickyard-kernel"
+run RAY_ORDER=tiles UNROLL=2 BRICKS=256 || fail "third call failed"
 trace="$(grep '^trace ' "$tmp/calls.log")"
-[[ "$trace" == *"--ray-order tiles "* && "$trace" == *"--unroll 4 "* && "$trace" == *"--brick-size 256 "* ]] ||
-  fail "RAY_ORDER=tiles UNROLL=4: $trace"
+[[ "$trace" == *"--ray-order tiles "* && "$trace" == *"--unroll 2 "* && "$trace" == *"--brick-size 256 "* ]] ||
+  fail "RAY_ORDER=tiles UNROLL=2: $trace"
+# A SHAPE other than the benchmark's: the fastest order, but not the unroll measured at the benchmark's shape.
+: > "$tmp/calls.log"; rm -f "$DEVICE_RUN_STATE/brickyard-kernel"
+run SHAPE=8x16 BRICKS=352 || fail "fourth call failed"
+trace="$(grep '^trace ' "$tmp/calls.log")"
+[[ "$trace" == *"--ray-order tiles-sync-z"* && "$trace" == *"--unroll 4 "* && "$trace" == *"--kernel-shape 8x16 "* ]] ||
+  fail "SHAPE=8x16: expected tiles-sync-z at the default unroll 4: $trace"
+# A resume file a cut-off call left behind is not resumed from when RESUME does not name that trace.
+echo stale > "$DEVICE_RUN_STATE/trace-352.resume.bytrace"
+: > "$tmp/calls.log"
+run SPEED=0 BRICKS=352 RESUME=resume || fail "fifth call failed"
+[[ "$(grep '^trace ' "$tmp/calls.log")" == *"--resume"* ]] && fail "resumed from a stale file"
+# Not whole seconds: one line, exit 2.
+err="$(cd "$tmp/work" && BUDGET=ten OUT="$tmp/out" bash gpu/device-run.sh 2>&1 >/dev/null)" && rc=0 || rc=$?
+[ "$rc" = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] || fail "BUDGET=ten: expected one line and exit 2, got $rc: $err"
 echo "device-run smoke: ok"

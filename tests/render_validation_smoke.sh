@@ -13,4 +13,9 @@ grep -Eq '^\| 2 \| 8 \| [0-9.]+ ms \| [0-9.]+ ms \| [-+][0-9.]+% .*\| yes \|$' <
   { echo "FAIL: row for 2 ranks, 8 frames, schedules matching: $out"; exit 1; }
 err="$(bash "$src/experiments/render-validation.sh" --repeats two 2 2>&1 >/dev/null)"; rc=$?
 [ "$rc" = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] || { echo "FAIL: --repeats two: expected one line and exit 2, got $rc: $err"; exit 1; }
+for args in "--frames" "--file /nonexistent.json 2"; do
+  # shellcheck disable=SC2086  # the words are the arguments
+  err="$(bash "$src/experiments/render-validation.sh" $args 2>&1 >/dev/null)"; rc=$?
+  [ "$rc" = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] || { echo "FAIL: $args: expected one line and exit 2, got $rc: $err"; exit 1; }
+done
 echo "render-validation smoke: ok"
