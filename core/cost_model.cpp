@@ -166,19 +166,6 @@ ImageRect project_box(const Camera& cam, const Box3& box, double scale) {
   return {u0, v0, u1, v1, false};
 }
 
-// Blocks of s pixels along one image axis of n pixels: block i covers [s·i, min(s·i + s, n)).
-struct BlockAxis {
-  int s, n;
-  [[nodiscard]] int count() const { return (n + s - 1) / s; }
-  [[nodiscard]] double centre(int i) const { return 0.5 * static_cast<double>(s * i + std::min(s * i + s, n)); }
-  [[nodiscard]] std::int64_t pixels(int i) const { return std::min(s * i + s, n) - s * i; }
-  // Blocks overlapping the pixel range [p0 − 1, p1 + 1): a block whose centre ray hits the box has its centre,
-  // and so part of its pixels, within the footprint (plus far more margin than rounding needs).
-  [[nodiscard]] std::array<int, 2> near(int p0, int p1) const {
-    return {std::max(0, (p0 - 1) / s), std::min(count(), (p1 + 1 + s - 1) / s)};
-  }
-};
-
 struct BlockRange {
   int i0, i1, j0, j1;
 };

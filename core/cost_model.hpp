@@ -7,6 +7,8 @@
 //   count = ceil(t_exit·(1/step)) − ceil(t_enter·(1/step)).
 // The slab planes of boxes that share a face give bit-identical t, and the intervals are half-open, so for
 // subsample = 1 the samples of boxes that partition a box add up EXACTLY to the samples of the whole box.
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -61,6 +63,20 @@ struct RayStats {
 // traces every pixel centre, exactly ray_dir(px, py). Only blocks near the box's screen footprint are traced; that
 // never changes the result. Throws std::invalid_argument for step ≤ 0, subsample < 1 or a box with lo > hi.
 RayStats trace_box(const Camera& cam, const Box3& box, double step, int subsample = 1);
+
+// Blocks of s pixels along one image axis of n pixels, as trace_box tiles the image: block i covers
+// [s·i, min(s·i + s, n)), and the ray through its centre stands for its pixels.
+struct BlockAxis {
+  int s, n;
+  [[nodiscard]] int count() const { return (n + s - 1) / s; }
+  [[nodiscard]] double centre(int i) const { return 0.5 * static_cast<double>(s * i + std::min(s * i + s, n)); }
+  [[nodiscard]] std::int64_t pixels(int i) const { return std::min(s * i + s, n) - s * i; }
+  // Blocks overlapping the pixel range [p0 − 1, p1 + 1): a block whose centre ray hits the box has its centre,
+  // and so part of its pixels, within the footprint (plus far more margin than rounding needs).
+  [[nodiscard]] std::array<int, 2> near(int p0, int p1) const {
+    return {std::max(0, (p0 - 1) / s), std::min(count(), (p1 + 1 + s - 1) / s)};
+  }
+};
 
 // trace_box for many boxes from one camera: every ray is set up once (32 bytes per ray inside the union of the
 // boxes' footprints, allocated once per call) and reused for every box. out[i] = trace_box(cam, boxes[i], step,

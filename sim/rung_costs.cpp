@@ -23,19 +23,6 @@ double opacity_at(const std::vector<double>& table, double v) {
   return table[i] + f * (table[i + 1] - table[i]);
 }
 
-// One pixel block per axis, as core's trace_box tiles the image: blocks of s pixels from the top-left corner, the
-// ray through the block's centre standing for its pixels.
-struct Blocks {
-  int s, n;
-  [[nodiscard]] int count() const { return (n + s - 1) / s; }
-  [[nodiscard]] double centre(int i) const { return 0.5 * static_cast<double>(s * i + std::min(s * i + s, n)); }
-  [[nodiscard]] std::int64_t pixels(int i) const { return std::min(s * i + s, n) - s * i; }
-  // Blocks overlapping [p0 − 1, p1 + 1).
-  [[nodiscard]] std::array<int, 2> near(int p0, int p1) const {
-    return {std::max(0, (p0 - 1) / s), std::min(count(), (p1 + 1 + s - 1) / s)};
-  }
-};
-
 // A ray's optical depth τ(t) from its entry into the volume: piecewise linear between the cell crossings t[i], with
 // τ(t[i]) = tau[i]. Empty when the ray misses the volume.
 struct Profile {
@@ -210,7 +197,7 @@ void trace_boxes_content(const Camera& cam, std::span<const Box3> boxes, double 
   if (!(step > 0) || subsample < 1 || out.size() != boxes.size()) {
     throw std::invalid_argument("trace_boxes_content: expected step > 0, subsample >= 1 and one output per box");
   }
-  const Blocks bx{subsample, cam.width}, by{subsample, cam.height};
+  const BlockAxis bx{subsample, cam.width}, by{subsample, cam.height};
   const double scale = cam.pixel_scale();
   const bool stops = grid != nullptr && std::isfinite(stop_depth);
   Profiles profiles(cam, stops ? grid : nullptr, stops ? bx.count() * by.count() : 0);
