@@ -244,6 +244,14 @@ void write_out_file(const std::string& option, const std::string& path, bool rep
   throw InputError(shown + ": cannot create the file (" + why + ")");
 }
 
+void write_json_out_file(const std::string& option, const std::string& path, bool replace, const Json& document) {
+  write_out_file(option, path, replace, [&](const std::string& file) {
+    std::ofstream f(file);
+    f << document.dump(2) << "\n";
+    if (!f.flush()) throw std::runtime_error("write failed");
+  });
+}
+
 void print_error_line(std::string message) {
   for (char& c : message) {
     if (c == '\n' || c == '\r') c = ' ';

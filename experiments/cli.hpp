@@ -52,6 +52,8 @@ void check_out_file(const std::string& option, const std::string& path, bool for
 // and no partial file behind.
 void write_out_file(const std::string& option, const std::string& path, bool replace,
                     const std::function<void(const std::string&)>& write);
+// write_out_file of `document` as indented JSON with a final newline.
+void write_json_out_file(const std::string& option, const std::string& path, bool replace, const Json& document);
 // InputError("SHOWN: no file can be made in DIR (why)") unless a new file can be made in `dir`.
 void check_dir_takes_files(const std::string& shown, const std::string& dir);
 // The start of every check of an output path: InputError for an empty one or one that starts with '-'.

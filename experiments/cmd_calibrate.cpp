@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -169,11 +168,7 @@ int cmd_calibrate(int argc, char** argv) {
                     {"previous_frame_per_job", error_json(p.per_job)},
                     {"previous_frame_total", error_json(p.per_frame_total)}};
   if (vm.count("out") != 0) {
-    write_out_file("--out", out, vm.count("force") != 0, [&](const std::string& file) {
-      std::ofstream f(file);
-      f << result.dump(2) << "\n";
-      if (!f.flush()) throw std::runtime_error("write failed");
-    });
+    write_json_out_file("--out", out, vm.count("force") != 0, result);
   }
   if (vm.count("json") != 0) print_json(result);
   return 0;

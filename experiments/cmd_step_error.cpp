@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -131,11 +130,7 @@ int cmd_step_error(int argc, char** argv) {
                     {"focus", {pose.focus.x, pose.focus.y, pose.focus.z}},
                     {"steps", std::move(rows)}};
   if (!out.empty()) {
-    write_out_file("--out", out, vm.count("force") != 0, [&](const std::string& file) {
-      std::ofstream f(file);
-      f << result.dump(2) << "\n";
-      if (!f.flush()) throw std::runtime_error("write failed");
-    });
+    write_json_out_file("--out", out, vm.count("force") != 0, result);
   }
   if (vm.count("json") != 0) print_json(result);
   return 0;
