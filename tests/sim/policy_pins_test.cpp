@@ -13,21 +13,6 @@
 namespace brickyard {
 namespace {
 
-// Two bricks of 64³ in 128 × 64 × 64 (66³ × 2 = 574,992 bytes each with ghost voxels), replayed from a trace.
-SimConfig two_bricks(int devices, std::int64_t memory_mib) {
-  SimConfig c;
-  c.scene.volume = {128, 64, 64};
-  c.scene.brick_size = 64;
-  c.scene.image_width = 16;
-  c.scene.image_height = 16;
-  c.camera.frames = 3;
-  c.cluster.devices = devices;
-  c.cluster.memory_mib = {memory_mib};
-  c.cluster.reserve_mib = 0;
-  c.costs.source = CostSourceKind::trace;
-  return c;
-}
-
 // A trace of the scene up to depth `depth`: every box of brick b at depth k costs whole_ms[f][b] / 2^k in frame f.
 std::string write_trace_of(const SimConfig& c, const std::vector<std::vector<float>>& whole_ms, int depth,
                            const std::string& name) {
@@ -45,7 +30,7 @@ TEST(PolicyPins, EqTwosBIsTheLargestCopyCountNotTheDeviceCount) {
   // Frame 1: estimates 3.5, 3.5, 0.125, 0.125, total 7.25, a = 7.25/16 = 0.453: brick 1's halves sum to 0.25 ≤ a
   //   and merge: 3 jobs. Had b been the device count (4), a = 7.25/64 = 0.113 < 0.25: no merge, 4 jobs.
   // Frame 2: the same as frame 1 (by hand).
-  SimConfig c = two_bricks(4, 1);
+  SimConfig c = two_brick_trace_scene(4, 1);
   c.policy.r_ms = 0;
   c.costs.trace_path = write_trace_of(c, {{7, 0.25f}, {7, 0.25f}, {7, 0.25f}}, 1, "eq2_b");
   const RunResult r = simulate(c);
@@ -65,7 +50,7 @@ TEST(PolicyPins, AJobWaitingForAnUploadIsRenderedLastSoTheUploadOverlapsTheDevic
   // the higher estimate (by hand). Rendering the upload's job first would idle the device until it arrives and
   // add the held brick's cost: +1 or +3 ms whenever the uploaded brick is the more expensive one.
   for (const bool expensive_first : {false, true}) {
-    SimConfig c = two_bricks(1, 1);
+    SimConfig c = two_brick_trace_scene(1, 1);
     c.effects.brick_upload = BrickUploadEffect{5.0};
     const std::vector<float> costs = expensive_first ? std::vector<float>{3, 1} : std::vector<float>{1, 3};
     c.costs.trace_path = write_trace_of(c, {costs, costs, costs}, 0, expensive_first ? "upload_a" : "upload_b");

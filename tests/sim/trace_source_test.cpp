@@ -14,19 +14,8 @@
 namespace brickyard {
 namespace {
 
-SimConfig two_brick_config() {
-  SimConfig c;
-  c.scene.volume = {128, 64, 64};
-  c.scene.brick_size = 64;
-  c.scene.image_width = 16;
-  c.scene.image_height = 16;
-  c.camera.frames = 3;
-  c.cluster.devices = 2;
-  c.cluster.memory_mib = {2};  // three bricks of 66³ × 2 bytes: each device holds both
-  c.cluster.reserve_mib = 0;
-  c.costs.source = CostSourceKind::trace;
-  return c;
-}
+// Two devices of 2 MiB: three bricks of 66³ × 2 bytes fit, so each device holds both.
+SimConfig two_brick_config() { return two_brick_trace_scene(2, 2); }
 
 // costs[f][b]: brick b's whole-brick cost in frame f; the header allows boxes down to max_depth.
 Trace two_brick_trace(const SimConfig& c, const std::vector<std::vector<float>>& costs, int max_depth = 0) {

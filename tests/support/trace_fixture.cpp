@@ -38,4 +38,18 @@ std::string write_test_trace(const Trace& t, const std::string& name) {
   return path;
 }
 
+SimConfig two_brick_trace_scene(int devices, std::int64_t memory_mib) {
+  SimConfig c;
+  c.scene.volume = {128, 64, 64};
+  c.scene.brick_size = 64;
+  c.scene.image_width = 16;
+  c.scene.image_height = 16;
+  c.camera.frames = 3;
+  c.cluster.devices = devices;
+  c.cluster.memory_mib = {memory_mib};
+  c.cluster.reserve_mib = 0;
+  c.costs.source = CostSourceKind::trace;
+  return c;
+}
+
 }  // namespace brickyard

@@ -11,6 +11,10 @@
 
 namespace brickyard {
 
+// Two bricks of 64³ in 128 × 64 × 64 (66³ × 2 = 574,992 bytes each with ghost voxels), a 16² image, 3 frames, on
+// `devices` devices of `memory_mib` each, replayed from a trace (costs.source trace; the test names the file).
+SimConfig two_brick_trace_scene(int devices, std::int64_t memory_mib);
+
 // The header of a trace of c's scene and camera path (its volume the scene's) over `frames` frames, with boxes down
 // to max_depth under c's split limits; gpu "hand-built".
 TraceHeader hand_built_header(const SimConfig& c, std::int32_t frames, int max_depth);
