@@ -2,17 +2,18 @@
 # How far brickyard render's prediction is from the measured run: runs `mpirun -np N brickyard render FILE` REPEATS
 # times for each rank count and prints one markdown table row per rank count (the table of experiments/README.md,
 # "How far the prediction is from the measured run"). Usage:
-#   bash experiments/render-validation.sh [--frames F] [--repeats R] [--file FILE] [--brickyard BIN] [RANKS...]
-# defaults: 64 frames (render-small.json writes frame 7 as PNG: at least 8), 3 repeats, experiments/render-small.json,
-# build/brickyard, ranks 2 3 4. Results stay in a temporary folder unless BRICKYARD_VALIDATION_DIR names one. Needs
-# Open MPI's mpirun (MPIRUN names another; as root: OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1) and
-# Debian's /usr/bin/python3.
+#   bash experiments/render-validation.sh [--frames F] [--repeats R] [--file FILE] [--brickyard BIN]
+#                                         [--set KEY=VALUE ...] [RANKS...]
+# --set is passed to every brickyard render (e.g. --set render.backend=cpu). Defaults: 64 frames (render-small.json
+# writes frame 7 as PNG: at least 8), 3 repeats, experiments/render-small.json, build/brickyard, ranks 2 3 4. Results
+# stay in a temporary folder unless BRICKYARD_VALIDATION_DIR names one. Needs Open MPI's mpirun (MPIRUN names
+# another; as root: OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1) and Debian's /usr/bin/python3.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-frames=64 repeats=3 file="$here/render-small.json" by="$here/../build/brickyard" ranks=()
+frames=64 repeats=3 file="$here/render-small.json" by="$here/../build/brickyard" ranks=() sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --frames|--repeats|--file|--brickyard)
+    --frames|--repeats|--file|--brickyard|--set)
       [ $# -ge 2 ] || { echo "render-validation: $1: expected a value after it" >&2; exit 2; } ;;
   esac
   case "$1" in
@@ -20,8 +21,9 @@ while [ $# -gt 0 ]; do
     --repeats) repeats="$2"; shift 2 ;;
     --file) file="$2"; shift 2 ;;
     --brickyard) by="$2"; shift 2 ;;
-    -h|--help) sed -n 2,9p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    *) [[ "$1" =~ ^[1-9][0-9]*$ ]] || { echo "render-validation: '$1': expected a rank count, --frames, --repeats, --file or --brickyard" >&2; exit 2; }
+    --set) sets+=(--set "$2"); shift 2 ;;
+    -h|--help) sed -n 2,10p "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) [[ "$1" =~ ^[1-9][0-9]*$ ]] || { echo "render-validation: '$1': expected a rank count, --frames, --repeats, --file, --brickyard or --set" >&2; exit 2; }
        ranks+=("$1"); shift ;;
   esac
 done
@@ -39,7 +41,7 @@ for n in "${ranks[@]}"; do
   for rep in $(seq "$repeats"); do
     echo "render-validation: $n ranks, run $rep of $repeats" >&2
     "${MPIRUN:-mpirun}" -np "$n" --oversubscribe "$by" render "$file" --set cluster.devices="$n" --frames "$frames" \
-      --out "$dir/r$n-$rep" --force --json > "$dir/r$n-$rep.json" 2> "$dir/r$n-$rep.err" ||
+      "${sets[@]}" --out "$dir/r$n-$rep" --force --json > "$dir/r$n-$rep.json" 2> "$dir/r$n-$rep.err" ||
       { echo "render-validation: $n ranks, run $rep failed:" >&2; head -1 "$dir/r$n-$rep.err" >&2; exit 1; }
   done
 done

@@ -221,6 +221,12 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
                    $<TARGET_FILE:brickyard>)
   set_tests_properties(smoke.render_validation PROPERTIES LABELS "smoke;mpi" TIMEOUT 200
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  # gpu/device-render.sh (brickyard render on the GPU machine with a carried Open MPI), with a stand-in Open MPI.
+  add_test(NAME smoke.device_render
+           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/device_render_smoke.sh ${PROJECT_SOURCE_DIR} ${MPIEXEC_EXECUTABLE}
+                   $<TARGET_FILE:brickyard>)
+  set_tests_properties(smoke.device_render PROPERTIES LABELS "smoke;mpi" TIMEOUT 200
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endif()
 
 # Plots: each script draws from the summary a smoke test wrote. Skipped (exit 77) without python3 + matplotlib.
