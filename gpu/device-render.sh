@@ -66,37 +66,30 @@ for n in 1 2; do
     { echo "${backend^^} render on $n ranks failed:"; head -3 "$top/runs/small-$n.err"; status=1; continue; }
   png="$top/runs/small-$n/frame-00007.png"
   "$py" - "$png" "$top/runs" "$top/runs/small-$n.json" "$n" "$backend" <<'PY' || status=1
-import json, os, struct, sys, zlib
-def pixels(path):
-    data = open(path, "rb").read()
-    w, h = struct.unpack(">II", data[16:24])
-    at, idat = 8, b""
-    while at < len(data):
-        length, kind = struct.unpack(">I4s", data[at:at + 8])
-        if kind == b"IDAT":
-            idat += data[at + 8:at + 8 + length]
-        at += 12 + length
-    raw = zlib.decompress(idat)
-    stride = 1 + 3 * w
-    assert all(raw[y * stride] == 0 for y in range(h)), "unfiltered rows expected"
-    return w, h, [raw[y * stride + 1 + i] for y in range(h) for i in range(3 * w)]
-w, h, a = pixels(sys.argv[1])
-p = json.load(open(sys.argv[3]))["points"][0]
-backend = sys.argv[5]
-ok = p["render"]["backend"] == backend and sum(a) > 1000
-# Against the one-process render on the same backend: the same samples, so at most one 8-bit step (as the CPU test
-# asks); on the GPU against the CPU reference too: the texture unit's 8-bit interpolation weights, reported, and a
-# gross mismatch fails.
+import json, os, sys
+sys.path.insert(0, "gpu")
+from png_diff import PngError, compare  # gpu/png_diff.py
+png, runs, summary, n, backend = sys.argv[1:6]
+ran_on = json.load(open(summary))["points"][0]["render"]["backend"]  # "cpu", or "gpu: NAME (GPU i of n)"
+ok = ran_on.split(":")[0] == backend
+print(f"{backend.upper()} render, {n} rank(s): ran on {ran_on}")
+# Against the one-process render on the same backend: the same samples, so at most one 8-bit step (as the CPU
+# test asks); on the GPU against the CPU reference too: the texture unit's 8-bit interpolation weights, reported,
+# and a gross mismatch fails.
 for ref, bound in ((backend, 1),) + ((("cpu", 16),) if backend != "cpu" else ()):
-    path = os.path.join(sys.argv[2], f"ref-{ref}.png")
+    path = os.path.join(runs, f"ref-{ref}.png")
     if not os.path.exists(path):
         continue
-    w2, h2, b = pixels(path)
-    d = [abs(x - y) for x, y in zip(a, b)] if (w, h) == (w2, h2) else [255]
-    good = max(d) <= bound
+    try:
+        d = compare(png, path)
+    except PngError as e:
+        print(f"{backend.upper()} render, {n} rank(s): {e}")
+        ok = False
+        continue
+    good = d["largest"] <= bound and d["a_sum"] > 1000
     ok = ok and good
-    print(f"{backend.upper()} render, {sys.argv[4]} rank(s): frame 7 against render-frame --backend {ref}: largest difference "
-          f"{max(d)} of 255 (bound {bound}), mean {sum(d) / len(d):.3f} ({'ok' if good else 'WRONG'})")
+    print(f"{backend.upper()} render, {n} rank(s): frame 7 against render-frame --backend {ref}: largest difference "
+          f"{d['largest']} of 255 (bound {bound}), mean {d['mean']:.3f} ({'ok' if good else 'WRONG'})")
 sys.exit(0 if ok else 1)
 PY
 done

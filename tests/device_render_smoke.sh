@@ -11,7 +11,7 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $1"; cat "$tmp/log"; exit 1; }
 mkdir -p "$tmp/work/gpu" "$tmp/work/experiments" "$tmp/work/.gpumpi" "$tmp/ompi/usr/bin"
-cp "$src/gpu/device-render.sh" "$tmp/work/gpu/"
+cp "$src/gpu/device-render.sh" "$src/gpu/png_diff.py" "$tmp/work/gpu/"
 cp "$src/experiments/render-validation.sh" "$src/experiments/render-small.json" "$src/experiments/render-gpu.json" \
   "$tmp/work/experiments/"
 # render-gpu.json at an eighth of its voxels and a sixteenth of its pixels (64 bricks still): seconds on the CPU here.
@@ -60,4 +60,19 @@ err="$(cd "$tmp/work" && OUT="$tmp/out2" PREBUILT=nowhere bash gpu/device-render
 [ "$rc" = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] && grep -q 'gpu/device-prepare-mpi.sh nowhere' <<<"$err" ||
   { echo "FAIL: PREBUILT=nowhere: expected one line naming the fix and exit 2, got $rc: $err"; exit 1; }
 [ ! -e "$tmp/out2" ] || { echo "FAIL: a refused call wrote under \$OUT"; exit 1; }
+# gpu/png_diff.py, the image check: one JSON line for two frames of one size; one line and exit 2 for a file that is
+# not such a PNG or frames of different sizes.
+"$by" render-frame --volume 32 --brick-size 16 --image 40 --backend cpu --out "$tmp/a.png" 2>/dev/null &&
+  "$by" render-frame --volume 32 --brick-size 16 --image 48 --backend cpu --out "$tmp/b.png" 2>/dev/null ||
+  { echo "FAIL: render-frame for png_diff"; exit 1; }
+d="$(python3 "$src/gpu/png_diff.py" "$tmp/a.png" "$tmp/a.png")" &&
+  grep -Eq '^\{"width": 40, "height": 40, "largest": 0, "mean": 0.0, "a_sum": [1-9][0-9]*\}$' <<<"$d" ||
+  { echo "FAIL: png_diff of a frame with itself: $d"; exit 1; }
+echo "not a png" > "$tmp/x.png"
+for pair in "$tmp/x.png $tmp/a.png" "$tmp/a.png $tmp/b.png" "$tmp/a.png $tmp/none.png"; do
+  # shellcheck disable=SC2086  # the words are the arguments
+  err="$(python3 "$src/gpu/png_diff.py" $pair 2>&1)"; rc=$?
+  [ "$rc" = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] && grep -q '^png_diff: ' <<<"$err" ||
+    { echo "FAIL: png_diff $pair: expected one line and exit 2, got $rc: $err"; exit 1; }
+done
 echo "device-render smoke: ok"

@@ -21,9 +21,9 @@ for n in 2 3; do
   rc=$?
   [ "$rc" = 0 ] || fail "$n ranks: exit code $rc"
   [ "$(wc -l <"$dir/out$n")" = 1 ] || fail "$n ranks: expected one JSON line on stdout"
-  "$python" - "$dir/out$n" "$out" "$dir/ref.png" "$n" <<'PY' || fail "$n ranks: summary, frames.csv or image wrong"
-import json, struct, sys, zlib
-summary, out, ref, n = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+  "$python" - "$dir/out$n" "$out" "$dir/ref.png" "$n" "$exp" <<'PY' || fail "$n ranks: summary, frames.csv or image wrong"
+import json, os, sys
+summary, out, ref, n, exp = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[5]
 p = json.load(open(summary))["points"][0]
 m, r = p["metrics"], p["render"]
 assert m["frames"] == 8 and r["ranks"] == n, (m, r)
@@ -35,27 +35,15 @@ assert abs(m["predicted_mean_max_render_ms"] - m["mean_max_render_ms"]) <= 1e-3 
 rows = open(out + "/frames.csv").read().splitlines()
 assert len(rows) == 9 and rows[0].startswith("frame,frame_ms,predicted_frame_ms"), rows[:2]
 assert all(row.split(",")[2] != "" for row in rows[1:]), "predicted column empty"
-def pixels(path):
-    data = open(path, "rb").read()
-    w, h = struct.unpack(">II", data[16:24])
-    at, idat = 8, b""
-    while at < len(data):
-        length, kind = struct.unpack(">I4s", data[at:at + 8])
-        if kind == b"IDAT":
-            idat += data[at + 8:at + 8 + length]
-        at += 12 + length
-    raw = zlib.decompress(idat)
-    stride = 1 + 3 * w
-    assert all(raw[y * stride] == 0 for y in range(h)), "unfiltered rows expected"
-    return w, h, [raw[y * stride + 1 + i] for y in range(h) for i in range(3 * w)]
-w, h, a = pixels(out + "/frame-00007.png")
-w2, h2, b = pixels(ref)
-assert (w, h) == (w2, h2) == (96, 96)
-worst = max(abs(x - y) for x, y in zip(a, b))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(exp))), "gpu"))
+from png_diff import compare  # gpu/png_diff.py
+d = compare(out + "/frame-00007.png", ref)
+assert (d["width"], d["height"]) == (96, 96), d
+worst = d["largest"]
 # The linear images agree within 1e-5 (tests/experiments/render_test.cpp); 8-bit sRGB rounding can turn that into
 # one step of 255 where a value lies on a rounding boundary.
 assert worst <= 1, worst
-assert sum(a) > 1000, "the frame shows the volume"
+assert d["a_sum"] > 1000, "the frame shows the volume"
 PY
 done
 
