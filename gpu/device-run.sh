@@ -16,7 +16,9 @@
 #                      (its LIMIT at most), whatever the tests and the benchmark took
 #   DEVICE_RUN_STATE=/tmp  where the kernel choice and joined resume files are kept between calls
 #   RESUME=DIR         continue the captures whose first frames DIR holds (DIR/trace-B[-N].bytrace, as an earlier
-#                      call brought back; parts .part00, .part01, ... are joined first) with brickyard trace --resume
+#                      call brought back; parts .part00, .part01, ... are joined first) with brickyard trace --resume,
+#                      or the capture an earlier call on the same warm machine kept in DEVICE_RUN_STATE where that
+#                      holds more frames (DIR may then be empty)
 #   SHAPE=8x16 UNROLL=4  the kernel that captures. Default: with SPEED=1 the benchmark's fastest on the bricked frame
 #                      with early ray termination; with SPEED=0 the one an earlier call's benchmark on the same (warm)
 #                      machine chose, else 8x16 and 4
@@ -158,6 +160,13 @@ for bs in $bricks; do
   if [ -n "$resume" ]; then
     [ -e "$resume/$name.bytrace.part00" ] && cat "$resume/$name.bytrace".part* > "$state/$name.resume.bytrace"
     [ -e "$resume/$name.bytrace" ] && cp "$resume/$name.bytrace" "$state/$name.resume.bytrace"
+    # An earlier call on this (warm) machine kept its capture: resume from whichever holds more frames (the larger),
+    # so that calls in a row need not carry the frames back.
+    kept="$state/$name.kept.bytrace"
+    if [ -s "$kept" ] && [ "$(stat -c %s "$kept")" -gt "$(stat -c %s "$state/$name.resume.bytrace" 2>/dev/null || echo 0)" ]; then
+      cp "$kept" "$state/$name.resume.bytrace"
+      echo "resuming $name from the capture an earlier call kept on this machine"
+    fi
     if [ -e "$state/$name.resume.bytrace" ]; then
       from=(--resume "$state/$name.resume.bytrace")
       echo "resuming $name from $(stat -c %s "$state/$name.resume.bytrace") bytes"
@@ -167,6 +176,7 @@ for bs in $bricks; do
     --frames "$frames" --max-depth 3 --unroll "$unroll" --kernel-shape "$shape" --ray-order "$ray_order" \
     --time-limit "$limit" "${from[@]}" --out "$top/$name.bytrace" --force --backend gpu 2> "$out/$name.txt"
   rm -f "$state/$name.resume.bytrace"
+  [ -s "$top/$name.bytrace" ] && cp "$top/$name.bytrace" "$state/$name.kept.bytrace"
   tail -2 "$out/$name.txt"
   echo "trace $bs: $(( $(date +%s) - t1 )) s"
   # The regime the trace measured (brick cost against the per-job overhead, spread, split children), with this

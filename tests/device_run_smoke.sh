@@ -2,7 +2,8 @@
 # gpu/device-run.sh, which runs on the GPU machine, with stand-ins for the prebuilt binaries (gzipped, as
 # gpu/device-prepare.sh packs them): without RAY_ORDER the capture takes the order and unroll that rendered the
 # benchmark's bricked frame fastest; BUDGET caps a capture's --time-limit by what is left of the call; RESUME joins a
-# trace's parts and passes them to --resume; a second call with SPEED=0 reuses the first call's kernel and order;
+# trace's parts and passes them to --resume (or the capture an earlier call on the warm machine kept, where larger);
+# a second call with SPEED=0 reuses the first call's kernel and order;
 # every capture is described by trace-stats.
 # Usage: device_run_smoke.sh SOURCE_DIR PYTHON3
 set -euo pipefail
@@ -52,6 +53,7 @@ grep -q "^trace-stats --trace $tmp/out/trace-352-2048.bytrace" "$tmp/calls.log" 
 mkdir -p "$tmp/work/resume"
 printf 'ab' > "$tmp/work/resume/trace-352-2048.bytrace.part00"
 printf 'cd' > "$tmp/work/resume/trace-352-2048.bytrace.part01"
+rm "$DEVICE_RUN_STATE/trace-352-2048.kept.bytrace" || fail "the first call kept no copy of its capture"  # only the parts
 : > "$tmp/calls.log"
 rm -rf "$tmp/out"; mkdir -p "$tmp/out"
 run SPEED=0 IMAGE=2048 BRICKS=352 RESUME=resume || fail "second call failed: $(cat "$tmp/log")"
@@ -59,6 +61,20 @@ trace="$(grep '^trace ' "$tmp/calls.log")" || fail "no trace call in the second 
 [[ "$trace" == *"--ray-order tiles-sync-z"* && "$trace" == *"--unroll 8 "* ]] || fail "SPEED=0 lost the order: $trace"
 [[ "$trace" == *"--resume $DEVICE_RUN_STATE/trace-352-2048.resume.bytrace"* ]] || fail "expected --resume of the joined parts: $trace"
 [ "$(cat "$tmp/resumed" 2>/dev/null)" = abcd ] || fail "the parts were not joined in order before the capture"
+# A third call on the same (warm) machine with nothing carried: it resumes from the capture the second call kept.
+mkdir -p "$tmp/work/empty"; : > "$tmp/calls.log"; rm -f "$tmp/resumed"
+rm -rf "$tmp/out"; mkdir -p "$tmp/out"
+run SPEED=0 IMAGE=2048 BRICKS=352 RESUME=empty || fail "warm call without frames carried failed: $(cat "$tmp/log")"
+[[ "$(grep '^trace ' "$tmp/calls.log")" == *"--resume $DEVICE_RUN_STATE/trace-352-2048.resume.bytrace"* ]] ||
+  fail "expected --resume of the kept capture: $(cat "$tmp/calls.log")"
+[ "$(cat "$tmp/resumed" 2>/dev/null)" = captured ] || fail "did not resume from the capture the last call kept"
+grep -q 'resuming trace-352-2048 from the capture an earlier call kept on this machine' "$tmp/log" || fail "not said"
+# Carried frames that outnumber the kept ones win.
+printf 'a much longer capture' > "$tmp/work/resume/trace-352-2048.bytrace"; rm "$tmp/work/resume/"*.part*
+: > "$tmp/calls.log"; rm -f "$tmp/resumed"
+run SPEED=0 IMAGE=2048 BRICKS=352 RESUME=resume || fail "call with more frames carried failed"
+[ "$(cat "$tmp/resumed" 2>/dev/null)" = "a much longer capture" ] || fail "did not resume from the larger carried file"
+rm -f "$DEVICE_RUN_STATE"/*.kept.bytrace  # a fresh machine from here on
 # RAY_ORDER and UNROLL given: taken as they are.
 : > "$tmp/calls.log"; rm -f "$DEVICE_RUN_STATE/brickyard-kernel"
 run RAY_ORDER=tiles UNROLL=2 BRICKS=256 || fail "third call failed"
@@ -72,6 +88,7 @@ trace="$(grep '^trace ' "$tmp/calls.log")"
 [[ "$trace" == *"--ray-order tiles-sync-z"* && "$trace" == *"--unroll 4 "* && "$trace" == *"--kernel-shape 8x16 "* ]] ||
   fail "SHAPE=8x16: expected tiles-sync-z at the default unroll 4: $trace"
 # A resume file a cut-off call left behind is not resumed from when RESUME does not name that trace.
+rm -f "$DEVICE_RUN_STATE"/*.kept.bytrace
 echo stale > "$DEVICE_RUN_STATE/trace-352.resume.bytrace"
 : > "$tmp/calls.log"
 run SPEED=0 BRICKS=352 RESUME=resume || fail "fifth call failed"
