@@ -16,11 +16,12 @@
 #include "core/job_tree.hpp"
 #include "core/rng.hpp"
 #include "core/trace.hpp"
+#include "tests/support/temp_path.hpp"
 
 namespace brickyard {
 namespace {
 
-std::string temp_path(const std::string& name) { return (std::filesystem::temp_directory_path() / name).string(); }
+std::string temp_path(const std::string& name) { return test::unique_temp_path(name).string(); }
 
 Trace small_trace(int frames = 5) {
   Trace t;
@@ -237,7 +238,9 @@ TEST(Trace, AMalformedLog8RangeIsRefusedNamingWhatIsWrong) {
   for (const auto& [lo, step, message] : cases) {
     write_trace(p, t, CostEncoding::log8);
     ASSERT_NO_THROW(read_trace(p));
-    if (numpy) ASSERT_EQ(std::system(python_reads.c_str()), 0);
+    if (numpy) {
+      ASSERT_EQ(std::system(python_reads.c_str()), 0);
+    }
     const double range[2] = {lo, step};
     patch_bytes(p, range_at, range, sizeof range);
     try {
@@ -246,7 +249,9 @@ TEST(Trace, AMalformedLog8RangeIsRefusedNamingWhatIsWrong) {
     } catch (const TraceError& e) {
       EXPECT_EQ(std::string(e.what()).rfind(p + ": " + message, 0), 0u) << e.what();
     }
-    if (numpy) EXPECT_NE(std::system(python_reads.c_str()), 0) << "read_trace.py accepted " << lo << ", " << step;
+    if (numpy) {
+      EXPECT_NE(std::system(python_reads.c_str()), 0) << "read_trace.py accepted " << lo << ", " << step;
+    }
   }
   // A file cut inside its range or its codes is truncated; an encoding this reader does not know is named.
   for (const std::uintmax_t cut : {std::uintmax_t{1}, t.cost_ms.size() + 8}) {

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "gpu/trace_capture.hpp"
+#include "tests/support/temp_path.hpp"
 
 namespace brickyard::gpu {
 namespace {
@@ -58,7 +59,7 @@ TEST(CaptureTrace, WritesAReadableTraceWithOneCostPerFrameAndBox) {
   EXPECT_EQ(t.frames, 3);
   EXPECT_EQ(t.boxes.size(), 8u * 1 + 8u * 6 + 8u * 12);  // 8 cube bricks, depth ≤ 2
   EXPECT_EQ(t.poses.size(), 3u);
-  const std::string path = (std::filesystem::temp_directory_path() / "brickyard_cpu_trace.bytrace").string();
+  const std::string path = test::unique_temp_path("brickyard_cpu_trace.bytrace").string();
   write_trace(path, t, CostEncoding::float16);
   const Trace r = read_trace(path);
   EXPECT_EQ(r.boxes, t.boxes);

@@ -10,6 +10,7 @@
 #include "core/trace.hpp"
 #include "gpu/image.hpp"
 #include "gpu/ray_math.hpp"
+#include "tests/support/temp_path.hpp"
 
 namespace brickyard::gpu {
 namespace {
@@ -90,7 +91,7 @@ TEST(Png, IsAValidFileWhoseStoredBlocksHoldTheSrgbPixels) {
   Image img{300, 200, std::vector<Pixel>(300 * 200, Pixel{0, 0, 0, 0})};
   img.pixels[0] = {1, 0, 0, 1};
   img.pixels[299] = {0, 0.5f, 0, 0.5f};  // half opacity over a white background: linear 0.5 + 0.5 white
-  const std::string path = (std::filesystem::temp_directory_path() / "brickyard_png_test.png").string();
+  const std::string path = test::unique_temp_path("brickyard_png_test.png").string();
   write_png(path, img, {1, 1, 1, 1});
   std::ifstream f(path, std::ios::binary);
   const std::vector<std::uint8_t> b((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());

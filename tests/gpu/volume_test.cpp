@@ -9,12 +9,13 @@
 
 #include "gpu/volume.hpp"
 #include "gpu/volume_gen.hpp"
+#include "tests/support/temp_path.hpp"
 
 namespace brickyard::gpu {
 namespace {
 
 std::filesystem::path temp_dir(const char* name) {
-  const auto d = std::filesystem::temp_directory_path() / name;
+  const auto d = test::unique_temp_path(name);
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

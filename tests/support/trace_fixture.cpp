@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/temp_path.hpp"
+
 namespace brickyard {
 
 TraceHeader hand_built_header(const SimConfig& c, std::int32_t frames, int max_depth) {
@@ -33,7 +35,7 @@ Trace hand_built_trace(const SimConfig& c, std::int32_t frames, int max_depth, c
 }
 
 std::string write_test_trace(const Trace& t, const std::string& name) {
-  const std::string path = testing::TempDir() + "brickyard_" + name + ".trace";
+  const std::string path = test::unique_temp_path("brickyard_" + name + ".trace").string();
   write_trace(path, t);
   return path;
 }
