@@ -65,18 +65,19 @@ for n in 1 2; do
     --out "$top/runs/small-$n" --force --json > "$top/runs/small-$n.json" 2> "$top/runs/small-$n.err" ||
     { echo "${backend^^} render on $n ranks failed:"; head -3 "$top/runs/small-$n.err"; status=1; continue; }
   png="$top/runs/small-$n/frame-00007.png"
-  "$py" - "$png" "$top/runs" "$top/runs/small-$n.json" "$n" "$backend" <<'PY' || status=1
+  "$py" - "$png" "$top/runs" "$top/runs/small-$n.json" "$n" "$backend" "${refs[@]}" <<'PY' || status=1
 import json, os, sys
 sys.path.insert(0, "gpu")
 from png_diff import PngError, compare  # gpu/png_diff.py
-png, runs, summary, n, backend = sys.argv[1:6]
+png, runs, summary, n, backend, refs = *sys.argv[1:6], sys.argv[6:]
 ran_on = json.load(open(summary))["points"][0]["render"]["backend"]  # "cpu", or "gpu: NAME (GPU i of n)"
 ok = ran_on.split(":")[0] == backend
 print(f"{backend.upper()} render, {n} rank(s): ran on {ran_on}")
 # Against the one-process render on the same backend: the same samples, so at most one 8-bit step (as the CPU
 # test asks); on the GPU against the CPU reference too: the texture unit's 8-bit interpolation weights, reported,
 # and a gross mismatch fails.
-for ref, bound in ((backend, 1),) + ((("cpu", 16),) if backend != "cpu" else ()):
+for ref in refs:
+    bound = 1 if ref == backend else 16
     path = os.path.join(runs, f"ref-{ref}.png")
     if not os.path.exists(path):
         continue
