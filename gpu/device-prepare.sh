@@ -13,7 +13,13 @@ cmake -S . -B "$build" -DBRICKYARD_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90 > /dev/
 cmake --build "$build" -j2 --target brickyard_gpu_tests brickyard_gpu_speed brickyard_experiments > /dev/null
 rm -rf "$dest"
 mkdir -p "$dest/.prebuilt"
-tar --exclude='./build*' --exclude=./.git --exclude='./.gpuwt*' --exclude=./.wt --exclude='*.bytrace*' -cf - . | tar -xf - -C "$dest"
+# The sources only: what git tracks or would track (no build folders, no other carried folders such as .gpumpi),
+# without the traces (the captures write their own).
+if git rev-parse --is-inside-work-tree > /dev/null 2>&1; then
+  git ls-files -z --cached --others --exclude-standard | grep -zv '\.bytrace' | tar --null -T - -cf - | tar -xf - -C "$dest"
+else
+  tar --exclude='./build*' --exclude=./.git --exclude='./.gpu*' --exclude=./.wt --exclude='*.bytrace*' -cf - . | tar -xf - -C "$dest"
+fi
 static=(-static-libstdc++ -static-libgcc -L/usr/local/cuda/targets/x86_64-linux/lib -lcudart_static -lrt -lpthread -ldl)
 b="$PWD/$build"
 c++ -O3 "$b"/tests/CMakeFiles/brickyard_gpu_tests.dir/gpu/*.o "$b/gpu/libbrickyard_gpu.a" \
