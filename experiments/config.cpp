@@ -932,8 +932,45 @@ void check_no_overlap(const Experiment& experiment) {
   }
 }
 
+namespace {
+
+// A key swept over one value twice would run the same point twice; on the command line that is most often a list
+// value written without brackets (--set scene.volume=2048,2048,1024 sweeps three cubes).
+void check_distinct_values(const Experiment& experiment) {
+  for (const auto& axis : experiment.sweep) {
+    for (std::size_t i = 1; i < axis.values.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j) {
+        if (axis.values[i] != axis.values[j]) continue;
+        std::string expected = "values that differ (" + axis.key + " lists " + describe(axis.values[i]) + " twice";
+        if (axis.where[i].pointer().empty()) expected += "; one list value is written in brackets, [A,B,C]";
+        axis.where[i].fail_text(expected + ")", describe(axis.values[i]));
+      }
+    }
+  }
+}
+
+// costs.trace given where no point reads it (every point's costs.source is the model or the closed form) would
+// silently replay something else than the trace the user named.
+void check_trace_read(const Experiment& experiment, const std::vector<Point>& points) {
+  const Point* unread = nullptr;
+  for (const Point& p : points) {
+    const CostSourceKind k = p.config.costs.source;
+    if (k == CostSourceKind::trace || k == CostSourceKind::content) return;
+    if (unread == nullptr && !p.config.costs.trace_path.empty()) unread = &p;
+  }
+  if (unread == nullptr) return;
+  where_of(unread->origins, "costs.trace", experiment.source)
+      .fail_text("costs.source \"trace\" or \"content\" at some point to read it (add --set costs.source=trace; "
+                 "costs.source is \"" +
+                     std::string(cost_source_name(unread->config.costs.source)) + "\" at every point)",
+                 "a trace that no point reads");
+}
+
+}  // namespace
+
 std::vector<Point> expand_points(const Experiment& experiment) {
   check_no_overlap(experiment);
+  check_distinct_values(experiment);
   std::size_t count = 1;
   for (const auto& axis : experiment.sweep) {
     count *= axis.values.size();
@@ -969,6 +1006,7 @@ std::vector<Point> expand_points(const Experiment& experiment) {
       index[a] = 0;
     }
   }
+  check_trace_read(experiment, points);
   return points;
 }
 

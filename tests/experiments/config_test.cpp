@@ -204,10 +204,39 @@ TEST(SetOption, AnOverrideWinsOverTheFile) {
 TEST(ExperimentSchema, ATracePathIsRelativeToTheExperimentFile) {
   const Experiment e = parse(R"({"costs": {"trace": "../data/paper.trace"}})", "experiments");
   EXPECT_EQ(e.base.costs.trace_path, "data/paper.trace");
-  Experiment s = parse("{}", "experiments");
+  // The point that reads the trace names the path it looked for.
+  Experiment s = parse(R"({"costs": {"source": "trace"}})", "experiments");
   apply_set(s, parse_set_option("costs.trace=data/other.trace"));
-  EXPECT_EQ(expand_points(s)[0].config.costs.trace_path, "data/other.trace") << "--set paths are relative to the "
-                                                                                "working directory";
+  EXPECT_NE(error_of([&] { expand_points(s); }).find("\"data/other.trace\" (no such file)"), std::string::npos)
+      << "--set paths are relative to the working directory";
+}
+
+TEST(ExperimentSchema, ATraceThatNoPointReadsIsRefused) {
+  Experiment e = parse("{}");
+  apply_set(e, parse_set_option("costs.trace=some.bytrace"));
+  EXPECT_EQ(error_of([&] { expand_points(e); }),
+            "--set costs.trace: expected costs.source \"trace\" or \"content\" at some point to read it (add --set "
+            "costs.source=trace; costs.source is \"model\" at every point), got a trace that no point reads");
+  const Experiment f = parse(R"({"costs": {"trace": "t.bytrace"}, "sweep": {"costs.source": ["model", "closed_form"]}})");
+  EXPECT_NE(error_of([&] { expand_points(f); }).find("exp.json: /costs/trace: expected costs.source"), std::string::npos);
+  // One point that reads it is enough (here it then fails because the file is missing, not because it is unread).
+  const Experiment g = parse(R"({"costs": {"trace": "t.bytrace"}, "sweep": {"costs.source": ["model", "trace"]}})");
+  EXPECT_NE(error_of([&] { expand_points(g); }).find("(no such file)"), std::string::npos);
+}
+
+TEST(ExperimentSchema, ASweepListingAValueTwiceIsRefusedAtTheSecond) {
+  const Experiment f = parse(R"({"sweep": {"cluster.devices": [2, 4, 2]}})");
+  EXPECT_EQ(error_of([&] { expand_points(f); }),
+            "exp.json: /sweep/cluster.devices/2: expected values that differ (cluster.devices lists 2 twice), got 2");
+  // On the command line the likely cause is a list value without its brackets.
+  Experiment e = parse("{}");
+  apply_set(e, parse_set_option("scene.volume=1024,1024,512"));
+  EXPECT_EQ(error_of([&] { expand_points(e); }),
+            "--set scene.volume: expected values that differ (scene.volume lists 1024 twice; one list value is "
+            "written in brackets, [A,B,C]), got 1024");
+  Experiment ok = parse("{}");
+  apply_set(ok, parse_set_option("scene.volume=[1024,1024,512]"));
+  EXPECT_EQ(expand_points(ok).size(), 1u);
 }
 
 TEST(ExperimentSchema, SpeedsWithoutTheDeviceSpeedsEffectAreRefused) {
