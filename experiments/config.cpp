@@ -4,6 +4,7 @@
 #include <array>
 #include <charconv>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -949,21 +950,53 @@ void check_distinct_values(const Experiment& experiment) {
   }
 }
 
-// costs.trace given where no point reads it (every point's costs.source is the model or the closed form) would
-// silently replay something else than the trace the user named.
-void check_trace_read(const Experiment& experiment, const std::vector<Point>& points) {
-  const Point* unread = nullptr;
-  for (const Point& p : points) {
-    const CostSourceKind k = p.config.costs.source;
-    if (k == CostSourceKind::trace || k == CostSourceKind::content) return;
-    if (unread == nullptr && !p.config.costs.trace_path.empty()) unread = &p;
+// A cost key that no point reads (each source reads its own: the trace reads no coefficients, the model no trace)
+// would silently leave the run as it was without it, so a value other than the default is refused at the place that
+// wrote it. A default written out (a point's config.json names every key) reads as given.
+void check_cost_keys_read(const std::vector<Point>& points) {
+  using K = CostSourceKind;
+  struct Reader {
+    std::string_view key;
+    std::vector<K> sources;                          // the sources that read the key
+    std::function<bool(const CostParams&)> changed;  // whether the key's value is not the default
+  };
+  const CostParams d{};
+  const auto preset = [](const CostParams& c) { return cost_model_spec(c.model).coefficients; };
+  const std::vector<K> coefficient_readers{K::model, K::closed_form, K::content};
+  const std::array<Reader, 7> readers{
+      Reader{"costs.trace", {K::trace, K::content}, [](const CostParams& c) { return !c.trace_path.empty(); }},
+      Reader{"costs.alpha", coefficient_readers,
+             [&](const CostParams& c) { return c.coefficients.alpha != preset(c).alpha; }},
+      Reader{"costs.beta", coefficient_readers,
+             [&](const CostParams& c) { return c.coefficients.beta != preset(c).beta; }},
+      Reader{"costs.gamma", coefficient_readers,
+             [&](const CostParams& c) { return c.coefficients.gamma != preset(c).gamma; }},
+      Reader{"costs.subsample", {K::model, K::content}, [&](const CostParams& c) { return c.subsample != d.subsample; }},
+      Reader{"costs.cell", {K::content}, [&](const CostParams& c) { return c.cell != d.cell; }},
+      Reader{"costs.cell_samples", {K::content}, [&](const CostParams& c) { return c.cell_samples != d.cell_samples; }}};
+  std::set<K> used;
+  for (const Point& p : points) used.insert(p.config.costs.source);
+  const auto alternatives = [](const auto& kinds) {  // "a", "a or b", "a, b or c"
+    std::string text;
+    std::size_t i = 0;
+    for (const K k : kinds) {
+      if (i > 0) text += i + 1 == kinds.size() ? " or " : ", ";
+      text += "\"" + std::string(cost_source_name(k)) + "\"";
+      ++i;
+    }
+    return text;
+  };
+  for (const Reader& r : readers) {
+    const auto written = std::find_if(points.begin(), points.end(), [&](const Point& p) {
+      return p.origins.contains(r.key) && r.changed(p.config.costs);
+    });
+    if (written == points.end()) continue;
+    if (std::any_of(r.sources.begin(), r.sources.end(), [&](K k) { return used.contains(k); })) continue;
+    written->origins.find(r.key)->second.fail_text(
+        "costs.source " + alternatives(r.sources) + " at some point to read it (--set costs.source=" +
+            std::string(cost_source_name(r.sources.front())) + ")",
+        "costs.source " + alternatives(used) + " at every point, which does not read " + std::string(r.key));
   }
-  if (unread == nullptr) return;
-  where_of(unread->origins, "costs.trace", experiment.source)
-      .fail_text("costs.source \"trace\" or \"content\" at some point to read it (add --set costs.source=trace; "
-                 "costs.source is \"" +
-                     std::string(cost_source_name(unread->config.costs.source)) + "\" at every point)",
-                 "a trace that no point reads");
 }
 
 }  // namespace
@@ -1006,7 +1039,7 @@ std::vector<Point> expand_points(const Experiment& experiment) {
       index[a] = 0;
     }
   }
-  check_trace_read(experiment, points);
+  check_cost_keys_read(points);
   return points;
 }
 

@@ -211,17 +211,33 @@ TEST(ExperimentSchema, ATracePathIsRelativeToTheExperimentFile) {
       << "--set paths are relative to the working directory";
 }
 
-TEST(ExperimentSchema, ATraceThatNoPointReadsIsRefused) {
+TEST(ExperimentSchema, ACostKeyThatNoPointReadsIsRefusedAtWhereItWasWritten) {
   Experiment e = parse("{}");
   apply_set(e, parse_set_option("costs.trace=some.bytrace"));
   EXPECT_EQ(error_of([&] { expand_points(e); }),
-            "--set costs.trace: expected costs.source \"trace\" or \"content\" at some point to read it (add --set "
-            "costs.source=trace; costs.source is \"model\" at every point), got a trace that no point reads");
+            "--set costs.trace: expected costs.source \"trace\" or \"content\" at some point to read it (--set "
+            "costs.source=trace), got costs.source \"model\" at every point, which does not read costs.trace");
   const Experiment f = parse(R"({"costs": {"trace": "t.bytrace"}, "sweep": {"costs.source": ["model", "closed_form"]}})");
-  EXPECT_NE(error_of([&] { expand_points(f); }).find("exp.json: /costs/trace: expected costs.source"), std::string::npos);
+  EXPECT_EQ(error_of([&] { expand_points(f); }),
+            "exp.json: /costs/trace: expected costs.source \"trace\" or \"content\" at some point to read it (--set "
+            "costs.source=trace), got costs.source \"closed_form\" or \"model\" at every point, which does not read "
+            "costs.trace");
   // One point that reads it is enough (here it then fails because the file is missing, not because it is unread).
   const Experiment g = parse(R"({"costs": {"trace": "t.bytrace"}, "sweep": {"costs.source": ["model", "trace"]}})");
   EXPECT_NE(error_of([&] { expand_points(g); }).find("(no such file)"), std::string::npos);
+  // The closed form counts no rays, so it reads no ray grid; the content rung alone reads the opacity grid's cells.
+  Experiment h = parse(R"({"costs": {"source": "closed_form", "subsample": 4}})");
+  EXPECT_EQ(error_of([&] { expand_points(h); }),
+            "exp.json: /costs/subsample: expected costs.source \"model\" or \"content\" at some point to read it "
+            "(--set costs.source=model), got costs.source \"closed_form\" at every point, which does not read "
+            "costs.subsample");
+  EXPECT_NE(error_of([] { expand_points(parse(R"({"costs": {"cell": 8}})")); }).find("/costs/cell: expected"),
+            std::string::npos);
+  EXPECT_EQ(expand_points(parse(R"({"costs": {"source": "closed_form", "alpha": 1e-6, "gamma": 0.01}})")).size(), 1u);
+  EXPECT_EQ(expand_points(parse(R"({"costs": {"subsample": 4}, "sweep": {"costs.source": ["closed_form", "model"]}})"))
+                .size(),
+            2u)
+      << "a key that some point reads is accepted where the others ignore it";
 }
 
 TEST(ExperimentSchema, ASweepListingAValueTwiceIsRefusedAtTheSecond) {
