@@ -950,52 +950,89 @@ void check_distinct_values(const Experiment& experiment) {
   }
 }
 
-// A cost key that no point reads (each source reads its own: the trace reads no coefficients, the model no trace)
-// would silently leave the run as it was without it, so a value other than the default is refused at the place that
-// wrote it. A default written out (a point's config.json names every key) reads as given.
-void check_cost_keys_read(const std::vector<Point>& points) {
-  using K = CostSourceKind;
+// A key that no point reads would silently leave the run as it was without it: each cost source reads its own keys
+// (the trace no coefficients, the model no trace), and a baseline none of the paper's job trees and scheduler. A value
+// other than the default is refused at the place that wrote it; a default written out (a point's config.json names
+// every key) reads as given.
+void check_keys_read(const std::vector<Point>& points) {
+  struct Decider {
+    std::string_view key;
+    std::function<std::string(const SimConfig&)> value;
+  };
+  const Decider source{"costs.source",
+                       [](const SimConfig& c) { return std::string(cost_source_name(c.costs.source)); }};
+  const Decider baseline{"policy.baseline",
+                         [](const SimConfig& c) { return std::string(to_string(c.policy.baseline)); }};
   struct Reader {
     std::string_view key;
-    std::vector<K> sources;                          // the sources that read the key
-    std::function<bool(const CostParams&)> changed;  // whether the key's value is not the default
+    const Decider* decider;
+    std::vector<std::string> readers;               // the decider's values that read the key, the likeliest first
+    std::function<bool(const SimConfig&)> changed;  // whether the key's value is not the default
   };
-  const CostParams d{};
-  const auto preset = [](const CostParams& c) { return cost_model_spec(c.model).coefficients; };
-  const std::vector<K> coefficient_readers{K::model, K::closed_form, K::content};
-  const std::array<Reader, 7> readers{
-      Reader{"costs.trace", {K::trace, K::content}, [](const CostParams& c) { return !c.trace_path.empty(); }},
-      Reader{"costs.alpha", coefficient_readers,
-             [&](const CostParams& c) { return c.coefficients.alpha != preset(c).alpha; }},
-      Reader{"costs.beta", coefficient_readers,
-             [&](const CostParams& c) { return c.coefficients.beta != preset(c).beta; }},
-      Reader{"costs.gamma", coefficient_readers,
-             [&](const CostParams& c) { return c.coefficients.gamma != preset(c).gamma; }},
-      Reader{"costs.subsample", {K::model, K::content}, [&](const CostParams& c) { return c.subsample != d.subsample; }},
-      Reader{"costs.cell", {K::content}, [&](const CostParams& c) { return c.cell != d.cell; }},
-      Reader{"costs.cell_samples", {K::content}, [&](const CostParams& c) { return c.cell_samples != d.cell_samples; }}};
-  std::set<K> used;
-  for (const Point& p : points) used.insert(p.config.costs.source);
-  const auto alternatives = [](const auto& kinds) {  // "a", "a or b", "a, b or c"
+  const SimConfig d{};
+  const auto preset = [](const SimConfig& c) { return cost_model_spec(c.costs.model); };
+  const std::vector<std::string> coefficient_readers{"model", "closed_form", "content"};
+  const std::vector<Reader> readers{
+      {"costs.trace", &source, {"trace", "content"}, [](const SimConfig& c) { return !c.costs.trace_path.empty(); }},
+      {"costs.alpha", &source, coefficient_readers,
+       [&](const SimConfig& c) { return c.costs.coefficients.alpha != preset(c).coefficients.alpha; }},
+      {"costs.beta", &source, coefficient_readers,
+       [&](const SimConfig& c) { return c.costs.coefficients.beta != preset(c).coefficients.beta; }},
+      {"costs.gamma", &source, coefficient_readers,
+       [&](const SimConfig& c) { return c.costs.coefficients.gamma != preset(c).coefficients.gamma; }},
+      {"costs.subsample",
+       &source,
+       {"model", "content"},
+       [&](const SimConfig& c) { return c.costs.subsample != d.costs.subsample; }},
+      {"costs.cell", &source, {"content"}, [&](const SimConfig& c) { return c.costs.cell != d.costs.cell; }},
+      {"costs.cell_samples",
+       &source,
+       {"content"},
+       [&](const SimConfig& c) { return c.costs.cell_samples != d.costs.cell_samples; }},
+      // A baseline plans whole bricks (or shares of one) itself; replicated keeps the variant's distribution.
+      {"policy.variant",
+       &baseline,
+       {"none", "replicated"},
+       [&](const SimConfig& c) { return c.policy.variant != d.policy.variant; }},
+      {"policy.r_ms", &baseline, {"none"}, [&](const SimConfig& c) { return c.policy.r_ms != preset(c).r_ms; }},
+      {"policy.max_depth",
+       &baseline,
+       {"none"},
+       [&](const SimConfig& c) { return c.policy.limits.max_depth != d.policy.limits.max_depth; }},
+      {"policy.min_edge",
+       &baseline,
+       {"none"},
+       [&](const SimConfig& c) { return c.policy.limits.min_edge != d.policy.limits.min_edge; }},
+      {"policy.scheduler",
+       &baseline,
+       {"none"},
+       [&](const SimConfig& c) { return c.policy.scheduler != d.policy.scheduler; }},
+      {"policy.equalizer_damping", &baseline, {"equalizer"}, [&](const SimConfig& c) {
+         return c.policy.equalizer_damping != d.policy.equalizer_damping;
+       }}};
+  const auto alternatives = [](const auto& names) {  // "a", "a or b", "a, b or c"
     std::string text;
     std::size_t i = 0;
-    for (const K k : kinds) {
-      if (i > 0) text += i + 1 == kinds.size() ? " or " : ", ";
-      text += "\"" + std::string(cost_source_name(k)) + "\"";
+    for (const std::string& n : names) {
+      if (i > 0) text += i + 1 == names.size() ? " or " : ", ";
+      text += "\"" + n + "\"";
       ++i;
     }
     return text;
   };
   for (const Reader& r : readers) {
-    const auto written = std::find_if(points.begin(), points.end(), [&](const Point& p) {
-      return p.origins.contains(r.key) && r.changed(p.config.costs);
-    });
+    const auto written = std::find_if(points.begin(), points.end(),
+                                      [&](const Point& p) { return p.origins.contains(r.key) && r.changed(p.config); });
     if (written == points.end()) continue;
-    if (std::any_of(r.sources.begin(), r.sources.end(), [&](K k) { return used.contains(k); })) continue;
+    std::set<std::string> used;
+    for (const Point& p : points) used.insert(r.decider->value(p.config));
+    if (std::any_of(r.readers.begin(), r.readers.end(), [&](const std::string& v) { return used.contains(v); }))
+      continue;
+    const std::string decider(r.decider->key);
     written->origins.find(r.key)->second.fail_text(
-        "costs.source " + alternatives(r.sources) + " at some point to read it (--set costs.source=" +
-            std::string(cost_source_name(r.sources.front())) + ")",
-        "costs.source " + alternatives(used) + " at every point, which does not read " + std::string(r.key));
+        decider + " " + alternatives(r.readers) + " at some point to read it (--set " + decider + "=" +
+            r.readers.front() + ")",
+        decider + " " + alternatives(used) + " at every point, which does not read " + std::string(r.key));
   }
 }
 
@@ -1039,7 +1076,7 @@ std::vector<Point> expand_points(const Experiment& experiment) {
       index[a] = 0;
     }
   }
-  check_cost_keys_read(points);
+  check_keys_read(points);
   return points;
 }
 

@@ -217,7 +217,8 @@ TEST(ExperimentSchema, ACostKeyThatNoPointReadsIsRefusedAtWhereItWasWritten) {
   EXPECT_EQ(error_of([&] { expand_points(e); }),
             "--set costs.trace: expected costs.source \"trace\" or \"content\" at some point to read it (--set "
             "costs.source=trace), got costs.source \"model\" at every point, which does not read costs.trace");
-  const Experiment f = parse(R"({"costs": {"trace": "t.bytrace"}, "sweep": {"costs.source": ["model", "closed_form"]}})");
+  const Experiment f =
+      parse(R"({"costs": {"trace": "t.bytrace"}, "sweep": {"costs.source": ["model", "closed_form"]}})");
   EXPECT_EQ(error_of([&] { expand_points(f); }),
             "exp.json: /costs/trace: expected costs.source \"trace\" or \"content\" at some point to read it (--set "
             "costs.source=trace), got costs.source \"closed_form\" or \"model\" at every point, which does not read "
@@ -238,6 +239,29 @@ TEST(ExperimentSchema, ACostKeyThatNoPointReadsIsRefusedAtWhereItWasWritten) {
                 .size(),
             2u)
       << "a key that some point reads is accepted where the others ignore it";
+}
+
+TEST(ExperimentSchema, APolicyKeyThatABaselineDoesNotReadIsRefused) {
+  Experiment e = parse(R"({"policy": {"baseline": "lpt"}})");
+  apply_set(e, parse_set_option("policy.r_ms=1"));
+  EXPECT_EQ(
+      error_of([&] { expand_points(e); }),
+      "--set policy.r_ms: expected policy.baseline \"none\" at some point to read it (--set policy.baseline=none), "
+      "got policy.baseline \"lpt\" at every point, which does not read policy.r_ms");
+  EXPECT_NE(error_of([] {
+              expand_points(parse(R"({"policy": {"equalizer_damping": 0.9}})"));
+            }).find("exp.json: /policy/equalizer_damping: expected policy.baseline \"equalizer\""),
+            std::string::npos);
+  EXPECT_NE(
+      error_of([] {
+        expand_points(parse(R"({"policy": {"variant": "no-split"}, "sweep": {"policy.baseline": ["lpt", "random"]}})"));
+      }).find("got policy.baseline \"lpt\" or \"random\" at every point"),
+      std::string::npos);
+  // Replicated shares the paper's distribution, which the variant chooses; the equalizer reads its damping.
+  EXPECT_EQ(expand_points(parse(R"({"policy": {"baseline": "replicated", "variant": "no-redundancy"}})")).size(), 1u);
+  EXPECT_EQ(expand_points(parse(R"({"policy": {"baseline": "equalizer", "equalizer_damping": 0.9}})")).size(), 1u);
+  EXPECT_EQ(expand_points(parse(R"({"policy": {"r_ms": 1}, "sweep": {"policy.baseline": ["lpt", "none"]}})")).size(),
+            2u);
 }
 
 TEST(ExperimentSchema, ASweepListingAValueTwiceIsRefusedAtTheSecond) {
