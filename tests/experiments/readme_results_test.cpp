@@ -20,9 +20,10 @@ struct FileRun {
   std::vector<PointResult> results;
 };
 
-FileRun run_file(const char* file, int frames) {
+FileRun run_file(const char* file, int frames, const std::vector<std::string>& sets = {}) {
   Experiment e = load_experiment(std::string(BRICKYARD_SOURCE_DIR) + "/experiments/" + file);
   apply_set(e, parse_set_option("camera.frames=" + std::to_string(frames)));
+  for (const std::string& s : sets) apply_set(e, parse_set_option(s));
   FileRun r;
   r.points = expand_points(e);
   RunnerOptions options;
@@ -90,6 +91,49 @@ TEST(ReadmeResults, StandardScalesNearLinearlyFromThreeToEightDevicesAndTheSprea
   EXPECT_LT(speedup, 1.15 * 8.0 / 3.0);
   const auto spread = [&](int d) { return 1.0 - m.at(d)->mean_min_render_ms / m.at(d)->mean_max_render_ms; };
   EXPECT_LT(spread(8), spread(3));
+}
+
+// (variant, devices) → mean max render of each camera seed, in the order of the points' seeds.
+std::map<std::pair<PolicyVariant, int>, std::vector<double>> per_seed_ms(const FileRun& r) {
+  std::map<std::pair<PolicyVariant, int>, std::vector<double>> ms;
+  for (std::size_t i = 0; i < r.points.size(); ++i) {
+    auto& v = ms[{r.points[i].config.policy.variant, r.points[i].config.cluster.devices}];
+    for (const RunResult* seed : seed_runs(r.results[i])) v.push_back(seed->metrics.mean_max_render_ms);
+  }
+  return ms;
+}
+
+TEST(ReadmeResults, TheClosedFormFittedToTheH100TraceGivesTheTracesTable1OnTheTracesPath) {
+  // experiments/README.md (5000 frames of the trace's path): the closed form is 1.9% below the trace on Standard and
+  // within 0.04 of its ratios to Standard; 1000 frames here (measured: 0.5% and 0.019).
+  const auto fit = per_seed_ms(run_file("table1-h100-paths.json", 1000, {"camera.seeds=1"}));
+  const auto trace = per_seed_ms(run_file("table1-trace.json", 1000));
+  ASSERT_EQ(fit.size(), 12u);
+  ASSERT_EQ(trace.size(), 12u);
+  for (const int d : {8, 4}) {
+    const double fit_std = fit.at({PolicyVariant::standard, d})[0],
+                 trace_std = trace.at({PolicyVariant::standard, d})[0];
+    EXPECT_NEAR(fit_std / trace_std, 1.0, 0.04) << d;
+    for (const auto& [key, ms] : fit) {
+      if (key.second != d) continue;
+      EXPECT_NEAR(ms[0] / fit_std, trace.at(key)[0] / trace_std, 0.04) << static_cast<int>(key.first) << " " << d;
+    }
+  }
+}
+
+TEST(ReadmeResults, OnTheH100sCostsNoRedundancyAndNoJobSplitStayCloseToStandardOnEveryCameraPath) {
+  // experiments/README.md (10 paths × 5000 frames): No Redundancy 1.019–1.063 × Standard at 8 devices, No Job Split
+  // 0.988–1.000, 4 → 8 devices 1.85–1.92×: the paper's three failing findings fail on every path. 4 paths × 2000
+  // frames.
+  const auto ms = per_seed_ms(run_file("table1-h100-paths.json", 2000, {"camera.seeds=4"}));
+  const auto& std8 = ms.at({PolicyVariant::standard, 8});
+  ASSERT_EQ(std8.size(), 4u);
+  for (std::size_t s = 0; s < std8.size(); ++s) {
+    EXPECT_LT(ms.at({PolicyVariant::no_redundancy, 8})[s] / std8[s], 1.15) << s;
+    EXPECT_LT(ms.at({PolicyVariant::no_split, 8})[s] / std8[s], 1.15) << s;
+    EXPECT_LT(ms.at({PolicyVariant::standard, 4})[s] / std8[s], 2.0) << s;
+    EXPECT_GT(ms.at({PolicyVariant::standard, 4})[s] / std8[s], 1.6) << s;
+  }
 }
 
 TEST(HardCases, AllEqualCostsGiveTheSameResultsOnOneAndOnTwoThreads) {
