@@ -194,7 +194,7 @@ int cmd_render(int argc, char** argv) {
       }
     }
     if (vm.count("frames") != 0) {
-      apply_set(*experiment, SetOption{"camera.frames", {Json(option_int(vm, "frames", 1, 100'000'000))}});
+      apply_set(*experiment, SetOption{"camera.frames", {Json(option_int(vm, "frames", 1, 100'000'000))}, "--frames"});
     }
     if (!experiment->sweep.empty()) {
       throw InputError(file + ": /sweep: expected no sweep (render runs one point), got " +

@@ -192,10 +192,10 @@ int cmd_run(int argc, char** argv) {
   }
   if (vm.count("frames") != 0) {
     const std::int64_t frames = option_int(vm, "frames", 1, 100'000'000);
-    apply_set(experiment, SetOption{"camera.frames", {Json(frames)}});
+    apply_set(experiment, SetOption{"camera.frames", {Json(frames)}, "--frames"});
   }
   if (vm.count("seeds") != 0) {
-    apply_set(experiment, SetOption{"camera.seeds", {Json(option_int(vm, "seeds", 1, 1000))}});
+    apply_set(experiment, SetOption{"camera.seeds", {Json(option_int(vm, "seeds", 1, 1000))}, "--seeds"});
   }
   const int threads = static_cast<int>(option_int(vm, "threads", 1, 1024));
   const bool json = vm.count("json") != 0;

@@ -675,8 +675,12 @@ void validate_point(SimConfig& c, const Origins& origins, const std::string& sou
       if (const auto m = trace_mismatch(t.header, t.frames, one)) {
         const bool seeds = m->key == "camera.seed" && camera_seeds_of(c).size() > 1;
         at(seeds ? "camera.seeds" : m->key)
-            .fail_text(m->trace_value + " as in the trace " + path + (seeds ? " (its one camera path)" : ""),
-                       seeds ? std::to_string(s) + " among the camera seeds" : m->value);
+            .fail_text(
+                m->trace_value + " as in the trace " + path +
+                    (seeds ? " (its one camera path; for several, a cost rung fitted to it by brickyard calibrate, "
+                             "as experiments/table1-h100-paths.json does)"
+                           : ""),
+                seeds ? std::to_string(s) + " among the camera seeds" : m->value);
       }
     }
   };
@@ -868,7 +872,7 @@ SetOption parse_set_option(std::string_view text, bool render_section) {
 }
 
 void apply_set(Experiment& experiment, const SetOption& option) {
-  const JsonWhere where("--set " + option.key);
+  const JsonWhere where(option.option.empty() ? "--set " + option.key : option.option);
   for (auto& axis : experiment.sweep) {
     if (axis.key != option.key) continue;
     axis.values = option.values;

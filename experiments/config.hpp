@@ -63,6 +63,7 @@ Experiment parse_experiment(const Json& doc, const std::string& source, const st
 struct SetOption {
   std::string key;
   std::vector<Json> values;
+  std::string option;  // what errors name: the option that gave the values ("--seeds"); empty: "--set KEY"
 };
 // The key must be one of the schema's; with `render_section`, a key under "render." is also taken (brickyard render
 // reads those itself, experiments/render_options.hpp apply_render_sets).

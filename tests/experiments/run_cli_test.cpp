@@ -332,6 +332,18 @@ TEST(Run, AMissingTraceFileNamesTheKeyAndThePathResolvedAgainstTheExperiment) {
                       "\" (no such file) (at point 0: cluster.devices=2)");
 }
 
+TEST(Run, FramesAndSeedsBeyondWhatATraceHoldsNameTheOptionThatAskedForThem) {
+  const std::string file = std::string(BRICKYARD_SOURCE_DIR) + "/experiments/table1-trace.json";
+  EXPECT_EQ(expect_input_error(run_brickyard({"run", file, "--seeds", "3"})),
+            "--seeds: expected 1 as in the trace " + std::string(BRICKYARD_SOURCE_DIR) +
+                "/data/trace-352.bytrace (its one camera path; for several, a cost rung fitted to it by brickyard "
+                "calibrate, as experiments/table1-h100-paths.json does), got 2 among the camera seeds (at point 0: "
+                "policy.variant=standard, cluster.devices=8)");
+  EXPECT_EQ(expect_input_error(run_brickyard({"run", file, "--frames", "5001"})),
+            "--frames: expected at most 5000 as in the trace " + std::string(BRICKYARD_SOURCE_DIR) +
+                "/data/trace-352.bytrace, got 5001 (at point 0: policy.variant=standard, cluster.devices=8)");
+}
+
 TEST(Run, AMissingExperimentFileIsOneLineNamingIt) {
   const std::string line = expect_input_error(run_brickyard({"run", "/nonexistent/exp.json"}));
   EXPECT_EQ(line, "/nonexistent/exp.json: cannot open the file (expected a readable JSON file)");
