@@ -943,13 +943,12 @@ namespace {
 // value written without brackets (--set scene.volume=2048,2048,1024 sweeps three cubes).
 void check_distinct_values(const Experiment& experiment) {
   for (const auto& axis : experiment.sweep) {
-    for (std::size_t i = 1; i < axis.values.size(); ++i) {
-      for (std::size_t j = 0; j < i; ++j) {
-        if (axis.values[i] != axis.values[j]) continue;
-        std::string expected = "values that differ (" + axis.key + " lists " + describe(axis.values[i]) + " twice";
-        if (axis.where[i].pointer().empty()) expected += "; one list value is written in brackets, [A,B,C]";
-        axis.where[i].fail_text(expected + ")", describe(axis.values[i]));
-      }
+    std::set<Json> seen;  // a range may give a million values
+    for (std::size_t i = 0; i < axis.values.size(); ++i) {
+      if (seen.insert(axis.values[i]).second) continue;
+      std::string expected = "values that differ (" + axis.key + " lists " + describe(axis.values[i]) + " twice";
+      if (axis.where[i].pointer().empty()) expected += "; one list value is written in brackets, [A,B,C]";
+      axis.where[i].fail_text(expected + ")", describe(axis.values[i]));
     }
   }
 }

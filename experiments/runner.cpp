@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <thread>
+#include <tuple>
 
 #include "sim/simulator.hpp"
 
@@ -81,10 +83,27 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
   std::size_t most_seeds = 0;
   for (const std::size_t i : order)
     most_seeds = std::max(most_seeds, std::max<std::size_t>(1, points[i].camera_seeds.size()));
+  // The camera path a task runs on (its length aside: a shorter path is the start of the longer): the model's costs
+  // are per path, so tasks of one path run together, and a sweep of camera.seed (or of another camera key) does not
+  // keep every path's costs at once. Within a seed, paths run in the order they first appear.
+  const auto path_of = [&](const Task& t) {
+    const SimConfig& c = points[t.point].config;
+    const std::uint64_t seed =
+        points[t.point].camera_seeds.empty() ? c.camera.seed : points[t.point].camera_seeds[t.seed];
+    return std::tuple(seed, c.camera.candidates, c.camera.max_distance, c.camera.max_step, c.scene.volume.x,
+                      c.scene.volume.y, c.scene.volume.z);
+  };
+  using PathKey = decltype(path_of(Task{}));
   for (std::size_t k = 0; k < most_seeds; ++k) {
+    const std::size_t first = tasks.size();
+    std::map<PathKey, std::size_t> appears;  // path → its rank in order of first appearance
     for (const std::size_t i : order) {
-      if (k < std::max<std::size_t>(1, points[i].camera_seeds.size())) tasks.push_back({i, k});
+      if (k >= std::max<std::size_t>(1, points[i].camera_seeds.size())) continue;
+      tasks.push_back({i, k});
+      appears.try_emplace(path_of(tasks.back()), appears.size());
     }
+    std::stable_sort(tasks.begin() + static_cast<std::ptrdiff_t>(first), tasks.end(),
+                     [&](const Task& a, const Task& b) { return appears.at(path_of(a)) < appears.at(path_of(b)); });
   }
   std::int64_t total_frames = 0;
   std::vector<std::size_t> seeds_left(points.size(), 0);
@@ -102,8 +121,8 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
   std::atomic<bool> failed{false};
   std::exception_ptr error;
 
-  // Seed by seed: the tasks of one camera seed run together, then that path's model costs are released, so that
-  // memory holds one path's costs at a time.
+  // Seed by seed and path by path: the tasks of a few camera paths (as many as threads run, so that each may have
+  // one) run together, then those paths' model costs are released, so that memory holds that many paths' costs.
   std::size_t batch_end = 0;
   auto worker = [&] {
     for (std::size_t t = next++; t < batch_end && !failed; t = next++) {
@@ -145,12 +164,19 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
     }
   };
 
+  const auto max_threads = static_cast<std::size_t>(std::max(1, options.threads));
   for (std::size_t begin = 0; begin < tasks.size() && !failed;) {
     batch_end = begin;
-    while (batch_end < tasks.size() && tasks[batch_end].seed == tasks[begin].seed) ++batch_end;
+    std::size_t paths = 0;
+    while (batch_end < tasks.size() && tasks[batch_end].seed == tasks[begin].seed) {
+      if (batch_end == begin || path_of(tasks[batch_end]) != path_of(tasks[batch_end - 1])) {
+        if (paths == max_threads) break;
+        ++paths;
+      }
+      ++batch_end;
+    }
     next = begin;
-    const std::size_t threads =
-        std::min<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)), batch_end - begin);
+    const std::size_t threads = std::min<std::size_t>(max_threads, batch_end - begin);
     if (threads == 1) {
       worker();
     } else {

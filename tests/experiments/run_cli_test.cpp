@@ -2,6 +2,7 @@
 // threads, result files, --out protection, SIGINT, and one error line per kind of bad input.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -342,6 +343,37 @@ TEST(Run, FramesAndSeedsBeyondWhatATraceHoldsNameTheOptionThatAskedForThem) {
   EXPECT_EQ(expect_input_error(run_brickyard({"run", file, "--frames", "5001"})),
             "--frames: expected at most 5000 as in the trace " + std::string(BRICKYARD_SOURCE_DIR) +
                 "/data/trace-352.bytrace, got 5001 (at point 0: policy.variant=standard, cluster.devices=8)");
+}
+
+TEST(Run, ASweepOfManyCameraPathsHoldsOnlyAFewPathsCostsAtATime) {
+  // Each camera.seed is its own path with its own model costs (about 2.5 MB here). Before the runner released them
+  // path by path, 250 seeds of one frame took 658 MB and 1000 took 2.5 GB; now 45 and 55 MB.
+  const CommandResult r = run_brickyard({"run", "--set", "camera.seed=1:400", "--frames", "1", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(parse_stdout<json>(r)["points"].size(), 400u);
+  rusage usage{};
+  ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
+  EXPECT_LT(usage.ru_maxrss, 300 * 1024) << "KB, the largest child's resident set";
+}
+
+TEST(Run, PointsOfManyPathsGiveWhatEachGivesAlone) {
+  // The runner groups a sweep's points by camera path; each point's metrics stay its own.
+  TempDir dir;
+  json e = tiny_experiment();
+  e["camera"]["frames"] = 4;
+  e["sweep"] = {{"policy.variant", {"standard", "no-redundancy"}}, {"camera.seed", {3, 1, 2}}};
+  const json all = run_json(dir, e, {"--threads", "2"});
+  ASSERT_EQ(all["points"].size(), 6u);
+  for (const json& p : all["points"]) {
+    json one = tiny_experiment();
+    one["camera"]["frames"] = 4;
+    one["policy"]["variant"] = p["params"]["policy.variant"];
+    one["camera"]["seed"] = p["params"]["camera.seed"];
+    one.erase("sweep");
+    const json alone = run_json(dir, one, {"--threads", "1"});
+    EXPECT_EQ(p["metrics"]["mean_max_render_ms"], alone["points"][0]["metrics"]["mean_max_render_ms"]) << p["params"];
+    EXPECT_EQ(p["metrics"]["events"], alone["points"][0]["metrics"]["events"]) << p["params"];
+  }
 }
 
 TEST(Run, AMissingExperimentFileIsOneLineNamingIt) {
