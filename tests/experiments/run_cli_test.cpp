@@ -345,15 +345,29 @@ TEST(Run, FramesAndSeedsBeyondWhatATraceHoldsNameTheOptionThatAskedForThem) {
                 "/data/trace-352.bytrace, got 5001 (at point 0: policy.variant=standard, cluster.devices=8)");
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 TEST(Run, ASweepOfManyCameraPathsHoldsOnlyAFewPathsCostsAtATime) {
   // Each camera.seed is its own path with its own model costs (about 2.5 MB here). Before the runner released them
-  // path by path, 250 seeds of one frame took 658 MB and 1000 took 2.5 GB; now 45 and 55 MB.
-  const CommandResult r = run_brickyard({"run", "--set", "camera.seed=1:400", "--frames", "1", "--json"});
+  // path by path, these 600 seeds of one frame took about 1.5 GB (1.04 GB with AddressSanitizer); now 49 MB (326 MB).
+  const CommandResult r = run_brickyard({"run", "--set", "camera.seed=1:600", "--frames", "1", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(parse_stdout<json>(r)["points"].size(), 400u);
+  EXPECT_EQ(parse_stdout<json>(r)["points"].size(), 600u);
   rusage usage{};
   ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
-  EXPECT_LT(usage.ru_maxrss, 300 * 1024) << "KB, the largest child's resident set";
+  // AddressSanitizer keeps freed memory in its quarantine (256 MB) and adds shadow memory.
+  const long bound_mib = kAddressSanitizer ? 550 : 300;
+  EXPECT_LT(usage.ru_maxrss, bound_mib * 1024) << "KB, the largest child's resident set";
 }
 
 TEST(Run, PointsOfManyPathsGiveWhatEachGivesAlone) {
