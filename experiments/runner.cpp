@@ -78,6 +78,7 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
   // One task per point and camera seed, seed by seed, so that the points running together share one path's costs.
   struct Task {
     std::size_t point, seed;
+    std::size_t path{0};  // the rank of its camera path among the seed's, in order of first appearance (below)
   };
   std::vector<Task> tasks;
   std::size_t most_seeds = 0;
@@ -99,11 +100,12 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
     std::map<PathKey, std::size_t> appears;  // path → its rank in order of first appearance
     for (const std::size_t i : order) {
       if (k >= std::max<std::size_t>(1, points[i].camera_seeds.size())) continue;
-      tasks.push_back({i, k});
-      appears.try_emplace(path_of(tasks.back()), appears.size());
+      Task t{i, k};
+      t.path = appears.try_emplace(path_of(t), appears.size()).first->second;
+      tasks.push_back(t);
     }
     std::stable_sort(tasks.begin() + static_cast<std::ptrdiff_t>(first), tasks.end(),
-                     [&](const Task& a, const Task& b) { return appears.at(path_of(a)) < appears.at(path_of(b)); });
+                     [](const Task& a, const Task& b) { return a.path < b.path; });
   }
   std::int64_t total_frames = 0;
   std::vector<std::size_t> seeds_left(points.size(), 0);
@@ -169,7 +171,7 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
     batch_end = begin;
     std::size_t paths = 0;
     while (batch_end < tasks.size() && tasks[batch_end].seed == tasks[begin].seed) {
-      if (batch_end == begin || path_of(tasks[batch_end]) != path_of(tasks[batch_end - 1])) {
+      if (batch_end == begin || tasks[batch_end].path != tasks[batch_end - 1].path) {
         if (paths == max_threads) break;
         ++paths;
       }
