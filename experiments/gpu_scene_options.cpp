@@ -35,16 +35,16 @@ void add_gpu_scene_options(po::options_description& options) {
       ("tf", po::value<std::string>()->default_value("ct"), "transfer function: ct, ml or ramp")
       ("ert", po::value<double>()->default_value(0.99, "0.99"),
        "early ray termination at this accumulated opacity within a job (1 disables it)")
-      ("unroll", po::value<std::int64_t>()->default_value(4), "samples fetched per loop iteration: 1, 2, 4 or 8")
+      ("unroll", po::value<std::int64_t>()->default_value(8),
+       "samples fetched per loop iteration: 1, 2, 4 or 8 (8: the fastest with early ray termination, 1 without)")
       ("kernel-shape", po::value<std::string>()->default_value(gpu::to_string(gpu::kKernelShapes[0])),
        "pixels per thread block, WxH, with -morton for interleaved thread order (brickyard_gpu_speed lists them)")
-      ("ray-order", po::value<std::string>()->default_value("tiles"),
+      ("ray-order", po::value<std::string>()->default_value("tiles-sync-z"),
        "rays a warp marches together: tiles (of --kernel-shape), tiles-sync-B (the tiles starting in step through "
        "the planes of texture axis B), line-A (a screen line along texture axis A), "
        "line-A-sync-B (starting in step through B's planes; A, B among x, y, z), line-A-track-B (keeping in step "
-       "all along), auto (line-x-sync-z or line-y-sync-z per job) or auto-track; the image is the same. Fastest on "
-       "an H200 for oblique whole-volume views and bricked frames: tiles-sync-z (with --unroll 1 without early ray "
-       "termination, 8 with it; README, The GPU half)")
+       "all along), auto (line-x-sync-z or line-y-sync-z per job) or auto-track; the image is the same. The default "
+       "renders bricked frames with early ray termination fastest on an H100 and an H200 (gpu/README.md)")
       ("backend", po::value<std::string>()->default_value("auto"), "gpu, cpu (the reference raycaster) or auto")
       ("frames", po::value<std::int64_t>()->default_value(cam.frames), "frames on the camera path")
       ("seed", po::value<std::int64_t>()->default_value(static_cast<std::int64_t>(cam.seed)), "camera path seed")

@@ -11,7 +11,7 @@
 #   RAY_ORDER=tiles    the ray order that captures (brickyard trace --ray-order). Default: with SPEED=1 the order
 #                      that renders the bricked frame with early ray termination fastest in the benchmark
 #                      (speed.json's bricked_ert_orders, at that order's fastest unroll unless UNROLL is given); with
-#                      SPEED=0 an earlier call's choice on the same warm machine, else tiles
+#                      SPEED=0 an earlier call's choice on the same warm machine, else tiles-sync-z
 #   BUDGET=S           end the whole script within about S seconds of its start: each capture stops early enough
 #                      (its LIMIT at most), whatever the tests and the benchmark took
 #   DEVICE_RUN_STATE=/tmp  where the kernel choice and joined resume files are kept between calls
@@ -21,7 +21,7 @@
 #                      holds more frames (DIR may then be empty)
 #   SHAPE=8x16 UNROLL=4  the kernel that captures. Default: with SPEED=1 the benchmark's fastest on the bricked frame
 #                      with early ray termination; with SPEED=0 the one an earlier call's benchmark on the same (warm)
-#                      machine chose, else 8x16 and 4
+#                      machine chose, else 8x16 and 8
 set -uo pipefail
 bricks="${BRICKS-352 256}"
 run_speed="${SPEED:-1}"
@@ -90,7 +90,7 @@ cmake --build build-gpu -j16 --target brickyard >> "$out/build.txt" 2>&1 || echo
 echo "build: $(( $(date +%s) - t0 )) s"
 fi
 
-shape="${SHAPE:-8x16}" unroll="${UNROLL:-4}"
+shape="${SHAPE:-8x16}" unroll="${UNROLL:-8}"
 if [ "$run_speed" = 1 ]; then
   "$tests" > "$out/gpu_tests.txt" 2>&1; echo "gpu tests rc=$?"
   grep -E "^\[  (PASSED|FAILED|SKIPPED) |GPU vs CPU|composited frame|Failure" "$out/gpu_tests.txt" | head -20
@@ -98,7 +98,7 @@ if [ "$run_speed" = 1 ]; then
   # The kernel that renders the bricked frame with early ray termination fastest: what a trace times.
   if [ -z "${SHAPE:-}" ]; then
     [ -z "${UNROLL:-}" ] &&
-      unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_unroll'])" 2>/dev/null || echo 4)
+      unroll=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_unroll'])" 2>/dev/null || echo 8)
     shape=$(python3 -c "import json;print(json.load(open('$top/speed.json'))['trace_shape'])" 2>/dev/null || echo 8x16)
   fi
   # The ray order (and, unless UNROLL is given, its unroll) that renders that frame fastest.
@@ -118,7 +118,7 @@ elif [ -s "$state/brickyard-kernel" ]; then
   [ -z "${UNROLL:-}" ] && unroll=$u
   [ -z "$ray_order" ] && ray_order=$o
 fi
-ray_order="${ray_order:-tiles}"
+ray_order="${ray_order:-tiles-sync-z}"
 echo "capturing with kernel shape $shape, unroll $unroll, ray order $ray_order, image $image"
 
 if [ ! -x "$by" ]; then

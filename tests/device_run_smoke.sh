@@ -85,8 +85,8 @@ trace="$(grep '^trace ' "$tmp/calls.log")"
 : > "$tmp/calls.log"; rm -f "$DEVICE_RUN_STATE/brickyard-kernel"
 run SHAPE=8x16 BRICKS=352 || fail "fourth call failed"
 trace="$(grep '^trace ' "$tmp/calls.log")"
-[[ "$trace" == *"--ray-order tiles-sync-z"* && "$trace" == *"--unroll 4 "* && "$trace" == *"--kernel-shape 8x16 "* ]] ||
-  fail "SHAPE=8x16: expected tiles-sync-z at the default unroll 4: $trace"
+[[ "$trace" == *"--ray-order tiles-sync-z"* && "$trace" == *"--unroll 8 "* && "$trace" == *"--kernel-shape 8x16 "* ]] ||
+  fail "SHAPE=8x16: expected tiles-sync-z at the default unroll 8: $trace"
 # A resume file a cut-off call left behind is not resumed from when RESUME does not name that trace.
 rm -f "$DEVICE_RUN_STATE"/*.kept.bytrace
 echo stale > "$DEVICE_RUN_STATE/trace-352.resume.bytrace"
