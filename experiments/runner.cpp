@@ -62,6 +62,15 @@ RunResult aggregate_seeds(const std::vector<RunResult>& per_seed) {
   // Integers stay integers: the seeds' mean, rounded (the frame count is the same on every finished seed).
   m.frames = static_cast<std::int64_t>(frames / n + 0.5);
   m.events = static_cast<std::int64_t>(events / n + 0.5);
+  // The per-job errors against costs.reference, where every seed has them: all the jobs compared, and the seeds'
+  // mean median and 95th percentile (a reference trace pins its one camera path, so there is one seed in practice).
+  if (std::all_of(per_seed.begin(), per_seed.end(), [](const RunResult& r) { return r.metrics.job_errors > 0; })) {
+    for (const RunResult& r : per_seed) {
+      m.job_errors += r.metrics.job_errors;
+      m.job_error_median += r.metrics.job_error_median / n;
+      m.job_error_p95 += r.metrics.job_error_p95 / n;
+    }
+  }
   return a;
 }
 
