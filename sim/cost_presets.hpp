@@ -31,10 +31,11 @@ inline constexpr double kFittedGpuJobOverheadNs = 4060;  // in ns, so that r bel
 // into a rule that carries over to any GPU: a job of cost r spends 2% of it on being a job.
 inline constexpr double kSplitThresholdOverheads = 50;
 
-// fitted: `brickyard calibrate --trace data/trace-352.bytrace` (fit on frames 0–299, held out 300–599, subsample 32;
-// the NVIDIA H100 80GB HBM3 trace of 2026-12-14T01:52:03Z, 5000 frames), its `recommended` fit: absolute least
-// squares, per-job relative error 10.7% median on the held-out frames against 39.6% for the relative fit. r = 50 ×
-// that GPU's job overhead.
+// fitted: `brickyard calibrate --trace data/trace-352-2704.bytrace` (fit on frames 0–299, held out 300–599,
+// subsample 32; the NVIDIA H100 80GB HBM3 trace of 2026-12-25T00:49:30Z, 5000 frames at 2704², the paper's work per
+// job, ray order tiles-sync-z, the CLI's default kernel), its `recommended` fit: absolute least squares, per-job
+// relative error 6.8% median on the held-out frames against 11.0% for the relative fit. r = 50 × that GPU's job
+// overhead. (The 1024² trace of 2026-12-14, data/trace-352.bytrace, gave alpha 3.3954e-9, gamma 0.042554.)
 // tests/experiments/calibration_preset_test.cpp reruns the fit: after recapturing the trace, copy the new
 // `recommended` coefficients here.
 //
@@ -53,7 +54,7 @@ constexpr CostModelSpec cost_model_spec(CostModelPreset p) {
   }
   return {"fitted",
           "NVIDIA H100 80GB HBM3",
-          {.alpha = 3.3954e-9, .beta = 0.0, .gamma = 4.2554e-2},
+          {.alpha = 2.3615e-9, .beta = 0.0, .gamma = 2.7162e-2},
           kSplitThresholdOverheads * kFittedGpuJobOverheadNs / 1e6};
 }
 

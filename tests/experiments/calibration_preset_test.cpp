@@ -1,6 +1,7 @@
 // The fitted cost-model preset (sim/cost_presets.hpp) is what `brickyard calibrate` recommends for the committed
-// trace: the fit rerun with the command's defaults gives the preset's coefficients. After the trace is recaptured this
-// fails, printing the new fit, until the preset holds it.
+// trace in the paper's regime (data/trace-352-2704.bytrace): the fit rerun with the command's defaults gives the
+// preset's coefficients. After the trace is recaptured this fails, printing the new fit, until the preset holds it.
+// The other tests here fit the 1024² trace (data/trace-352.bytrace) that experiments/fidelity.json replays.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,6 +30,11 @@ const Trace& committed_trace() {
   return trace;
 }
 
+const Trace& preset_trace() {
+  static const Trace trace = read_trace(std::string(BRICKYARD_SOURCE_DIR) + "/data/trace-352-2704.bytrace");
+  return trace;
+}
+
 const int kSubsample = SimConfig{}.costs.subsample;  // calibrate's default
 
 const gpu::Calibration& default_calibration() {
@@ -41,8 +47,10 @@ bool within_relative(double a, double b, double tolerance) {
   return std::abs(a - b) <= tolerance * std::max(std::abs(a), std::abs(b));
 }
 
-TEST(FittedCostModel, HoldsTheFitCalibrateRecommendsForTheCommittedTrace) {
-  const CostCoefficients& fit = default_calibration().recommended_coefficients();
+TEST(FittedCostModel, HoldsTheFitCalibrateRecommendsForTheTraceInThePapersRegime) {
+  const CostCoefficients& fit =
+      gpu::calibrate(preset_trace(), gpu::kDefaultFitFrames, gpu::kDefaultHeldoutFrames, kSubsample)
+          .recommended_coefficients();
   const CostCoefficients& preset = cost_model_spec(CostModelPreset::fitted).coefficients;
   const auto hint = [&] {
     char text[200];
@@ -56,7 +64,7 @@ TEST(FittedCostModel, HoldsTheFitCalibrateRecommendsForTheCommittedTrace) {
 }
 
 TEST(FittedCostModel, DescribesTheGpuTheTraceWasMeasuredOn) {
-  EXPECT_EQ(cost_model_spec(CostModelPreset::fitted).gpu, committed_trace().header.gpu);
+  EXPECT_EQ(cost_model_spec(CostModelPreset::fitted).gpu, preset_trace().header.gpu);
 }
 
 TEST(FittedCostModel, ItsSplitThresholdIsFiftyTimesTheMeasuredJobOverhead) {
@@ -138,33 +146,55 @@ TEST(Calibrate, FitsBackTheCoefficientsOfATraceMadeByTheModel) {
 namespace brickyard {
 namespace {
 
-// experiments/fidelity.json's closed-form rung holds what `brickyard calibrate --source closed_form` recommends for
-// the committed trace (the other rungs take seconds to minutes to fit: experiments/README.md lists their commands).
-TEST(FidelityExperiment, ItsClosedFormRungHoldsTheFitCalibrateRecommends) {
+// The closed-form coefficients that experiment files hold are what `brickyard calibrate --source closed_form`
+// recommends for the trace each names (the other rungs take seconds to minutes to fit: experiments/README.md lists
+// their commands): fidelity.json's rung and table1-h100-paths.json for the 1024² trace, fidelity-2704.json's rung and
+// table1-2704-paths.json for the 2704² one.
+CostCoefficients closed_form_fit(const Trace& trace) {
   RungParams rung;
   rung.kind = RungKind::closed_form;
-  rung.step = committed_trace().header.step;
-  const gpu::Calibration c =
-      gpu::calibrate(committed_trace(), gpu::kDefaultFitFrames, gpu::kDefaultHeldoutFrames, kSubsample,
-                     [&](const Camera& cam, std::span<const Box3> boxes, std::span<RayStats> out) {
-                       rung_features(rung, cam, boxes, out);
-                     });
-  const CostCoefficients& fit = c.recommended_coefficients();
-  std::ifstream file(std::string(BRICKYARD_SOURCE_DIR) + "/experiments/fidelity.json");
-  const nlohmann::json doc = nlohmann::json::parse(file);
-  const nlohmann::json* closed = nullptr;
+  rung.step = trace.header.step;
+  return gpu::calibrate(trace, gpu::kDefaultFitFrames, gpu::kDefaultHeldoutFrames, kSubsample,
+                        [&](const Camera& cam, std::span<const Box3> boxes, std::span<RayStats> out) {
+                          rung_features(rung, cam, boxes, out);
+                        })
+      .recommended_coefficients();
+}
+
+// The closed-form costs of experiments/FILE: its costs, or the closed-form entry of its costs sweep.
+nlohmann::json closed_form_costs(const std::string& file) {
+  std::ifstream in(std::string(BRICKYARD_SOURCE_DIR) + "/experiments/" + file);
+  const nlohmann::json doc = nlohmann::json::parse(in);
+  if (doc.contains("costs") && doc["costs"].value("source", "") == "closed_form") return doc["costs"];
   for (const auto& r : doc["sweep"]["costs"]) {
-    if (r["source"] == "closed_form") closed = &r;
+    if (r["source"] == "closed_form") return r;
   }
-  ASSERT_NE(closed, nullptr);
+  ADD_FAILURE() << file << ": no closed-form costs";
+  return nlohmann::json::object({{"alpha", 0}, {"beta", 0}, {"gamma", 0}, {"delta", 0}});
+}
+
+void expect_holds_fit(const std::string& file, const CostCoefficients& fit) {
+  const nlohmann::json closed = closed_form_costs(file);
   char hint[240];
-  std::snprintf(hint, sizeof hint, "update experiments/fidelity.json to alpha %.4e, beta %.4e, gamma %.4e, delta %.4e",
-                fit.alpha, fit.beta, fit.gamma, fit.delta);
-  // The file rounds to five significant digits.
-  EXPECT_TRUE(within_relative((*closed)["alpha"].get<double>(), fit.alpha, 1e-4)) << hint;
-  EXPECT_TRUE(within_relative((*closed)["beta"].get<double>(), fit.beta, 1e-4)) << hint;
-  EXPECT_TRUE(within_relative((*closed)["gamma"].get<double>(), fit.gamma, 1e-4)) << hint;
-  EXPECT_TRUE(within_relative((*closed)["delta"].get<double>(), fit.delta, 1e-4)) << hint;
+  std::snprintf(hint, sizeof hint, "update experiments/%s to alpha %.4e, beta %.4e, gamma %.4e, delta %.4e",
+                file.c_str(), fit.alpha, fit.beta, fit.gamma, fit.delta);
+  // The files round to five significant digits.
+  EXPECT_TRUE(within_relative(closed["alpha"].get<double>(), fit.alpha, 1e-4)) << hint;
+  EXPECT_TRUE(within_relative(closed["beta"].get<double>(), fit.beta, 1e-4)) << hint;
+  EXPECT_TRUE(within_relative(closed["gamma"].get<double>(), fit.gamma, 1e-4)) << hint;
+  EXPECT_TRUE(within_relative(closed["delta"].get<double>(), fit.delta, 1e-4)) << hint;
+}
+
+TEST(FidelityExperiment, ItsClosedFormRungHoldsTheFitCalibrateRecommends) {
+  const CostCoefficients fit = closed_form_fit(committed_trace());
+  expect_holds_fit("fidelity.json", fit);
+  expect_holds_fit("table1-h100-paths.json", fit);
+}
+
+TEST(FidelityExperiment, InThePapersRegimeItsClosedFormRungHoldsTheFitCalibrateRecommends) {
+  const CostCoefficients fit = closed_form_fit(preset_trace());
+  expect_holds_fit("fidelity-2704.json", fit);
+  expect_holds_fit("table1-2704-paths.json", fit);
 }
 
 }  // namespace

@@ -136,6 +136,28 @@ TEST(ReadmeResults, OnTheH100sCostsNoRedundancyAndNoJobSplitStayCloseToStandardO
   }
 }
 
+TEST(ReadmeResults, TheFidelityComparisonKeepsEachPointsPerJobErrorsAgainstTheReference) {
+  // experiments/README.md, "The fidelity comparison": a point's job_error_median and job_error_p95 are its jobs'
+  // errors against costs.reference, carried from its run into its result; the trace rung against itself has none.
+  const FileRun r = run_file("fidelity-2704.json", 20);
+  ASSERT_EQ(r.results.size(), 48u);
+  for (std::size_t i = 0; i < r.results.size(); ++i) {
+    const RunMetrics& m = r.results[i].result.metrics;
+    ASSERT_EQ(r.results[i].per_seed.size(), 1u);
+    const RunMetrics& run = r.results[i].per_seed[0].metrics;
+    EXPECT_GT(m.job_errors, 0) << i;
+    EXPECT_EQ(m.job_errors, run.job_errors) << i;
+    EXPECT_EQ(m.job_error_median, run.job_error_median) << i;
+    EXPECT_EQ(m.job_error_p95, run.job_error_p95) << i;
+    if (r.points[i].config.costs.source == CostSourceKind::trace) {
+      EXPECT_EQ(m.job_error_p95, 0.0) << i;
+    } else {
+      EXPECT_GT(m.job_error_median, 0.01) << i;  // measured: 3.5–5.5% over 600 frames
+      EXPECT_LT(m.job_error_median, 0.2) << i;
+    }
+  }
+}
+
 TEST(HardCases, AllEqualCostsGiveTheSameResultsOnOneAndOnTwoThreads) {
   // Six points whose every job costs the same: all scheduling decisions are ties, broken by id. The runner's
   // results must not depend on which thread ran which point or in what order they finished.
