@@ -136,6 +136,41 @@ TEST(ReadmeResults, OnTheH100sCostsNoRedundancyAndNoJobSplitStayCloseToStandardO
   }
 }
 
+TEST(ReadmeResults, TheClosedFormFittedToThePapersRegimeTraceGivesItsTable1OnItsPath) {
+  // experiments/README.md, "Table 1 in the paper's regime" (5000 frames of the trace's path): the closed form is 1.7%
+  // and 3.8% above the trace on Standard at 8 and 4 devices and within 0.032 of its ratios to Standard; 1000 frames
+  // here.
+  const auto fit = per_seed_ms(run_file("table1-2704-paths.json", 1000, {"camera.seeds=1"}));
+  const auto trace = per_seed_ms(run_file("table1-trace-2704.json", 1000));
+  ASSERT_EQ(fit.size(), 12u);
+  ASSERT_EQ(trace.size(), 12u);
+  for (const int d : {8, 4}) {
+    const double fit_std = fit.at({PolicyVariant::standard, d})[0],
+                 trace_std = trace.at({PolicyVariant::standard, d})[0];
+    EXPECT_NEAR(fit_std / trace_std, 1.0, 0.06) << d;
+    for (const auto& [key, ms] : fit) {
+      if (key.second != d) continue;
+      EXPECT_NEAR(ms[0] / fit_std, trace.at(key)[0] / trace_std, 0.05) << static_cast<int>(key.first) << " " << d;
+    }
+  }
+}
+
+TEST(ReadmeResults, InThePapersRegimeSplittingCostsTimeOnMostCameraPaths) {
+  // experiments/README.md (10 paths × 5000 frames): No Job Split 0.914–0.978 × Standard at 8 devices, 4 → 8 devices
+  // 1.79–1.89×; over the first 2000 frames of the paths 9 of 10 still have No Job Split below 0.99 × Standard and all
+  // stay below 2×, while No Redundancy reaches 1.23 on one (seed 2). 4 paths × 2000 frames (measured: No Job Split
+  // 0.924, 1.032, 0.971, 0.921; 4 → 8 at most 1.914).
+  const auto ms = per_seed_ms(run_file("table1-2704-paths.json", 2000, {"camera.seeds=4"}));
+  const auto& std8 = ms.at({PolicyVariant::standard, 8});
+  ASSERT_EQ(std8.size(), 4u);
+  int split_costs = 0;
+  for (std::size_t s = 0; s < std8.size(); ++s) {
+    if (ms.at({PolicyVariant::no_split, 8})[s] / std8[s] < 0.99) ++split_costs;
+    EXPECT_LT(ms.at({PolicyVariant::standard, 4})[s] / std8[s], 2.0) << s;
+  }
+  EXPECT_GE(split_costs, 3);
+}
+
 TEST(ReadmeResults, TheFidelityComparisonKeepsEachPointsPerJobErrorsAgainstTheReference) {
   // experiments/README.md, "The fidelity comparison": a point's job_error_median and job_error_p95 are its jobs'
   // errors against costs.reference, carried from its run into its result; the trace rung against itself has none.

@@ -251,6 +251,36 @@ TEST(Table1TraceFindings, AtFourDevicesNoRedundancyAndNoJobSplitAreWithinFivePer
   EXPECT_TRUE(alike_at_4(measured()));
 }
 
+// In the paper's regime on a current GPU (data/trace-352-2704.bytrace, NVIDIA H100 at 2704², where a brick holds 72
+// per-job overheads against the paper's 82): experiments/table1-trace-2704.json as shipped, the trace's one path.
+// experiments/README.md, "Table 1 in the paper's regime": splitting costs time there (No Job Split 0.921 × Standard
+// at 8 devices), No Redundancy ties Standard (1.002), and only the 4-device finding holds.
+const Cells& papers_regime() {
+  static const Cells cells = run_table1({}, "table1-trace-2704.json").mean;
+  return cells;
+}
+
+TEST(Table1PapersRegimeTraceFindings, AtEightDevicesNoJobSplitIsFasterThanStandardSoStandardIsNotTheFastest) {
+  const Cells& c = papers_regime();
+  EXPECT_LT(ratio(c, PolicyVariant::no_split, 8), 0.95);
+  EXPECT_FALSE(standard_best_8(c));
+}
+
+TEST(Table1PapersRegimeTraceFindings, AtEightDevicesNoRedundancyTiesStandardInsteadOfBeingFifteenPercentSlower) {
+  EXPECT_NEAR(ratio(papers_regime(), PolicyVariant::no_redundancy, 8), 1.0, 0.05);
+}
+
+TEST(Table1PapersRegimeTraceFindings, BrickClusterAndNoRedundancyIsTheSlowestAtEightAndTheFourDeviceFindingHolds) {
+  const Cells& c = papers_regime();
+  for (PolicyVariant v : kAll) {
+    if (v != PolicyVariant::cluster_no_redundancy) {
+      EXPECT_GT(c.at({PolicyVariant::cluster_no_redundancy, 8}), c.at({v, 8})) << to_string(v);
+    }
+  }
+  EXPECT_TRUE(alike_at_4(c));
+  EXPECT_LT(c.at({PolicyVariant::standard, 4}) / c.at({PolicyVariant::standard, 8}), 1.9);  // measured 1.781
+}
+
 // Fig. 8: the previous frame's measured render time predicts the next frame's "within a few percent".
 TEST(Table1TraceFindings, ThePreviousFramePredictsTheNextFramesTotalWithinAFewPercent) {
   const Trace t = read_trace(std::string(BRICKYARD_SOURCE_DIR) + "/data/trace-352.bytrace");
