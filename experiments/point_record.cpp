@@ -79,6 +79,7 @@ Json run_json(const RunResult& r) {
        {m.mean_max_render_ms, m.mean_min_render_ms, m.mean_frame_ms, m.redundancy, m.jobs_per_frame, m.frames, m.events,
         m.sim_wall_s, m.setup_wall_s, m.bytes_moved_per_frame, m.mean_scheduler_ms, m.bricks_moved_per_frame}},
       {"frame_parts", parts_json(m.frame_parts)},
+      {"job_errors", {m.job_errors, m.job_error_median, m.job_error_p95}},
       {"listing2",
        {r.listing2.rounds, r.listing2.swaps, r.listing2.pairs_searched, r.listing2.work, r.listing2.converged,
         r.listing2.table_too_large}},
@@ -106,6 +107,12 @@ RunResult run_from(const Json& item) {
   m.mean_scheduler_ms = v.at(10).get<double>();
   m.bricks_moved_per_frame = v.at(11).get<double>();
   m.frame_parts = parts_from(item.at("frame_parts"));
+  if (item.contains("job_errors")) {  // absent in the logs of earlier versions
+    const Json& e = item.at("job_errors");
+    m.job_errors = e.at(0).get<std::int64_t>();
+    m.job_error_median = e.at(1).get<double>();
+    m.job_error_p95 = e.at(2).get<double>();
+  }
   const Json& l = item.at("listing2");
   OptimizeStats& stats = r.listing2;
   stats.rounds = l.at(0).get<int>();

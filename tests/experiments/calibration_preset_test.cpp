@@ -48,9 +48,9 @@ bool within_relative(double a, double b, double tolerance) {
 }
 
 TEST(FittedCostModel, HoldsTheFitCalibrateRecommendsForTheTraceInThePapersRegime) {
-  const CostCoefficients& fit =
-      gpu::calibrate(preset_trace(), gpu::kDefaultFitFrames, gpu::kDefaultHeldoutFrames, kSubsample)
-          .recommended_coefficients();
+  const gpu::Calibration c =
+      gpu::calibrate(preset_trace(), gpu::kDefaultFitFrames, gpu::kDefaultHeldoutFrames, kSubsample);
+  const CostCoefficients& fit = c.recommended_coefficients();
   const CostCoefficients& preset = cost_model_spec(CostModelPreset::fitted).coefficients;
   const auto hint = [&] {
     char text[200];

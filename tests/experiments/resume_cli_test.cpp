@@ -177,6 +177,23 @@ TEST(ResumeLog, ATornOrCorruptLastRecordIsNeverTrustedAtAnyByteOffset) {
   EXPECT_EQ(p.per_seed[0].frames[1].device_render_ms, (std::vector<double>{0.5, 0.75}));
 }
 
+// A point's per-job errors against costs.reference (the fidelity comparison's) survive the record, as every other
+// metric does: a resumed run and a point computed on another MPI rank report them.
+TEST(ResumeLog, APointsPerJobErrorsSurviveItsRecord) {
+  RunResult r;
+  r.metrics.job_errors = 1234;
+  r.metrics.job_error_median = 0.0375;
+  r.metrics.job_error_p95 = 0.125;
+  PointResult p;
+  EXPECT_EQ(point_record_from(point_record_json(3, r), p), 3u);
+  ASSERT_EQ(p.per_seed.size(), 1u);
+  for (const RunMetrics* m : {&p.per_seed[0].metrics, &p.result.metrics}) {
+    EXPECT_EQ(m->job_errors, 1234);
+    EXPECT_EQ(m->job_error_median, 0.0375);
+    EXPECT_EQ(m->job_error_p95, 0.125);
+  }
+}
+
 // The same, end to end: a log cut inside each part of its last record (the record's head, its payload) or with a
 // flipped payload byte is resumed with that point computed again, and the results are the uninterrupted ones.
 TEST_F(Resume, ALogCutInsideItsLastRecordIsResumedWithThatPointComputedAgain) {
