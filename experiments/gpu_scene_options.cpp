@@ -44,7 +44,7 @@ void add_gpu_scene_options(po::options_description& options) {
        "the planes of texture axis B), line-A (a screen line along texture axis A), "
        "line-A-sync-B (starting in step through B's planes; A, B among x, y, z), line-A-track-B (keeping in step "
        "all along), auto (line-x-sync-z or line-y-sync-z per job) or auto-track; the image is the same. The default "
-       "renders bricked frames with early ray termination fastest on an H100 and an H200 (gpu/README.md)")
+       "renders bricked frames with early ray termination fastest (H200; gpu/README.md)")
       ("backend", po::value<std::string>()->default_value("auto"), "gpu, cpu (the reference raycaster) or auto")
       ("frames", po::value<std::int64_t>()->default_value(cam.frames), "frames on the camera path")
       ("seed", po::value<std::int64_t>()->default_value(static_cast<std::int64_t>(cam.seed)), "camera path seed")
