@@ -35,11 +35,11 @@ void add_gpu_scene_options(po::options_description& options) {
       ("tf", po::value<std::string>()->default_value("ct"), "transfer function: ct, ml or ramp")
       ("ert", po::value<double>()->default_value(0.99, "0.99"),
        "early ray termination at this accumulated opacity within a job (1 disables it)")
-      ("unroll", po::value<std::int64_t>()->default_value(8),
+      ("unroll", po::value<std::int64_t>()->default_value(gpu::kFastestUnroll),
        "samples fetched per loop iteration: 1, 2, 4 or 8 (8: the fastest with early ray termination, 1 without)")
       ("kernel-shape", po::value<std::string>()->default_value(gpu::to_string(gpu::kKernelShapes[0])),
        "pixels per thread block, WxH, with -morton for interleaved thread order (brickyard_gpu_speed lists them)")
-      ("ray-order", po::value<std::string>()->default_value("tiles-sync-z"),
+      ("ray-order", po::value<std::string>()->default_value(gpu::kFastestRayOrder),
        "rays a warp marches together: tiles (of --kernel-shape), tiles-sync-B (the tiles starting in step through "
        "the planes of texture axis B), line-A (a screen line along texture axis A), "
        "line-A-sync-B (starting in step through B's planes; A, B among x, y, z), line-A-track-B (keeping in step "

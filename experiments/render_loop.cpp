@@ -301,6 +301,8 @@ RenderResult render_distributed(const RenderSetup& setup, int rank, int ranks) {
     renderer.gpu = file ? std::make_unique<gpu::Raycaster>(grid, *file, mine)
                         : std::make_unique<gpu::Raycaster>(grid, setup.options.volume, type, mine);
     renderer.gpu->set_settings(renderer.settings);
+    renderer.gpu->set_unroll(gpu::kFastestUnroll);
+    renderer.gpu->set_ray_order(gpu::parse_ray_order(gpu::kFastestRayOrder));
     result.backend =
         "gpu: " + dev.name + " (GPU " + std::to_string(dev.ordinal) + " of " + std::to_string(dev.count) + ")";
   } else {

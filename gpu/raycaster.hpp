@@ -64,6 +64,10 @@ std::string to_string(const RayOrder& o);
 void check_ray_order(const RayOrder& o);
 // The order named `name` (as to_string writes it); throws std::invalid_argument saying the forms otherwise.
 RayOrder parse_ray_order(const std::string& name);
+// The ray order and unroll that render bricked frames with early ray termination fastest (gpu/README.md, "Speed"):
+// what brickyard trace, render-frame and render use unless told otherwise.
+inline constexpr const char* kFastestRayOrder = "tiles-sync-z";
+inline constexpr int kFastestUnroll = 8;
 
 enum class KernelMode {
   render,      // transfer function and compositing: the raycaster
