@@ -4,7 +4,8 @@
 #
 #   bash plot/figures.sh [BUILD_DIR]      # BUILD_DIR: where build/brickyard is (default: build)
 #
-# table1.png, fig9.png, fig10.png, fig9-trace.png, fig9-trace-256.png and fig8-trace.png by the per-figure scripts;
+# table1.png, table1-trace-2704.png, fig9.png, fig10.png, fig9-trace.png, fig9-trace-256.png and fig8-trace.png by
+# the per-figure scripts;
 # baselines.png, fig7.png, gantt-frame100.png, gantt-lpt-frame100.png and distribution.png by plot/all.py.
 # frame0.png is a GPU rendering (README: render-frame) and is not redone here.
 set -euo pipefail
@@ -28,6 +29,7 @@ run() {  # run NAME EXTRA...: the shipped experiment NAME.json into $work/NAME
 }
 
 run table1
+run table1-trace-2704
 run scaling
 run variants
 run scaling-trace
@@ -35,6 +37,7 @@ run scaling-trace-256
 run baselines --trace-frame 100
 
 "$python" "$here/table1.py" "$work/table1/summary.json" -o "$figures/table1.png"
+"$python" "$here/table1.py" "$work/table1-trace-2704/summary.json" -o "$figures/table1-trace-2704.png"
 "$python" "$here/fig9.py" "$work/scaling/summary.json" -o "$figures/fig9.png"
 "$python" "$here/fig10.py" "$work/variants/summary.json" -o "$figures/fig10.png"
 "$python" "$here/fig9.py" "$work/scaling-trace/summary.json" -o "$figures/fig9-trace.png"
