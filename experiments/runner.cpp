@@ -93,15 +93,18 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
   std::size_t most_seeds = 0;
   for (const std::size_t i : order)
     most_seeds = std::max(most_seeds, std::max<std::size_t>(1, points[i].camera_seeds.size()));
-  // The camera path a task runs on (its length aside: a shorter path is the start of the longer): the model's costs
-  // are per path, so tasks of one path run together, and a sweep of camera.seed (or of another camera key) does not
-  // keep every path's costs at once. Within a seed, paths run in the order they first appear.
+  // The camera path a task runs on (its length aside: a shorter path is the start of the longer) and what else its
+  // model costs depend on (the bricks, the image, the rays, the split limits): the costs are per path and scene, so
+  // the tasks that share them run together, and a sweep of camera.seed or of scene.brick_size (or of another such
+  // key) does not keep every path's or scene's costs at once. Within a seed, they run in the order they first appear.
   const auto path_of = [&](const Task& t) {
     const SimConfig& c = points[t.point].config;
     const std::uint64_t seed =
         points[t.point].camera_seeds.empty() ? c.camera.seed : points[t.point].camera_seeds[t.seed];
     return std::tuple(seed, c.camera.candidates, c.camera.max_distance, c.camera.max_step, c.scene.volume.x,
-                      c.scene.volume.y, c.scene.volume.z);
+                      c.scene.volume.y, c.scene.volume.z, c.scene.brick_size, c.scene.image_width, c.scene.image_height,
+                      c.scene.fov_y_deg, c.scene.step, c.costs.subsample, c.policy.limits.max_depth,
+                      c.policy.limits.min_edge);
   };
   using PathKey = decltype(path_of(Task{}));
   for (std::size_t k = 0; k < most_seeds; ++k) {

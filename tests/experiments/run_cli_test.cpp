@@ -370,19 +370,34 @@ TEST(Run, ASweepOfManyCameraPathsHoldsOnlyAFewPathsCostsAtATime) {
   EXPECT_LT(usage.ru_maxrss, bound_mib * 1024) << "KB, the largest child's resident set";
 }
 
-TEST(Run, PointsOfManyPathsGiveWhatEachGivesAlone) {
-  // The runner groups a sweep's points by camera path; each point's metrics stay its own.
+TEST(Run, ASweepOfManyBrickSizesHoldsOnlyAFewScenesCostsAtATime) {
+  // Each brick size has its own model costs on the same path (about 20–45 MB each at 1000 frames). Before the runner
+  // grouped the tasks by scene as by path, these 10 brick sizes took 427 MB at once; now 196 MB.
+  const CommandResult r =
+      run_brickyard({"run", "--set", "scene.brick_size=224:512:32", "--frames", "1000", "--threads", "2", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(parse_stdout<json>(r)["points"].size(), 10u);
+  if (kAddressSanitizer) GTEST_SKIP() << "the bound is for a build without AddressSanitizer's quarantine";
+  rusage usage{};
+  ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
+  EXPECT_LT(usage.ru_maxrss, 300 * 1024) << "KB, the largest child's resident set";
+}
+
+TEST(Run, PointsOfManyPathsAndScenesGiveWhatEachGivesAlone) {
+  // The runner groups a sweep's points by camera path and scene; each point's metrics stay its own.
   TempDir dir;
   json e = tiny_experiment();
   e["camera"]["frames"] = 4;
-  e["sweep"] = {{"policy.variant", {"standard", "no-redundancy"}}, {"camera.seed", {3, 1, 2}}};
+  e["sweep"] = {
+      {"policy.variant", {"standard", "no-redundancy"}}, {"camera.seed", {3, 1, 2}}, {"scene.brick_size", {32, 16}}};
   const json all = run_json(dir, e, {"--threads", "2"});
-  ASSERT_EQ(all["points"].size(), 6u);
+  ASSERT_EQ(all["points"].size(), 12u);
   for (const json& p : all["points"]) {
     json one = tiny_experiment();
     one["camera"]["frames"] = 4;
     one["policy"]["variant"] = p["params"]["policy.variant"];
     one["camera"]["seed"] = p["params"]["camera.seed"];
+    one["scene"]["brick_size"] = p["params"]["scene.brick_size"];
     one.erase("sweep");
     const json alone = run_json(dir, one, {"--threads", "1"});
     EXPECT_EQ(p["metrics"]["mean_max_render_ms"], alone["points"][0]["metrics"]["mean_max_render_ms"]) << p["params"];
