@@ -1,7 +1,7 @@
-// The fitted cost-model preset (sim/cost_presets.hpp) is what `brickyard calibrate` recommends for the committed
-// trace in the paper's regime (data/trace-352-2704.bytrace): the fit rerun with the command's defaults gives the
-// preset's coefficients. After the trace is recaptured this fails, printing the new fit, until the preset holds it.
-// The other tests here fit the 1024² trace (data/trace-352.bytrace) that experiments/fidelity.json replays.
+// The fitted cost-model presets (sim/cost_presets.hpp) are what `brickyard calibrate` recommends for the committed
+// traces: `fitted` for the 1024² trace (data/trace-352.bytrace), `fitted-2704` for the 2704² one
+// (data/trace-352-2704.bytrace): the fit rerun with the command's defaults gives the preset's coefficients. After a
+// trace is recaptured this fails, printing the new fit, until the preset holds it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,15 +47,12 @@ bool within_relative(double a, double b, double tolerance) {
   return std::abs(a - b) <= tolerance * std::max(std::abs(a), std::abs(b));
 }
 
-TEST(FittedCostModel, HoldsTheFitCalibrateRecommendsForTheTraceInThePapersRegime) {
-  const gpu::Calibration c =
-      gpu::calibrate(preset_trace(), gpu::kDefaultFitFrames, gpu::kDefaultHeldoutFrames, kSubsample);
-  const CostCoefficients& fit = c.recommended_coefficients();
-  const CostCoefficients& preset = cost_model_spec(CostModelPreset::fitted).coefficients;
+void expect_preset_holds_fit(CostModelPreset p, const CostCoefficients& fit) {
+  const CostCoefficients& preset = cost_model_spec(p).coefficients;
   const auto hint = [&] {
     char text[200];
-    std::snprintf(text, sizeof text, "update sim/cost_presets.hpp to alpha %.4e, beta %.4e, gamma %.4e", fit.alpha,
-                  fit.beta, fit.gamma);
+    std::snprintf(text, sizeof text, "update %s in sim/cost_presets.hpp to alpha %.4e, beta %.4e, gamma %.4e",
+                  std::string(to_string(p)).c_str(), fit.alpha, fit.beta, fit.gamma);
     return std::string(text);
   };
   EXPECT_TRUE(within_relative(preset.alpha, fit.alpha, 1e-3)) << hint();
@@ -63,17 +60,28 @@ TEST(FittedCostModel, HoldsTheFitCalibrateRecommendsForTheTraceInThePapersRegime
   EXPECT_TRUE(within_relative(preset.gamma, fit.gamma, 1e-3)) << hint();
 }
 
+TEST(FittedCostModel, HoldsTheFitCalibrateRecommendsForTheCommittedTrace) {
+  expect_preset_holds_fit(CostModelPreset::fitted, default_calibration().recommended_coefficients());
+}
+
+TEST(FittedCostModel, Fitted2704HoldsTheFitCalibrateRecommendsForTheTraceInThePapersRegime) {
+  const gpu::Calibration c =
+      gpu::calibrate(preset_trace(), gpu::kDefaultFitFrames, gpu::kDefaultHeldoutFrames, kSubsample);
+  expect_preset_holds_fit(CostModelPreset::fitted_2704, c.recommended_coefficients());
+}
+
 TEST(FittedCostModel, DescribesTheGpuTheTraceWasMeasuredOn) {
-  EXPECT_EQ(cost_model_spec(CostModelPreset::fitted).gpu, preset_trace().header.gpu);
+  EXPECT_EQ(cost_model_spec(CostModelPreset::fitted).gpu, committed_trace().header.gpu);
+  EXPECT_EQ(cost_model_spec(CostModelPreset::fitted_2704).gpu, preset_trace().header.gpu);
 }
 
 TEST(FittedCostModel, ItsSplitThresholdIsFiftyTimesTheMeasuredJobOverhead) {
   EXPECT_NEAR(cost_model_spec(CostModelPreset::fitted).r_ms, 50 * 4.06e-3, 1e-12);  // 4.06 µs on the H100
+  EXPECT_EQ(cost_model_spec(CostModelPreset::fitted_2704).r_ms, cost_model_spec(CostModelPreset::fitted).r_ms);
 }
 
-// Median per-job relative error of `c` on frames [first, last), computed here from the trace and core's model.
-double median_error(const CostCoefficients& c, int first, int last) {
-  const Trace& t = committed_trace();
+// Median per-job relative error of `c` on frames [first, last) of `t`, computed here from the trace and core's model.
+double median_error(const Trace& t, const CostCoefficients& c, int first, int last) {
   const TraceHeader& h = t.header;
   const BrickGrid grid(h.volume, h.brick_size);
   std::vector<Box3> boxes;
@@ -98,11 +106,31 @@ double median_error(const CostCoefficients& c, int first, int last) {
   return errors[errors.size() / 2];
 }
 
+TEST(FittedCostModel, EachPresetHoldsOnlyAtTheImageSizeItWasFittedAt) {
+  // sim/cost_presets.hpp: on the held-out frames 300–599 each preset is within about 11% per job (median) of its own
+  // trace and far off the other's, whose jobs hold 2.7 times the work or a 2.7th of it.
+  const int first = gpu::kDefaultFitFrames, last = first + gpu::kDefaultHeldoutFrames;
+  const CostCoefficients& at_1024 = cost_model_spec(CostModelPreset::fitted).coefficients;
+  const CostCoefficients& at_2704 = cost_model_spec(CostModelPreset::fitted_2704).coefficients;
+  const double own_1024 = median_error(committed_trace(), at_1024, first, last);
+  const double own_2704 = median_error(preset_trace(), at_2704, first, last);
+  const double other_1024 = median_error(committed_trace(), at_2704, first, last);
+  const double other_2704 = median_error(preset_trace(), at_1024, first, last);
+  std::printf(
+      "per-job median error, held out: fitted on 1024² %.4f, on 2704² %.4f; fitted-2704 on 2704² %.4f, on "
+      "1024² %.4f\n",
+      own_1024, other_2704, own_2704, other_1024);
+  EXPECT_LT(own_1024, 0.12);
+  EXPECT_LT(own_2704, 0.08);
+  EXPECT_GT(other_1024, 0.25);
+  EXPECT_GT(other_2704, 0.25);
+}
+
 TEST(Calibrate, RecommendsTheFitWithTheSmallerHeldOutMedianError) {
   const gpu::Calibration& c = default_calibration();
   const int first = gpu::kDefaultFitFrames, last = first + gpu::kDefaultHeldoutFrames;
-  const double relative = median_error(c.relative, first, last);
-  const double absolute = median_error(c.absolute, first, last);
+  const double relative = median_error(committed_trace(), c.relative, first, last);
+  const double absolute = median_error(committed_trace(), c.absolute, first, last);
   EXPECT_NEAR(c.heldout_error.median, relative, 1e-9);
   EXPECT_NEAR(c.absolute_heldout_error.median, absolute, 1e-9);
   EXPECT_NE(relative, absolute);
@@ -116,8 +144,8 @@ TEST(Calibrate, RecommendsTheFitWithTheSmallerHeldOutMedianError) {
 
 TEST(Calibrate, WithoutHeldOutFramesRecommendsTheFitWithTheSmallerMedianErrorOnTheFitFrames) {
   const gpu::Calibration c = gpu::calibrate(committed_trace(), gpu::kDefaultFitFrames, 0, kSubsample);
-  const double relative = median_error(c.relative, 0, gpu::kDefaultFitFrames);
-  const double absolute = median_error(c.absolute, 0, gpu::kDefaultFitFrames);
+  const double relative = median_error(committed_trace(), c.relative, 0, gpu::kDefaultFitFrames);
+  const double absolute = median_error(committed_trace(), c.absolute, 0, gpu::kDefaultFitFrames);
   EXPECT_NE(relative, absolute);
   EXPECT_EQ(c.recommended, absolute < relative ? gpu::CalibrationFit::absolute : gpu::CalibrationFit::relative);
 }

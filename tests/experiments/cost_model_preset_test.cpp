@@ -47,6 +47,16 @@ TEST(CostModelPreset, Gtx285IsThePapersHandChosenModelWithRFiveMilliseconds) {
   EXPECT_EQ(c.policy.r_ms, 5.0);
 }
 
+TEST(CostModelPreset, Fitted2704IsTheFitToThe2704TraceWithTheSameR) {
+  // sim/cost_presets.hpp: the H100's fit at 2704² (calibration_preset_test.cpp checks it against calibrate).
+  const SimConfig c = only_point(R"({"costs": {"model": "fitted-2704"}})");
+  EXPECT_EQ(c.costs.model, CostModelPreset::fitted_2704);
+  EXPECT_EQ(c.costs.coefficients.alpha, 2.3615e-9);
+  EXPECT_EQ(c.costs.coefficients.beta, 0.0);
+  EXPECT_EQ(c.costs.coefficients.gamma, 2.7162e-2);
+  EXPECT_EQ(c.policy.r_ms, cost_model_spec(CostModelPreset::fitted).r_ms);
+}
+
 TEST(CostModelPreset, UseCostModelSetsThePresetTheCoefficientsAndR) {
   SimConfig c;
   c.costs.coefficients = {.alpha = 7, .beta = 8, .gamma = 9};
@@ -170,10 +180,10 @@ TEST(CostModelPreset, AnUnknownPresetIsOneLineNamingTheKey) {
   e["costs"] = {{"model", "gtx280"}};
   const std::string file = dir.write("exp.json", e.dump());
   EXPECT_EQ(expect_input_error(run_brickyard({"run", file, "--json"})),
-            file + ": /costs/model: expected one of fitted, gtx285, got \"gtx280\"");
+            file + ": /costs/model: expected one of fitted, fitted-2704, gtx285, got \"gtx280\"");
   EXPECT_EQ(
       expect_input_error(run_brickyard({"run", dir.write("ok.json", tiny().dump()), "--set", "costs.model=h200"})),
-      "--set costs.model: expected one of fitted, gtx285, got \"h200\"");
+      "--set costs.model: expected one of fitted, fitted-2704, gtx285, got \"h200\"");
 }
 
 }  // namespace

@@ -120,8 +120,8 @@ TEST(Sizing, TheTableNamesTheCostModelRAndTheEffects) {
   TempDir dir;
   const std::string file = dir.write("exp.json", kTiny);
   const auto fitted = run_brickyard({"run", file});
-  EXPECT_NE(fitted.err.find("costs: model fitted (NVIDIA H100 80GB HBM3: alpha 2.3615e-09 ms/sample, beta 0 ms/ray, "
-                            "gamma 0.027162 ms/job); r 0.203 ms; effects: render"),
+  EXPECT_NE(fitted.err.find("costs: model fitted (NVIDIA H100 80GB HBM3: alpha 3.3954e-09 ms/sample, beta 0 ms/ray, "
+                            "gamma 0.042554 ms/job); r 0.203 ms; effects: render"),
             std::string::npos)
       << fitted.err;
   const auto paper = run_brickyard({"run", file, "--set", "costs.model=gtx285", "--set", "effects=[\"compositing\"]"});
