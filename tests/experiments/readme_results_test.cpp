@@ -4,6 +4,7 @@
 // that they hold for any reasonable camera regime and fail only when the finding itself goes away.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <string>
 #include <vector>
@@ -103,36 +104,62 @@ std::map<std::pair<PolicyVariant, int>, std::vector<double>> per_seed_ms(const F
   return ms;
 }
 
-TEST(ReadmeResults, TheClosedFormFittedToTheH100TraceGivesTheTracesTable1OnTheTracesPath) {
-  // experiments/README.md (5000 frames of the trace's path): the closed form is 1.9% below the trace on Standard and
-  // within 0.04 of its ratios to Standard; 1000 frames here (measured: 0.5% and 0.019).
-  const auto fit = per_seed_ms(run_file("table1-h100-paths.json", 1000, {"camera.seeds=1"}));
-  const auto trace = per_seed_ms(run_file("table1-trace.json", 1000));
+// The closed form of `paths_file` on the trace's one path (seed 1) against the trace of `trace_file`, 1000 frames:
+// Standard within `std_tolerance` of the trace's at 8 and 4 devices, every ratio to Standard within
+// `ratio_tolerance` of the trace's.
+void expect_closed_form_gives_the_traces_table1(const char* paths_file, const char* trace_file, double std_tolerance,
+                                                double ratio_tolerance) {
+  const auto fit = per_seed_ms(run_file(paths_file, 1000, {"camera.seeds=1"}));
+  const auto trace = per_seed_ms(run_file(trace_file, 1000));
   ASSERT_EQ(fit.size(), 12u);
   ASSERT_EQ(trace.size(), 12u);
   for (const int d : {8, 4}) {
     const double fit_std = fit.at({PolicyVariant::standard, d})[0],
                  trace_std = trace.at({PolicyVariant::standard, d})[0];
-    EXPECT_NEAR(fit_std / trace_std, 1.0, 0.04) << d;
+    EXPECT_NEAR(fit_std / trace_std, 1.0, std_tolerance) << d;
     for (const auto& [key, ms] : fit) {
       if (key.second != d) continue;
-      EXPECT_NEAR(ms[0] / fit_std, trace.at(key)[0] / trace_std, 0.04) << static_cast<int>(key.first) << " " << d;
+      EXPECT_NEAR(ms[0] / fit_std, trace.at(key)[0] / trace_std, ratio_tolerance)
+          << static_cast<int>(key.first) << " " << d;
     }
   }
+}
+
+TEST(ReadmeResults, TheClosedFormFittedToTheH100TraceGivesTheTracesTable1OnTheTracesPath) {
+  // experiments/README.md (5000 frames of the trace's path): the closed form is 1.9% below the trace on Standard and
+  // within 0.04 of its ratios to Standard; 1000 frames here (measured: 0.5% and 0.019).
+  expect_closed_form_gives_the_traces_table1("table1-h100-paths.json", "table1-trace.json", 0.04, 0.04);
+}
+
+// Per camera path of `file` (its first `seeds` paths of `frames` frames): No Redundancy and No Job Split at 8 devices
+// as ratios to Standard at 8, and Standard's speed-up from 4 to 8 devices.
+struct PathRatios {
+  std::vector<double> no_redundancy_8, no_split_8, speedup_4_to_8;
+};
+
+PathRatios path_ratios(const char* file, int frames, int seeds) {
+  const auto ms = per_seed_ms(run_file(file, frames, {"camera.seeds=" + std::to_string(seeds)}));
+  const auto& std8 = ms.at({PolicyVariant::standard, 8});
+  EXPECT_EQ(std8.size(), static_cast<std::size_t>(seeds));
+  PathRatios r;
+  for (std::size_t s = 0; s < std8.size(); ++s) {
+    r.no_redundancy_8.push_back(ms.at({PolicyVariant::no_redundancy, 8})[s] / std8[s]);
+    r.no_split_8.push_back(ms.at({PolicyVariant::no_split, 8})[s] / std8[s]);
+    r.speedup_4_to_8.push_back(ms.at({PolicyVariant::standard, 4})[s] / std8[s]);
+  }
+  return r;
 }
 
 TEST(ReadmeResults, OnTheH100sCostsNoRedundancyAndNoJobSplitStayCloseToStandardOnEveryCameraPath) {
   // experiments/README.md (10 paths × 5000 frames): No Redundancy 1.019–1.063 × Standard at 8 devices, No Job Split
   // 0.988–1.000, 4 → 8 devices 1.85–1.92×: the paper's three failing findings fail on every path. 4 paths × 2000
   // frames.
-  const auto ms = per_seed_ms(run_file("table1-h100-paths.json", 2000, {"camera.seeds=4"}));
-  const auto& std8 = ms.at({PolicyVariant::standard, 8});
-  ASSERT_EQ(std8.size(), 4u);
-  for (std::size_t s = 0; s < std8.size(); ++s) {
-    EXPECT_LT(ms.at({PolicyVariant::no_redundancy, 8})[s] / std8[s], 1.15) << s;
-    EXPECT_LT(ms.at({PolicyVariant::no_split, 8})[s] / std8[s], 1.15) << s;
-    EXPECT_LT(ms.at({PolicyVariant::standard, 4})[s] / std8[s], 2.0) << s;
-    EXPECT_GT(ms.at({PolicyVariant::standard, 4})[s] / std8[s], 1.6) << s;
+  const PathRatios r = path_ratios("table1-h100-paths.json", 2000, 4);
+  for (std::size_t s = 0; s < r.no_split_8.size(); ++s) {
+    EXPECT_LT(r.no_redundancy_8[s], 1.15) << s;
+    EXPECT_LT(r.no_split_8[s], 1.15) << s;
+    EXPECT_LT(r.speedup_4_to_8[s], 2.0) << s;
+    EXPECT_GT(r.speedup_4_to_8[s], 1.6) << s;
   }
 }
 
@@ -140,35 +167,17 @@ TEST(ReadmeResults, TheClosedFormFittedToThePapersRegimeTraceGivesItsTable1OnIts
   // experiments/README.md, "Table 1 in the paper's regime" (5000 frames of the trace's path): the closed form is 1.7%
   // and 3.8% above the trace on Standard at 8 and 4 devices and within 0.032 of its ratios to Standard; 1000 frames
   // here.
-  const auto fit = per_seed_ms(run_file("table1-2704-paths.json", 1000, {"camera.seeds=1"}));
-  const auto trace = per_seed_ms(run_file("table1-trace-2704.json", 1000));
-  ASSERT_EQ(fit.size(), 12u);
-  ASSERT_EQ(trace.size(), 12u);
-  for (const int d : {8, 4}) {
-    const double fit_std = fit.at({PolicyVariant::standard, d})[0],
-                 trace_std = trace.at({PolicyVariant::standard, d})[0];
-    EXPECT_NEAR(fit_std / trace_std, 1.0, 0.06) << d;
-    for (const auto& [key, ms] : fit) {
-      if (key.second != d) continue;
-      EXPECT_NEAR(ms[0] / fit_std, trace.at(key)[0] / trace_std, 0.05) << static_cast<int>(key.first) << " " << d;
-    }
-  }
+  expect_closed_form_gives_the_traces_table1("table1-2704-paths.json", "table1-trace-2704.json", 0.06, 0.05);
 }
 
 TEST(ReadmeResults, InThePapersRegimeSplittingCostsTimeOnMostCameraPaths) {
   // experiments/README.md (10 paths × 5000 frames): No Job Split 0.914–0.978 × Standard at 8 devices, 4 → 8 devices
-  // 1.79–1.89×; over the first 2000 frames of the paths 9 of 10 still have No Job Split below 0.99 × Standard and all
+  // 1.79–1.89×; over the first 2000 frames of the paths 8 of 10 still have No Job Split below 0.99 × Standard and all
   // stay below 2×, while No Redundancy reaches 1.23 on one (seed 2). 4 paths × 2000 frames (measured: No Job Split
   // 0.924, 1.032, 0.971, 0.921; 4 → 8 at most 1.914).
-  const auto ms = per_seed_ms(run_file("table1-2704-paths.json", 2000, {"camera.seeds=4"}));
-  const auto& std8 = ms.at({PolicyVariant::standard, 8});
-  ASSERT_EQ(std8.size(), 4u);
-  int split_costs = 0;
-  for (std::size_t s = 0; s < std8.size(); ++s) {
-    if (ms.at({PolicyVariant::no_split, 8})[s] / std8[s] < 0.99) ++split_costs;
-    EXPECT_LT(ms.at({PolicyVariant::standard, 4})[s] / std8[s], 2.0) << s;
-  }
-  EXPECT_GE(split_costs, 3);
+  const PathRatios r = path_ratios("table1-2704-paths.json", 2000, 4);
+  for (const double x : r.speedup_4_to_8) EXPECT_LT(x, 2.0);
+  EXPECT_GE(std::count_if(r.no_split_8.begin(), r.no_split_8.end(), [](double x) { return x < 0.99; }), 3);
 }
 
 TEST(ReadmeResults, TheFidelityComparisonKeepsEachPointsPerJobErrorsAgainstTheReference) {
