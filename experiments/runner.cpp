@@ -84,10 +84,11 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
     order.resize(points.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   }
-  // One task per point and camera seed, seed by seed, so that the points running together share one path's costs.
+  // One task per point and camera seed, seed by seed, so that the points running together share one path's and
+  // scene's costs.
   struct Task {
     std::size_t point, seed;
-    std::size_t path{0};  // the rank of its camera path among the seed's, in order of first appearance (below)
+    std::size_t group{0};  // the rank of its path and scene among the seed's, in order of first appearance (below)
   };
   std::vector<Task> tasks;
   std::size_t most_seeds = 0;
@@ -97,7 +98,7 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
   // model costs depend on (the bricks, the image, the rays, the split limits): the costs are per path and scene, so
   // the tasks that share them run together, and a sweep of camera.seed or of scene.brick_size (or of another such
   // key) does not keep every path's or scene's costs at once. Within a seed, they run in the order they first appear.
-  const auto path_of = [&](const Task& t) {
+  const auto group_of = [&](const Task& t) {
     const SimConfig& c = points[t.point].config;
     const std::uint64_t seed =
         points[t.point].camera_seeds.empty() ? c.camera.seed : points[t.point].camera_seeds[t.seed];
@@ -106,18 +107,18 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
                       c.scene.fov_y_deg, c.scene.step, c.costs.subsample, c.policy.limits.max_depth,
                       c.policy.limits.min_edge);
   };
-  using PathKey = decltype(path_of(Task{}));
+  using GroupKey = decltype(group_of(Task{}));
   for (std::size_t k = 0; k < most_seeds; ++k) {
     const std::size_t first = tasks.size();
-    std::map<PathKey, std::size_t> appears;  // path → its rank in order of first appearance
+    std::map<GroupKey, std::size_t> appears;  // path and scene → its rank in order of first appearance
     for (const std::size_t i : order) {
       if (k >= std::max<std::size_t>(1, points[i].camera_seeds.size())) continue;
       Task t{i, k};
-      t.path = appears.try_emplace(path_of(t), appears.size()).first->second;
+      t.group = appears.try_emplace(group_of(t), appears.size()).first->second;
       tasks.push_back(t);
     }
     std::stable_sort(tasks.begin() + static_cast<std::ptrdiff_t>(first), tasks.end(),
-                     [](const Task& a, const Task& b) { return a.path < b.path; });
+                     [](const Task& a, const Task& b) { return a.group < b.group; });
   }
   std::int64_t total_frames = 0;
   std::vector<std::size_t> seeds_left(points.size(), 0);
@@ -135,8 +136,8 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
   std::atomic<bool> failed{false};
   std::exception_ptr error;
 
-  // Seed by seed and path by path: the tasks of a few camera paths (as many as threads run, so that each may have
-  // one) run together, then those paths' model costs are released, so that memory holds that many paths' costs.
+  // Seed by seed and group by group: the tasks of a few paths and scenes (as many as threads run, so that each may
+  // have one) run together, then their model costs are released, so that memory holds that many groups' costs.
   std::size_t batch_end = 0;
   auto worker = [&] {
     for (std::size_t t = next++; t < batch_end && !failed; t = next++) {
@@ -181,11 +182,11 @@ std::vector<PointResult> run_points(const std::vector<Point>& points, const Runn
   const auto max_threads = static_cast<std::size_t>(std::max(1, options.threads));
   for (std::size_t begin = 0; begin < tasks.size() && !failed;) {
     batch_end = begin;
-    std::size_t paths = 0;
+    std::size_t groups = 0;
     while (batch_end < tasks.size() && tasks[batch_end].seed == tasks[begin].seed) {
-      if (batch_end == begin || tasks[batch_end].path != tasks[batch_end - 1].path) {
-        if (paths == max_threads) break;
-        ++paths;
+      if (batch_end == begin || tasks[batch_end].group != tasks[batch_end - 1].group) {
+        if (groups == max_threads) break;
+        ++groups;
       }
       ++batch_end;
     }

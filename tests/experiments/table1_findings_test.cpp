@@ -238,13 +238,17 @@ TEST(Table1TraceFindings, AtEightDevicesStandardIsWithinTwoPercentOfTheFastestVa
   EXPECT_TRUE(standard_best_8(measured()));
 }
 
-TEST(Table1TraceFindings, AtEightDevicesBrickClusterAndNoRedundancyIsTheSlowest) {
-  const Cells& c = measured();
+// Brick Cluster & No Redundancy is slower at 8 devices than every other variant.
+void expect_cluster_no_redundancy_slowest_8(const Cells& c) {
   for (PolicyVariant v : kAll) {
     if (v != PolicyVariant::cluster_no_redundancy) {
       EXPECT_GT(c.at({PolicyVariant::cluster_no_redundancy, 8}), c.at({v, 8})) << to_string(v);
     }
   }
+}
+
+TEST(Table1TraceFindings, AtEightDevicesBrickClusterAndNoRedundancyIsTheSlowest) {
+  expect_cluster_no_redundancy_slowest_8(measured());
 }
 
 TEST(Table1TraceFindings, AtFourDevicesNoRedundancyAndNoJobSplitAreWithinFivePercentOfStandard) {
@@ -272,11 +276,7 @@ TEST(Table1PapersRegimeTraceFindings, AtEightDevicesNoRedundancyTiesStandardInst
 
 TEST(Table1PapersRegimeTraceFindings, BrickClusterAndNoRedundancyIsTheSlowestAtEightAndTheFourDeviceFindingHolds) {
   const Cells& c = papers_regime();
-  for (PolicyVariant v : kAll) {
-    if (v != PolicyVariant::cluster_no_redundancy) {
-      EXPECT_GT(c.at({PolicyVariant::cluster_no_redundancy, 8}), c.at({v, 8})) << to_string(v);
-    }
-  }
+  expect_cluster_no_redundancy_slowest_8(c);
   EXPECT_TRUE(alike_at_4(c));
   EXPECT_LT(c.at({PolicyVariant::standard, 4}) / c.at({PolicyVariant::standard, 8}), 1.9);  // measured 1.781
 }
