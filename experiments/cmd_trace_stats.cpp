@@ -1,5 +1,6 @@
 // brickyard trace-stats: the regime a trace puts the paper's mechanisms in, beside the paper's own.
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 
@@ -18,19 +19,22 @@ Json spread_json(const Spread& s) {
   return Json{{"p5", s.p5}, {"median", s.median}, {"p95", s.p95}, {"mean", s.mean}, {"count", s.count}};
 }
 
-// The paper's regime, from what it states: Standard at 8 devices renders for 55.5 ms (Table 1), so a device holds at
-// least 8 × 55.5 ms of the frame's work and its 27 bricks cost about 16.4 ms each (a lower bound: the maximum device
-// time is at least the mean); r = 5 ms (Sec. 5.1). The per-job overhead of a GTX 285 is not stated: the gtx285 preset
-// assumes 0.2 ms (sim/cost_presets.hpp).
+// The paper's regime, from what it states: Standard at 8 devices renders for 55.5 ms with 352³ bricks (Table 1), so a
+// device holds at least 8 × 55.5 ms of the frame's work and its 27 bricks cost about 16.4 ms each (a lower bound: the
+// maximum device time is at least the mean); with 256³ bricks it renders for 73 ms (the text under Table 1), so its
+// 64 bricks cost about 9.1 ms each on the same image and GPU. r = 5 ms (Sec. 5.1). The per-job overhead of a GTX 285
+// is not stated: the gtx285 preset assumes 0.2 ms (sim/cost_presets.hpp). A trace of 256³ bricks is set beside the
+// paper's 256³ bricks, any other beside its 352³ ones (the paper states no other size).
 struct PaperRegime {
+  int brick_size;
   double brick_ms;
   double r_ms;
   double overhead_ms;
 };
-PaperRegime paper_regime() {
-  const Table1Entry& standard = table1_paper().front();
+PaperRegime paper_regime(std::int64_t brick_size) {
   const CostModelSpec gtx = cost_model_spec(CostModelPreset::gtx285);
-  return {standard.paper_ms_8 * 8 / 27, gtx.r_ms, gtx.coefficients.gamma};
+  if (brick_size == 256) return {256, kPaperStandard256Ms8 * 8 / 64, gtx.r_ms, gtx.coefficients.gamma};
+  return {352, table1_paper().front().paper_ms_8 * 8 / 27, gtx.r_ms, gtx.coefficients.gamma};
 }
 
 }  // namespace
@@ -53,8 +57,9 @@ int cmd_trace_stats(int argc, char** argv) {
                          "(coefficient of variation, cheapest and costliest against the mean, the costliest "
                          "brick's share of the frame); what the two halves of a split box cost against their "
                          "parent, per depth; a brick's cost against the per-job overhead and against r, beside the "
-                         "paper's (GTX 285, 16.4 ms bricks, r = 5 ms); and the image size that would give the "
-                         "trace's bricks the paper's multiple of the overhead."};
+                         "paper's (GTX 285, r = 5 ms: 16.4 ms bricks of 352^3, 9.1 ms of 256^3; a trace of 256^3 "
+                         "bricks is set beside the paper's 256^3, any other beside its 352^3); and the image size that "
+                         "would give the trace's bricks the paper's multiple of the overhead."};
   po::variables_map vm;
   if (!parse_command_line(spec, options, nullptr, argc, argv, vm)) return 0;
   const std::string path = vm["trace"].as<std::string>();
@@ -68,7 +73,7 @@ int cmd_trace_stats(int argc, char** argv) {
   }
   if (trace.frames < 1) throw InputError(path + ": expected a trace with frames, got none");
   const TraceStats s = trace_stats(trace);
-  const PaperRegime paper = paper_regime();
+  const PaperRegime paper = paper_regime(trace.header.brick_size);
   const double paper_multiple = paper.brick_ms / paper.overhead_ms;
   // A brick's cost grows with its rays, about the image's pixels, above the fixed per-job part: the pixel factor k
   // at which overhead + (brick − overhead)·k = paper_multiple · overhead.
@@ -95,9 +100,10 @@ int cmd_trace_stats(int argc, char** argv) {
   }
   table.print(std::cerr);
   std::fprintf(stderr,
-               "  brick / per-job overhead: %.1f (overhead %.2f us); paper about %.0f (%.1f ms bricks, an assumed "
-               "%.1f ms overhead)\n",
-               s.mean_brick_ms / overhead_ms, overhead_ms * 1000, paper_multiple, paper.brick_ms, paper.overhead_ms);
+               "  brick / per-job overhead: %.1f (overhead %.2f us); paper about %.0f (%d^3 bricks of %.1f ms, an "
+               "assumed %.1f ms overhead)\n",
+               s.mean_brick_ms / overhead_ms, overhead_ms * 1000, paper_multiple, paper.brick_size, paper.brick_ms,
+               paper.overhead_ms);
   std::fprintf(stderr, "  brick / r: %.2f (r %.4g ms); paper about %.1f (r %.4g ms)\n", s.mean_brick_ms / r_ms, r_ms,
                paper.brick_ms / paper.r_ms, paper.r_ms);
   std::fprintf(stderr, "  the paper's brick / overhead needs about %.1fx the pixels: an image of about %.0f^2\n",
@@ -126,7 +132,8 @@ int cmd_trace_stats(int argc, char** argv) {
              {"brick_over_overhead", s.mean_brick_ms / overhead_ms},
              {"brick_over_r", s.mean_brick_ms / r_ms},
              {"paper",
-              {{"brick_ms", paper.brick_ms},
+              {{"brick_size", paper.brick_size},
+               {"brick_ms", paper.brick_ms},
                {"r_ms", paper.r_ms},
                {"overhead_ms_assumed", paper.overhead_ms},
                {"brick_over_overhead", paper_multiple},

@@ -22,6 +22,10 @@ struct Table1Entry {
 // The paper's rows, in its order.
 const std::vector<Table1Entry>& table1_paper();
 
+// The paper's one number for another brick size, in the text under Table 1: with 256³ bricks (64) Standard renders
+// for 73 ms at 8 devices (against 55.5 ms with 352³). A comparison target, like the rows above.
+constexpr double kPaperStandard256Ms8 = 73.0;
+
 // Mean maximum render time per Table 1 cell: [row of table1_paper()][0: 8 devices, 1: 4 devices]; NaN where no
 // point ran.
 using Table1Cells = std::array<std::array<double, 2>, 6>;

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `brickyard trace-stats` against numpy on the committed 352^3 trace: the per-frame spread of the whole bricks' costs
-# and the depth-1 split ratio, computed independently from data/read_trace.py, must agree.
+# and the depth-1 split ratio, computed independently from data/read_trace.py, must agree; and on a 352^3 and a 256^3
+# trace, the image size it gives for the paper's work per brick.
 # usage: trace_stats_check.sh BRICKYARD PYTHON3 SOURCE_DIR   (exit 77 when numpy is missing)
 set -uo pipefail
 by="$1" py="$2" src="$3"
@@ -49,3 +50,33 @@ for name, numpy_value, cpp_value in checks:
     print(f"{name}: numpy {numpy_value:.9g}, trace-stats {cpp_value:.9g}")
 sys.exit(1 if bad else 0)
 PY
+rc=$?; [ $rc = 0 ] || exit $rc
+
+# The image-size rule, worked out again from numpy's mean whole brick: each trace is set beside the paper's bricks of
+# its size (352^3: Table 1's Standard, 55.5 ms at 8 devices over 27 bricks; 256^3: the text's 73 ms over 64), at the
+# gtx285 preset's assumed 0.2 ms per job, and the pixel factor k solves overhead + (brick - overhead) k = multiple x
+# overhead at the default 4.06 us.
+for t in trace-352 trace-256; do
+  json=$("$by" trace-stats --trace "$src/data/$t.bytrace" --json 2>/dev/null) || { echo "trace-stats $t failed"; exit 1; }
+  BY_JSON="$json" "$py" - "$src" "$src/data/$t.bytrace" <<'PY' || exit 1
+import json, math, os, sys
+import numpy as np
+sys.path.insert(0, os.path.join(sys.argv[1], "data"))
+from read_trace import read_trace
+t = read_trace(sys.argv[2])
+got = json.loads(os.environ["BY_JSON"])
+size = int(t["header"]["brick_size"])
+bricks = len(t["brick_offset"]) - 1
+paper_ms = {352: 55.5 * 8 / 27, 256: 73.0 * 8 / 64}[size]
+brick = t["costs"][:, t["brick_offset"][:-1]].astype(np.float64).mean()
+ov = 4.06e-3
+k = (paper_ms / 0.2 - 1) * ov / (brick - ov)
+side = int(t["header"]["image"].split(",")[0]) * math.sqrt(k)
+checks = [("paper brick size", size, got["paper"]["brick_size"]), ("paper brick ms", paper_ms, got["paper"]["brick_ms"]),
+          ("mean brick ms", brick, got["mean_brick_ms"]), ("pixel factor", k, got["pixel_factor_for_paper_multiple"]),
+          ("image side", side, got["image_side_for_paper_multiple"])]
+for name, numpy_value, cpp_value in checks:
+    print(f"{os.path.basename(sys.argv[2])} ({bricks} bricks) {name}: numpy {numpy_value:.9g}, trace-stats {cpp_value:.9g}")
+sys.exit(0 if all(math.isclose(a, b, rel_tol=1e-9) for _, a, b in checks) else 1)
+PY
+done
