@@ -180,6 +180,25 @@ TEST(ReadmeResults, InThePapersRegimeSplittingCostsTimeOnMostCameraPaths) {
   EXPECT_GE(std::count_if(r.no_split_8.begin(), r.no_split_8.end(), [](double x) { return x < 0.99; }), 3);
 }
 
+TEST(ReadmeResults, TheClosedFormFittedToThe256TraceInThePapersRegimeGivesItsTable1OnItsPath) {
+  // experiments/README.md, "With 256³ bricks on other paths" (5000 frames of the trace's path): the closed form is
+  // 1.4% and 1.8% above the trace on Standard at 8 and 4 devices, every ratio within 0.015; 1000 frames here
+  // (measured: 0.7% and 0.2% below, ratios within 0.006).
+  expect_closed_form_gives_the_traces_table1("table1-256-3792-paths.json", "table1-trace-256-3792.json", 0.04, 0.03);
+}
+
+TEST(ReadmeResults, With256BricksInThePapersRegimeSplittingCostsTimeOnEveryCameraPath) {
+  // experiments/README.md (10 paths × 5000 frames): No Job Split 0.913–0.942 × Standard at 8 devices, No Redundancy
+  // 0.947–1.031, 4 → 8 devices 1.79–1.85×, and over 1000 frames no path has No Redundancy ≥ 1.15. 4 paths × 2000
+  // frames (measured: No Job Split 0.925–0.940, No Redundancy 0.951–1.055, 4 → 8 at most 1.851).
+  const PathRatios r = path_ratios("table1-256-3792-paths.json", 2000, 4);
+  for (std::size_t s = 0; s < r.no_split_8.size(); ++s) {
+    EXPECT_LT(r.no_split_8[s], 0.97) << s;
+    EXPECT_LT(r.no_redundancy_8[s], 1.15) << s;
+    EXPECT_LT(r.speedup_4_to_8[s], 2.0) << s;
+  }
+}
+
 TEST(ReadmeResults, TheFidelityComparisonKeepsEachPointsPerJobErrorsAgainstTheReference) {
   // experiments/README.md, "The fidelity comparison": a point's job_error_median and job_error_p95 are its jobs'
   // errors against costs.reference, carried from its run into its result; the trace rung against itself has none.

@@ -281,6 +281,33 @@ TEST(Table1PapersRegimeTraceFindings, BrickClusterAndNoRedundancyIsTheSlowestAtE
   EXPECT_LT(c.at({PolicyVariant::standard, 4}) / c.at({PolicyVariant::standard, 8}), 1.9);  // measured 1.781
 }
 
+// With 256³ bricks in the paper's regime (data/trace-256-3792.bytrace, NVIDIA H100 at 3792², where a brick holds 57
+// per-job overheads against the paper's 256³ bricks' 46): experiments/table1-trace-256-3792.json as shipped, the
+// trace's one path. experiments/README.md, "Table 1 in the paper's regime": at 8 devices Standard splits the 64 bricks
+// into 119 jobs a frame and is slower than No Job Split (0.936) and No Redundancy (0.957); at 4 devices Eq. 2's
+// threshold (0.9 ms with two copies) lies above every brick, so nothing splits.
+const Cells& papers_regime_256() {
+  static const Cells cells = run_table1({}, "table1-trace-256-3792.json").mean;
+  return cells;
+}
+
+TEST(Table1PapersRegime256TraceFindings, AtEightDevicesSplittingCostsTimeSoNoJobSplitAndNoRedundancyBeatStandard) {
+  const Cells& c = papers_regime_256();
+  EXPECT_LT(ratio(c, PolicyVariant::no_split, 8), 0.95);
+  EXPECT_LT(ratio(c, PolicyVariant::no_redundancy, 8), 0.98);
+  EXPECT_FALSE(standard_best_8(c));
+  expect_cluster_no_redundancy_slowest_8(c);
+}
+
+TEST(Table1PapersRegime256TraceFindings, AtFourDevicesNoBrickSplitsSoEveryVariantRendersAsItsNoSplitTwin) {
+  const Cells& c = papers_regime_256();
+  // The same jobs on the same devices: equal, not only close.
+  EXPECT_EQ(c.at({PolicyVariant::no_split, 4}), c.at({PolicyVariant::standard, 4}));
+  EXPECT_EQ(c.at({PolicyVariant::cluster_no_split, 4}), c.at({PolicyVariant::cluster, 4}));
+  EXPECT_TRUE(alike_at_4(c));
+  EXPECT_LT(c.at({PolicyVariant::standard, 4}) / c.at({PolicyVariant::standard, 8}), 1.9);  // measured 1.841
+}
+
 // Fig. 8: the previous frame's measured render time predicts the next frame's "within a few percent".
 TEST(Table1TraceFindings, ThePreviousFramePredictsTheNextFramesTotalWithinAFewPercent) {
   const Trace t = read_trace(std::string(BRICKYARD_SOURCE_DIR) + "/data/trace-352.bytrace");
