@@ -150,17 +150,24 @@ PathRatios path_ratios(const char* file, int frames, int seeds) {
   return r;
 }
 
+// On every path: No Redundancy and No Job Split at 8 devices below the given ratios to Standard, the 4 → 8 speed-up
+// below the given one.
+void expect_on_every_path(const PathRatios& r, double no_redundancy_below, double no_split_below,
+                          double speedup_below) {
+  for (std::size_t s = 0; s < r.no_split_8.size(); ++s) {
+    EXPECT_LT(r.no_redundancy_8[s], no_redundancy_below) << s;
+    EXPECT_LT(r.no_split_8[s], no_split_below) << s;
+    EXPECT_LT(r.speedup_4_to_8[s], speedup_below) << s;
+  }
+}
+
 TEST(ReadmeResults, OnTheH100sCostsNoRedundancyAndNoJobSplitStayCloseToStandardOnEveryCameraPath) {
   // experiments/README.md (10 paths × 5000 frames): No Redundancy 1.019–1.063 × Standard at 8 devices, No Job Split
   // 0.988–1.000, 4 → 8 devices 1.85–1.92×: the paper's three failing findings fail on every path. 4 paths × 2000
   // frames.
   const PathRatios r = path_ratios("table1-h100-paths.json", 2000, 4);
-  for (std::size_t s = 0; s < r.no_split_8.size(); ++s) {
-    EXPECT_LT(r.no_redundancy_8[s], 1.15) << s;
-    EXPECT_LT(r.no_split_8[s], 1.15) << s;
-    EXPECT_LT(r.speedup_4_to_8[s], 2.0) << s;
-    EXPECT_GT(r.speedup_4_to_8[s], 1.6) << s;
-  }
+  expect_on_every_path(r, 1.15, 1.15, 2.0);
+  for (const double x : r.speedup_4_to_8) EXPECT_GT(x, 1.6);
 }
 
 TEST(ReadmeResults, TheClosedFormFittedToThePapersRegimeTraceGivesItsTable1OnItsPath) {
@@ -191,12 +198,7 @@ TEST(ReadmeResults, With256BricksInThePapersRegimeSplittingCostsTimeOnEveryCamer
   // experiments/README.md (10 paths × 5000 frames): No Job Split 0.913–0.942 × Standard at 8 devices, No Redundancy
   // 0.947–1.031, 4 → 8 devices 1.79–1.85×, and over 1000 frames no path has No Redundancy ≥ 1.15. 4 paths × 2000
   // frames (measured: No Job Split 0.925–0.940, No Redundancy 0.951–1.055, 4 → 8 at most 1.851).
-  const PathRatios r = path_ratios("table1-256-3792-paths.json", 2000, 4);
-  for (std::size_t s = 0; s < r.no_split_8.size(); ++s) {
-    EXPECT_LT(r.no_split_8[s], 0.97) << s;
-    EXPECT_LT(r.no_redundancy_8[s], 1.15) << s;
-    EXPECT_LT(r.speedup_4_to_8[s], 2.0) << s;
-  }
+  expect_on_every_path(path_ratios("table1-256-3792-paths.json", 2000, 4), 1.15, 0.97, 2.0);
 }
 
 TEST(ReadmeResults, TheFidelityComparisonKeepsEachPointsPerJobErrorsAgainstTheReference) {

@@ -229,10 +229,15 @@ TEST(Table1RegimeFindings, CloseCamerasBringTheEightDeviceFindingsAndLoseTheFour
 
 // The same findings with job costs measured by the CUDA raycaster (data/trace-352.bytrace, NVIDIA H100, the whole
 // 5000-frame path): experiments/table1-trace.json as shipped, on the trace's one camera path.
-const Cells& measured() {
-  static const Cells cells = run_table1({}, "table1-trace.json").mean;
-  return cells;
+// The cells of a trace's Table 1 file as shipped, run once per file.
+const Cells& trace_table1(const std::string& file) {
+  static std::map<std::string, Cells> cache;
+  auto it = cache.find(file);
+  if (it == cache.end()) it = cache.emplace(file, run_table1({}, file.c_str()).mean).first;
+  return it->second;
 }
+
+const Cells& measured() { return trace_table1("table1-trace.json"); }
 
 TEST(Table1TraceFindings, AtEightDevicesStandardIsWithinTwoPercentOfTheFastestVariant) {
   EXPECT_TRUE(standard_best_8(measured()));
@@ -259,10 +264,7 @@ TEST(Table1TraceFindings, AtFourDevicesNoRedundancyAndNoJobSplitAreWithinFivePer
 // per-job overheads against the paper's 82): experiments/table1-trace-2704.json as shipped, the trace's one path.
 // experiments/README.md, "Table 1 in the paper's regime": splitting costs time there (No Job Split 0.921 × Standard
 // at 8 devices), No Redundancy ties Standard (1.002), and only the 4-device finding holds.
-const Cells& papers_regime() {
-  static const Cells cells = run_table1({}, "table1-trace-2704.json").mean;
-  return cells;
-}
+const Cells& papers_regime() { return trace_table1("table1-trace-2704.json"); }
 
 TEST(Table1PapersRegimeTraceFindings, AtEightDevicesNoJobSplitIsFasterThanStandardSoStandardIsNotTheFastest) {
   const Cells& c = papers_regime();
@@ -286,10 +288,7 @@ TEST(Table1PapersRegimeTraceFindings, BrickClusterAndNoRedundancyIsTheSlowestAtE
 // trace's one path. experiments/README.md, "Table 1 in the paper's regime": at 8 devices Standard splits the 64 bricks
 // into 119 jobs a frame and is slower than No Job Split (0.936) and No Redundancy (0.957); at 4 devices Eq. 2's
 // threshold (0.9 ms with two copies) lies above every brick, so nothing splits.
-const Cells& papers_regime_256() {
-  static const Cells cells = run_table1({}, "table1-trace-256-3792.json").mean;
-  return cells;
-}
+const Cells& papers_regime_256() { return trace_table1("table1-trace-256-3792.json"); }
 
 TEST(Table1PapersRegime256TraceFindings, AtEightDevicesSplittingCostsTimeSoNoJobSplitAndNoRedundancyBeatStandard) {
   const Cells& c = papers_regime_256();
