@@ -177,7 +177,7 @@ namespace {
 // The closed-form coefficients that experiment files hold are what `brickyard calibrate --source closed_form`
 // recommends for the trace each names (the other rungs take seconds to minutes to fit: experiments/README.md lists
 // their commands): fidelity.json's rung and table1-h100-paths.json for the 1024² trace, fidelity-2704.json's rung and
-// table1-2704-paths.json for the 2704² one, table1-256-3792-paths.json for the 256³ trace at 3792².
+// table1-2704-paths.json for the 2704² one, table1-256-2704-paths.json for the 256³ trace at 2704².
 CostCoefficients closed_form_fit(const Trace& trace) {
   RungParams rung;
   rung.kind = RungKind::closed_form;
@@ -226,8 +226,8 @@ TEST(FidelityExperiment, InThePapersRegimeItsClosedFormRungHoldsTheFitCalibrateR
 }
 
 TEST(FidelityExperiment, The256PathsFileHoldsTheClosedFormCalibrateRecommendsForItsTrace) {
-  const Trace trace = read_trace(std::string(BRICKYARD_SOURCE_DIR) + "/data/trace-256-3792.bytrace");
-  expect_holds_fit("table1-256-3792-paths.json", closed_form_fit(trace));
+  const Trace trace = read_trace(std::string(BRICKYARD_SOURCE_DIR) + "/data/trace-256-2704.bytrace");
+  expect_holds_fit("table1-256-2704-paths.json", closed_form_fit(trace));
 }
 
 }  // namespace

@@ -189,16 +189,16 @@ TEST(ReadmeResults, InThePapersRegimeSplittingCostsTimeOnMostCameraPaths) {
 
 TEST(ReadmeResults, TheClosedFormFittedToThe256TraceInThePapersRegimeGivesItsTable1OnItsPath) {
   // experiments/README.md, "With 256³ bricks on other paths" (5000 frames of the trace's path): the closed form is
-  // 1.4% and 1.8% above the trace on Standard at 8 and 4 devices, every ratio within 0.015; 1000 frames here
-  // (measured: 0.7% and 0.2% below, ratios within 0.006).
-  expect_closed_form_gives_the_traces_table1("table1-256-3792-paths.json", "table1-trace-256-3792.json", 0.04, 0.03);
+  // 0.9% and 1.0% above the trace on Standard at 8 and 4 devices, every ratio within 0.019; 1000 frames here
+  // (measured: 1.7% and 2.2% below, ratios within 0.019).
+  expect_closed_form_gives_the_traces_table1("table1-256-2704-paths.json", "table1-trace-256-2704.json", 0.04, 0.04);
 }
 
 TEST(ReadmeResults, With256BricksInThePapersRegimeSplittingCostsTimeOnEveryCameraPath) {
-  // experiments/README.md (10 paths × 5000 frames): No Job Split 0.913–0.942 × Standard at 8 devices, No Redundancy
-  // 0.947–1.031, 4 → 8 devices 1.79–1.85×, and over 1000 frames no path has No Redundancy ≥ 1.15. 4 paths × 2000
-  // frames (measured: No Job Split 0.925–0.940, No Redundancy 0.951–1.055, 4 → 8 at most 1.851).
-  expect_on_every_path(path_ratios("table1-256-3792-paths.json", 2000, 4), 1.15, 0.97, 2.0);
+  // experiments/README.md (10 paths × 5000 frames): No Job Split 0.940–0.979 × Standard at 8 devices, No Redundancy
+  // 0.982–1.048, 4 → 8 devices 1.85–1.93×. 4 paths × 2000 frames (measured: No Job Split 0.938–0.979, No Redundancy
+  // 0.983–1.066, 4 → 8 at most 1.922).
+  expect_on_every_path(path_ratios("table1-256-2704-paths.json", 2000, 4), 1.15, 0.99, 2.0);
 }
 
 TEST(ReadmeResults, TheFidelityComparisonKeepsEachPointsPerJobErrorsAgainstTheReference) {

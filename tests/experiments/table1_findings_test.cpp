@@ -283,18 +283,18 @@ TEST(Table1PapersRegimeTraceFindings, BrickClusterAndNoRedundancyIsTheSlowestAtE
   EXPECT_LT(c.at({PolicyVariant::standard, 4}) / c.at({PolicyVariant::standard, 8}), 1.9);  // measured 1.781
 }
 
-// With 256³ bricks in the paper's regime (data/trace-256-3792.bytrace, NVIDIA H100 at 3792², where a brick holds 57
-// per-job overheads against the paper's 256³ bricks' 46): experiments/table1-trace-256-3792.json as shipped, the
-// trace's one path. experiments/README.md, "Table 1 in the paper's regime": at 8 devices Standard splits the 64 bricks
-// into 119 jobs a frame and is slower than No Job Split (0.936) and No Redundancy (0.957); at 4 devices Eq. 2's
-// threshold (0.9 ms with two copies) lies above every brick, so nothing splits.
-const Cells& papers_regime_256() { return trace_table1("table1-trace-256-3792.json"); }
+// With 256³ bricks in the paper's regime (data/trace-256-2704.bytrace, NVIDIA H100 at 2704², the image and card of
+// data/trace-352-2704.bytrace, where a brick holds 35 per-job overheads against the paper's 256³ bricks' 46):
+// experiments/table1-trace-256-2704.json as shipped, the trace's one path. experiments/README.md, "Table 1 in the
+// paper's regime": at 8 devices Standard splits the 64 bricks into 72 jobs a frame, No Job Split is 0.982 × Standard
+// and No Redundancy 0.994; at 4 devices Eq. 2's threshold (total / (devices · 2²), about 0.6 ms) lies above every
+// brick, so nothing splits.
+const Cells& papers_regime_256() { return trace_table1("table1-trace-256-2704.json"); }
 
-TEST(Table1PapersRegime256TraceFindings, AtEightDevicesSplittingCostsTimeSoNoJobSplitAndNoRedundancyBeatStandard) {
+TEST(Table1PapersRegime256TraceFindings, AtEightDevicesNeitherRedundancyNorSplittingPays) {
   const Cells& c = papers_regime_256();
-  EXPECT_LT(ratio(c, PolicyVariant::no_split, 8), 0.95);
-  EXPECT_LT(ratio(c, PolicyVariant::no_redundancy, 8), 0.98);
-  EXPECT_FALSE(standard_best_8(c));
+  EXPECT_LT(ratio(c, PolicyVariant::no_split, 8), 1.0);
+  EXPECT_NEAR(ratio(c, PolicyVariant::no_redundancy, 8), 1.0, 0.03);
   expect_cluster_no_redundancy_slowest_8(c);
 }
 
@@ -304,7 +304,22 @@ TEST(Table1PapersRegime256TraceFindings, AtFourDevicesNoBrickSplitsSoEveryVarian
   EXPECT_EQ(c.at({PolicyVariant::no_split, 4}), c.at({PolicyVariant::standard, 4}));
   EXPECT_EQ(c.at({PolicyVariant::cluster_no_split, 4}), c.at({PolicyVariant::cluster, 4}));
   EXPECT_TRUE(alike_at_4(c));
-  EXPECT_LT(c.at({PolicyVariant::standard, 4}) / c.at({PolicyVariant::standard, 8}), 1.9);  // measured 1.841
+  EXPECT_LT(c.at({PolicyVariant::standard, 4}) / c.at({PolicyVariant::standard, 8}), 2.0);  // measured 1.928
+}
+
+// The paper's text under Table 1: at 8 devices Standard renders 1.32× slower with 256³ bricks than with 352³ (73
+// against 55.5 ms), and the two are about equal under No Redundancy. On the H100's traces at 2704² (the same image,
+// card and kernel for both sizes) the penalty is gone at 8 devices (measured: Standard 0.996×, No Redundancy 0.987×)
+// and left at 4, where nothing splits and the 64 smaller jobs do more work (1.078×).
+TEST(Table1PapersRegime256TraceFindings, AtEightDevicesSmallBricksCostNoMoreThanLargeOnTheSameImage) {
+  const Cells& small = papers_regime_256();
+  const Cells& large = papers_regime();
+  const auto against_large = [&](PolicyVariant v, int devices) {
+    return small.at({v, devices}) / large.at({v, devices});
+  };
+  EXPECT_NEAR(against_large(PolicyVariant::standard, 8), 1.0, 0.03);
+  EXPECT_NEAR(against_large(PolicyVariant::no_redundancy, 8), 1.0, 0.03);
+  EXPECT_GT(against_large(PolicyVariant::standard, 4), 1.04);
 }
 
 // Fig. 8: the previous frame's measured render time predicts the next frame's "within a few percent".
