@@ -287,13 +287,16 @@ TEST(Table1PapersRegimeTraceFindings, BrickClusterAndNoRedundancyIsTheSlowestAtE
 // data/trace-352-2704.bytrace, where a brick holds 35 per-job overheads against the paper's 256³ bricks' 46):
 // experiments/table1-trace-256-2704.json as shipped, the trace's one path. experiments/README.md, "Table 1 in the
 // paper's regime": at 8 devices Standard splits the 64 bricks into 72 jobs a frame, No Job Split is 0.982 × Standard
-// and No Redundancy 0.994; at 4 devices Eq. 2's threshold (total / (devices · 2²), about 0.6 ms) lies above every
+// and No Redundancy 0.994; at 4 devices Eq. 2's threshold (total / (devices · 2²), about 0.57 ms) lies above every
 // brick, so nothing splits.
 const Cells& papers_regime_256() { return trace_table1("table1-trace-256-2704.json"); }
 
 TEST(Table1PapersRegime256TraceFindings, AtEightDevicesNeitherRedundancyNorSplittingPays) {
   const Cells& c = papers_regime_256();
   EXPECT_LT(ratio(c, PolicyVariant::no_split, 8), 1.0);
+  // Standard still counts as the fastest on this path, by 0.002 above the finding's 0.98 (0.9813 on the float16
+  // capture, 0.9819 on the committed log8 copy; data/README.md): 2 of 5 findings hold here, 1 of 5 over 10 paths.
+  EXPECT_TRUE(standard_best_8(c));
   EXPECT_NEAR(ratio(c, PolicyVariant::no_redundancy, 8), 1.0, 0.03);
   expect_cluster_no_redundancy_slowest_8(c);
 }
@@ -311,7 +314,7 @@ TEST(Table1PapersRegime256TraceFindings, AtFourDevicesNoBrickSplitsSoEveryVarian
 // against 55.5 ms), and the two are about equal under No Redundancy. On the H100's traces at 2704² (the same image,
 // card and kernel for both sizes) the penalty is gone at 8 devices (measured: Standard 0.996×, No Redundancy 0.987×)
 // and left at 4, where nothing splits and the 64 smaller jobs do more work (1.078×).
-TEST(Table1PapersRegime256TraceFindings, AtEightDevicesSmallBricksCostNoMoreThanLargeOnTheSameImage) {
+TEST(Table1PapersRegime256TraceFindings, AtEightDevicesSmallBricksCostAboutAsMuchAsLargeOnTheSameImage) {
   const Cells& small = papers_regime_256();
   const Cells& large = papers_regime();
   const auto against_large = [&](PolicyVariant v, int devices) {
